@@ -1,0 +1,1 @@
+//! The QuadrotorAttitude FMU: one export line over its adapter in quadrotor_fmu::fmus.

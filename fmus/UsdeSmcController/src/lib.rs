@@ -1,0 +1,1 @@
+//! The UsdeSmcController FMU: one export line over its adapter in quadrotor_fmu::fmus.

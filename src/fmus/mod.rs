@@ -1,0 +1,1 @@
+//! FMU adapters: one per FMU, each a variable table and a step joining `model` to `fmi2`.

@@ -1,0 +1,34 @@
+//! Pure math of the paper: no FMI, no I/O.
+//!
+//! One concept per file:
+//! - [`kinematics`]: the Euler-rate transfer matrix W(φ, θ) of eq. (1), its inverse and derivative.
+//! - [`plant`]: the rigid-body attitude plant of eq. (1) and its fixed-substep RK4 integrator.
+//! - [`usde`]: the unknown system dynamics estimator, eqs. (5) and (9).
+//! - [`reaching_law`]: DHRL (13, odd form), ERL, PRL and a linear law.
+//! - [`smc`]: the USDE-based sliding mode control law, eqs. (18) and (20), M = I*·W⁻¹·τ.
+//! - [`params`]: parameter validation errors and Theorem 3 warnings.
+//! - [`reference`], [`disturbance`]: attitude commands and disturbance torques of Section IV.
+//! - [`metrics`]: the indices of Table 2.
+//! - [`closed_loop`]: plant + controller + disturbance in a sampled-data loop (the reference the FMU path
+//!   is checked against).
+
+pub mod closed_loop;
+pub mod disturbance;
+pub mod kinematics;
+pub mod metrics;
+pub mod params;
+pub mod plant;
+pub mod reaching_law;
+pub mod reference;
+pub mod smc;
+pub mod usde;
+
+pub use nalgebra::{Matrix3, Vector3};
+
+/// Degrees per radian, for display and for gains that act on errors in degrees.
+pub const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
+
+/// Converts degrees to radians.
+pub fn deg(x: f64) -> f64 {
+    x.to_radians()
+}

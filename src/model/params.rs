@@ -1,0 +1,131 @@
+//! Parameter validation shared by the plant and the controller.
+//!
+//! Hard requirements (errors) are the ones without which the equations are meaningless: a positive
+//! filter constant k (eq. 5), a positive definite inertia, μ_i > 0 (eq. 18), non-negative gains.
+//! Theorem 3's sufficient conditions k3_i > 0.5 and 0 < k < 1 are only warnings: the paper's own
+//! Table 1 satisfies them, but violating them does not by itself make the loop unstable.
+
+use nalgebra::Matrix3;
+use thiserror::Error;
+
+/// A parameter outside its valid set. Every variant names the parameter as the FMU does.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ParamError {
+    #[error("parameter {name} = {value} is not a finite number")]
+    NotFinite { name: String, value: f64 },
+    #[error("parameter {name} = {value} must be > 0")]
+    NotPositive { name: String, value: f64 },
+    #[error("parameter {name} = {value} must be >= 0")]
+    Negative { name: String, value: f64 },
+    #[error("inertia {name} is not symmetric positive definite")]
+    InertiaNotPositiveDefinite { name: String },
+    #[error("sample time Ts = {ts} s must be > 0 and finite")]
+    InvalidSampleTime { ts: f64 },
+}
+
+/// Advice from the paper that a parameter set does not follow (forwarded as warnings).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ParamWarning {
+    #[error("k3_{axis} = {value} violates Theorem 3's sufficient condition k3_i > 0.5")]
+    K3NotAboveHalf { axis: usize, value: f64 },
+    #[error("k = {value} violates Theorem 3's sufficient condition 0 < k < 1")]
+    FilterConstantNotBelowOne { value: f64 },
+}
+
+/// Requires `value` finite.
+pub fn finite(name: &str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ParamError::NotFinite {
+            name: name.into(),
+            value,
+        })
+    }
+}
+
+/// Requires `value` finite and > 0.
+pub fn positive(name: &str, value: f64) -> Result<f64, ParamError> {
+    finite(name, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError::NotPositive {
+            name: name.into(),
+            value,
+        })
+    }
+}
+
+/// Requires `value` finite and >= 0.
+pub fn non_negative(name: &str, value: f64) -> Result<f64, ParamError> {
+    finite(name, value)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError::Negative {
+            name: name.into(),
+            value,
+        })
+    }
+}
+
+/// Requires a finite, symmetric, positive definite inertia matrix (Cholesky must succeed).
+pub fn inertia(name: &str, i: &Matrix3<f64>) -> Result<(), ParamError> {
+    let bad = || ParamError::InertiaNotPositiveDefinite { name: name.into() };
+    if i.iter().any(|x| !x.is_finite()) {
+        return Err(bad());
+    }
+    if (i - i.transpose()).abs().max() > 1e-12 * i.abs().max() {
+        return Err(bad());
+    }
+    i.cholesky().map(|_| ()).ok_or_else(bad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scalar_checks_name_the_parameter() {
+        assert_eq!(positive("k", 0.05), Ok(0.05));
+        assert_eq!(
+            positive("k", 0.0),
+            Err(ParamError::NotPositive {
+                name: "k".into(),
+                value: 0.0
+            })
+        );
+        assert!(matches!(
+            positive("mu_1", f64::NAN),
+            Err(ParamError::NotFinite { .. })
+        ));
+        assert_eq!(non_negative("k1_2", 0.0), Ok(0.0));
+        assert!(matches!(
+            non_negative("k1_2", -1.0),
+            Err(ParamError::Negative { .. })
+        ));
+        let msg = non_negative("k2_3", -2.0).unwrap_err().to_string();
+        assert!(msg.contains("k2_3") && msg.contains("-2"), "{msg}");
+    }
+
+    #[test]
+    fn inertia_must_be_positive_definite() {
+        assert!(inertia(
+            "I",
+            &Matrix3::from_diagonal(&nalgebra::Vector3::new(0.26, 0.18, 0.49))
+        )
+        .is_ok());
+        let neg = Matrix3::from_diagonal(&nalgebra::Vector3::new(0.26, -0.18, 0.49));
+        assert!(matches!(
+            inertia("I", &neg),
+            Err(ParamError::InertiaNotPositiveDefinite { .. })
+        ));
+        let mut asym = Matrix3::identity();
+        asym[(0, 1)] = 0.5;
+        assert!(inertia("I", &asym).is_err());
+        // Symmetric with positive diagonal but indefinite.
+        let indefinite = Matrix3::new(1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(inertia("I", &indefinite).is_err());
+    }
+}

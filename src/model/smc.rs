@@ -1,0 +1,459 @@
+//! The USDE-based sliding mode attitude controller of Section III-C.
+//!
+//! Per axis i, with e = x₁ − x₁ᵈ and x₂ = Θ̇ = W(φ, θ)·Ω from the measured rates:
+//! - sliding surface (18): s_i = ė_i + μ_i·e_i
+//! - control law (20): τ_i = ẍ₁ᵢᵈ − μ_i·ė_i − Ĝ_i + ṡ*_i(s_i) − k3_i·s_i, where ṡ*_i is the reaching law
+//!   (the DHRL (13) in odd form, −k1_i·tanh(a·s_i) − k2_i·s_i·cosh(b·s_i), by default)
+//! - torque: M = I*·W⁻¹·τ, the inverse of τ = W·(I*)⁻¹·M in eq. (2)
+//! - Ĝ from the USDE (9), then both USDE filters (5) advance with x₂ and τ.
+//!
+//! The paper does not say whether its gains act on errors in rad or in deg; [`GainUnits`] selects it.
+//! The interface stays SI: in `Deg` mode e, ė, s and Ĝ are scaled by 180/π before the law and τ is
+//! scaled back. Only the nonlinear terms (tanh, cosh) and the constant-like k1 term feel the difference.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::kinematics;
+use super::params::{self, ParamError, ParamWarning};
+use super::plant::AttitudeState;
+use super::reaching_law::ReachingLaw;
+use super::usde::Usde;
+use super::DEG_PER_RAD;
+
+/// The unit in which the controller gains act on the errors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum GainUnits {
+    /// e in rad, s in rad/s (SI).
+    #[default]
+    Rad,
+    /// e in deg, s in deg/s.
+    Deg,
+}
+
+impl GainUnits {
+    /// Scale from SI to the gain units.
+    pub fn scale(self) -> f64 {
+        match self {
+            GainUnits::Rad => 1.0,
+            GainUnits::Deg => DEG_PER_RAD,
+        }
+    }
+}
+
+/// Controller parameters: Table 1 of the paper and the nominal inertia I*.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SmcParams {
+    /// Reaching law per axis (DHRL with a, b, k1_i, k2_i by default).
+    pub reaching: [ReachingLaw; 3],
+    /// Linear gains k3_i of eq. (20).
+    pub k3: [f64; 3],
+    /// Surface slopes μ_i of eq. (18) [1/s].
+    pub mu: [f64; 3],
+    /// USDE filter time constant k of eq. (5) [s].
+    pub k: f64,
+    /// Nominal inertia I* [kg·m²].
+    pub inertia_nominal: Matrix3<f64>,
+    /// Units in which the gains act on the errors.
+    pub units: GainUnits,
+}
+
+impl SmcParams {
+    /// Table 1 with I* = diag(0.23, 0.21, 0.39) kg·m² (Section IV-A).
+    pub fn table1(units: GainUnits) -> Self {
+        Self {
+            reaching: [
+                ReachingLaw::Dhrl {
+                    a: 3.0,
+                    b: 0.1,
+                    k1: 2.5,
+                    k2: 2.0,
+                },
+                ReachingLaw::Dhrl {
+                    a: 3.0,
+                    b: 0.1,
+                    k1: 2.5,
+                    k2: 2.0,
+                },
+                ReachingLaw::Dhrl {
+                    a: 3.0,
+                    b: 0.1,
+                    k1: 4.0,
+                    k2: 3.0,
+                },
+            ],
+            k3: [1.0, 1.0, 1.5],
+            mu: [2.0, 2.0, 2.0],
+            k: 0.05,
+            inertia_nominal: Matrix3::from_diagonal(&Vector3::new(0.23, 0.21, 0.39)),
+            units,
+        }
+    }
+
+    /// Checks every parameter; returns Theorem 3's warnings when its sufficient conditions fail.
+    pub fn validate(&self) -> Result<Vec<ParamWarning>, ParamError> {
+        params::positive("k", self.k)?;
+        params::inertia("I_nom", &self.inertia_nominal)?;
+        let mut warnings = Vec::new();
+        for i in 0..3 {
+            let axis = i + 1;
+            params::positive(&format!("mu_{axis}"), self.mu[i])?;
+            params::non_negative(&format!("k3_{axis}"), self.k3[i])?;
+            validate_law(&self.reaching[i], axis)?;
+            if self.k3[i] <= 0.5 {
+                warnings.push(ParamWarning::K3NotAboveHalf {
+                    axis,
+                    value: self.k3[i],
+                });
+            }
+        }
+        if self.k >= 1.0 {
+            warnings.push(ParamWarning::FilterConstantNotBelowOne { value: self.k });
+        }
+        Ok(warnings)
+    }
+}
+
+fn validate_law(law: &ReachingLaw, axis: usize) -> Result<(), ParamError> {
+    match *law {
+        ReachingLaw::Dhrl { a, b, k1, k2 } => {
+            params::positive("a", a)?;
+            params::non_negative("b", b)?;
+            params::non_negative(&format!("k1_{axis}"), k1)?;
+            params::non_negative(&format!("k2_{axis}"), k2)?;
+        }
+        ReachingLaw::Erl {
+            kappa,
+            delta0,
+            alpha,
+            p,
+        } => {
+            params::non_negative("kappa", kappa)?;
+            params::positive("delta0", delta0)?;
+            params::non_negative("alpha", alpha)?;
+            params::positive("p", p)?;
+        }
+        ReachingLaw::Prl { kappa, gamma } => {
+            params::non_negative("kappa", kappa)?;
+            params::positive("gamma", gamma)?;
+        }
+        ReachingLaw::Linear { kappa } => {
+            params::non_negative("kappa", kappa)?;
+        }
+    }
+    Ok(())
+}
+
+/// Attitude command x₁ᵈ with its first two derivatives (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Command {
+    pub x_d: Vector3<f64>,
+    pub x_d_dot: Vector3<f64>,
+    pub x_d_ddot: Vector3<f64>,
+}
+
+/// Everything the control law computes in one sample (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ControlOutput {
+    /// Control torque M = I*·W⁻¹·τ [N·m].
+    pub m: Vector3<f64>,
+    /// Virtual control τ of eq. (20) [rad/s²].
+    pub tau: Vector3<f64>,
+    /// Sliding variables s of eq. (18) [rad/s].
+    pub s: Vector3<f64>,
+    /// Tracking error e = x₁ − x₁ᵈ [rad].
+    pub e: Vector3<f64>,
+    /// USDE estimate Ĝ of eq. (9) [rad/s²].
+    pub g_hat: Vector3<f64>,
+    /// Euler rates x₂ = W·Ω [rad/s].
+    pub x2: Vector3<f64>,
+}
+
+/// Why the control law could not be evaluated.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ControlError {
+    #[error("measured pitch angle theta = {theta_deg:.3} deg violates Assumption 1 (|theta| < 90 deg): W(phi, theta) is singular")]
+    Singular { theta_deg: f64 },
+    #[error("controller input {name} is not finite")]
+    NotFinite { name: &'static str },
+}
+
+/// The USDE-based SMC with its USDE states.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UsdeSmc {
+    params: SmcParams,
+    usde: Usde,
+}
+
+impl UsdeSmc {
+    /// Validates `params` and initialises the USDE at the first measurement (x₂ᶠ(0) = x₂(0)).
+    pub fn new(
+        params: SmcParams,
+        initial: &AttitudeState,
+    ) -> Result<(Self, Vec<ParamWarning>), ParamError> {
+        let warnings = params.validate()?;
+        let x2_0 = if kinematics::cos_theta_ok(initial.attitude.y) {
+            kinematics::euler_rates(&initial.attitude, &initial.omega)
+        } else {
+            Vector3::zeros()
+        };
+        let usde = Usde::new(params.k, x2_0)?;
+        Ok((Self { params, usde }, warnings))
+    }
+
+    pub fn params(&self) -> &SmcParams {
+        &self.params
+    }
+
+    pub fn usde(&self) -> &Usde {
+        &self.usde
+    }
+
+    /// Evaluates eqs. (18), (9), (20) and M = I*·W⁻¹·τ for the measurement and command at this sample.
+    /// Pure: the USDE states are not touched (call [`UsdeSmc::advance`] after the sample).
+    pub fn output(
+        &self,
+        meas: &AttitudeState,
+        cmd: &Command,
+    ) -> Result<ControlOutput, ControlError> {
+        check_finite("attitude", &meas.attitude)?;
+        check_finite("body rates", &meas.omega)?;
+        check_finite("command", &cmd.x_d)?;
+        check_finite("command rate", &cmd.x_d_dot)?;
+        check_finite("command acceleration", &cmd.x_d_ddot)?;
+        let (phi, theta) = (meas.attitude.x, meas.attitude.y);
+        if !kinematics::cos_theta_ok(theta) {
+            return Err(ControlError::Singular {
+                theta_deg: theta.to_degrees(),
+            });
+        }
+        let x2 = kinematics::euler_rates(&meas.attitude, &meas.omega);
+        let e = meas.attitude - cmd.x_d;
+        let e_dot = x2 - cmd.x_d_dot;
+        let g_hat = self.usde.estimate(&x2);
+        let c = self.params.units.scale();
+        let mut s = Vector3::zeros();
+        let mut tau = Vector3::zeros();
+        for i in 0..3 {
+            let mu = self.params.mu[i];
+            s[i] = e_dot[i] + mu * e[i];
+            let s_c = c * s[i];
+            let tau_c = c * (cmd.x_d_ddot[i] - mu * e_dot[i] - g_hat[i])
+                + self.params.reaching[i].s_dot(s_c)
+                - self.params.k3[i] * s_c;
+            tau[i] = tau_c / c;
+        }
+        let m = self.params.inertia_nominal * kinematics::w_inv(phi, theta) * tau;
+        Ok(ControlOutput {
+            m,
+            tau,
+            s,
+            e,
+            g_hat,
+            x2,
+        })
+    }
+
+    /// Advances the USDE filters (5) over one sample of length `ts` with this sample's x₂ and τ.
+    pub fn advance(&mut self, out: &ControlOutput, ts: f64) -> Result<(), ParamError> {
+        self.usde.update(&out.x2, &out.tau, ts)
+    }
+
+    /// Re-initialises the USDE at a measurement (e.g. after an FMI reset).
+    pub fn reset(&mut self, meas: &AttitudeState) {
+        let x2 = if kinematics::cos_theta_ok(meas.attitude.y) {
+            kinematics::euler_rates(&meas.attitude, &meas.omega)
+        } else {
+            Vector3::zeros()
+        };
+        self.usde.reset(x2);
+    }
+}
+
+fn check_finite(name: &'static str, v: &Vector3<f64>) -> Result<(), ControlError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(ControlError::NotFinite { name })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn meas() -> AttitudeState {
+        AttitudeState {
+            attitude: Vector3::new(0.1, -0.05, 0.6),
+            omega: Vector3::new(0.2, 0.1, -0.3),
+        }
+    }
+
+    fn cmd() -> Command {
+        Command {
+            x_d: Vector3::new(0.05, 0.1, 0.7),
+            x_d_dot: Vector3::new(0.01, -0.02, 0.0),
+            x_d_ddot: Vector3::new(-0.003, 0.001, 0.0),
+        }
+    }
+
+    /// Recomputes eqs. (18) and (20) by hand for axis 1 and checks τ, s, e and M = I*·W⁻¹·τ.
+    #[test]
+    fn control_law_matches_equations_18_and_20() {
+        for units in [GainUnits::Rad, GainUnits::Deg] {
+            let (ctrl, warnings) = UsdeSmc::new(SmcParams::table1(units), &meas()).unwrap();
+            assert!(warnings.is_empty());
+            let out = ctrl.output(&meas(), &cmd()).unwrap();
+            let (m, c) = (meas(), cmd());
+            let (sphi, cphi) = m.attitude.x.sin_cos();
+            let (sth, cth) = m.attitude.y.sin_cos();
+            let (p, q, r) = (m.omega.x, m.omega.y, m.omega.z);
+            let x2 = Vector3::new(
+                p + sphi * sth / cth * q + cphi * sth / cth * r,
+                cphi * q - sphi * r,
+                (sphi * q + cphi * r) / cth,
+            );
+            // Ĝ = 0 at the first sample (x₂ᶠ(0) = x₂(0)).
+            assert_eq!(out.g_hat, Vector3::zeros());
+            let k1 = [2.5, 2.5, 4.0];
+            let k2 = [2.0, 2.0, 3.0];
+            let k3 = [1.0, 1.0, 1.5];
+            let sc = units.scale();
+            for i in 0..3 {
+                let e = m.attitude[i] - c.x_d[i];
+                let ed = x2[i] - c.x_d_dot[i];
+                let s = ed + 2.0 * e;
+                let s_c = sc * s;
+                let tau = c.x_d_ddot[i]
+                    - 2.0 * ed
+                    - (k1[i] * (3.0 * s_c).tanh() + k2[i] * s_c * (0.1 * s_c).cosh() + k3[i] * s_c)
+                        / sc;
+                assert!((out.e[i] - e).abs() < 1e-15);
+                assert!((out.s[i] - s).abs() < 1e-14);
+                assert!(
+                    (out.tau[i] - tau).abs() < 1e-12,
+                    "{units:?} axis {i}: {} vs {tau}",
+                    out.tau[i]
+                );
+            }
+            // M = I*·W⁻¹·τ, and W·(I*)⁻¹·M recovers τ.
+            let w = kinematics::w(m.attitude.x, m.attitude.y);
+            let back = w
+                * SmcParams::table1(units)
+                    .inertia_nominal
+                    .try_inverse()
+                    .unwrap()
+                * out.m;
+            assert!((back - out.tau).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn gain_units_change_only_the_nonlinear_terms() {
+        // With a linear reaching law the two unit conventions give the same τ.
+        let mut p = SmcParams::table1(GainUnits::Rad);
+        p.reaching = [ReachingLaw::Linear { kappa: 2.0 }; 3];
+        let mut pd = p.clone();
+        pd.units = GainUnits::Deg;
+        let a = UsdeSmc::new(p, &meas())
+            .unwrap()
+            .0
+            .output(&meas(), &cmd())
+            .unwrap();
+        let b = UsdeSmc::new(pd, &meas())
+            .unwrap()
+            .0
+            .output(&meas(), &cmd())
+            .unwrap();
+        assert!((a.tau - b.tau).norm() < 1e-12);
+        // With the DHRL they differ.
+        let a = UsdeSmc::new(SmcParams::table1(GainUnits::Rad), &meas())
+            .unwrap()
+            .0
+            .output(&meas(), &cmd())
+            .unwrap();
+        let b = UsdeSmc::new(SmcParams::table1(GainUnits::Deg), &meas())
+            .unwrap()
+            .0
+            .output(&meas(), &cmd())
+            .unwrap();
+        assert!((a.tau - b.tau).norm() > 1e-3);
+    }
+
+    #[test]
+    fn invalid_parameters_are_rejected_with_the_right_variant() {
+        let base = SmcParams::table1(GainUnits::Rad);
+        let check = |p: SmcParams, name: &str| {
+            let err = UsdeSmc::new(p, &meas()).unwrap_err();
+            assert!(err.to_string().contains(name), "{err} should name {name}");
+            err
+        };
+        let mut p = base.clone();
+        p.k = 0.0;
+        assert!(matches!(check(p, "k"), ParamError::NotPositive { .. }));
+        let mut p = base.clone();
+        p.mu[1] = -2.0;
+        assert!(matches!(check(p, "mu_2"), ParamError::NotPositive { .. }));
+        let mut p = base.clone();
+        p.k3[2] = -1.0;
+        assert!(matches!(check(p, "k3_3"), ParamError::Negative { .. }));
+        let mut p = base.clone();
+        p.reaching[0] = ReachingLaw::Dhrl {
+            a: 3.0,
+            b: 0.1,
+            k1: -2.5,
+            k2: 2.0,
+        };
+        assert!(matches!(check(p, "k1_1"), ParamError::Negative { .. }));
+        let mut p = base.clone();
+        p.reaching[2] = ReachingLaw::Dhrl {
+            a: 3.0,
+            b: 0.1,
+            k1: 2.5,
+            k2: f64::NAN,
+        };
+        assert!(matches!(check(p, "k2_3"), ParamError::NotFinite { .. }));
+        let mut p = base.clone();
+        p.inertia_nominal[(1, 1)] = -0.21;
+        assert!(matches!(
+            check(p, "I_nom"),
+            ParamError::InertiaNotPositiveDefinite { .. }
+        ));
+    }
+
+    #[test]
+    fn theorem3_violations_are_warnings() {
+        let mut p = SmcParams::table1(GainUnits::Rad);
+        p.k3[0] = 0.4;
+        p.k = 1.5;
+        let (_, warnings) = UsdeSmc::new(p, &meas()).unwrap();
+        assert_eq!(
+            warnings,
+            vec![
+                ParamWarning::K3NotAboveHalf {
+                    axis: 1,
+                    value: 0.4
+                },
+                ParamWarning::FilterConstantNotBelowOne { value: 1.5 }
+            ]
+        );
+    }
+
+    #[test]
+    fn singular_or_non_finite_measurements_are_errors() {
+        let (ctrl, _) = UsdeSmc::new(SmcParams::table1(GainUnits::Rad), &meas()).unwrap();
+        let mut m = meas();
+        m.attitude.y = 89.5_f64.to_radians();
+        assert!(matches!(
+            ctrl.output(&m, &cmd()),
+            Err(ControlError::Singular { .. })
+        ));
+        let mut m = meas();
+        m.omega.z = f64::NAN;
+        assert!(matches!(
+            ctrl.output(&m, &cmd()),
+            Err(ControlError::NotFinite { name: "body rates" })
+        ));
+    }
+}
