@@ -149,7 +149,9 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     fn exit_initialization(&mut self) -> Result<Warnings, ModelError>;
 
     /// Recompute outputs from the current inputs and states (direct feedthrough, if any).
-    fn update_outputs(&mut self);
+    /// An error (e.g. a measurement outside the model's domain) is reported on the `fmi2Get*` call that
+    /// triggered the update (and on the next `fmi2DoStep`), so no stale or garbage output is returned.
+    fn update_outputs(&mut self) -> Result<(), ModelError>;
 
     /// Advance over `[t, t + h)`, `h > 0`, with the inputs as currently set.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError>;

@@ -1,1 +1,10 @@
-//! FMU adapters: one per FMU, each a variable table and a step joining `model` to `fmi2`.
+//! FMU adapters: one per FMU, each a variable table and a step joining [`crate::model`] to
+//! [`crate::fmi2`]. The table of each adapter is the single source of truth for its value references,
+//! names, units, start values and causalities — in the binary and in the generated modelDescription.xml.
+
+pub mod quadrotor_attitude;
+pub mod table;
+pub mod usde_smc_controller;
+
+pub use quadrotor_attitude::QuadrotorAttitude;
+pub use usde_smc_controller::UsdeSmcController;

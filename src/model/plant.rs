@@ -13,7 +13,7 @@ use super::kinematics::{self, THETA_LIMIT};
 use super::params::{self, ParamError};
 
 /// Attitude Θ = [φ, θ, ψ] [rad] and body rates Ω = [p, q, r] [rad/s].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct AttitudeState {
     pub attitude: Vector3<f64>,
     pub omega: Vector3<f64>,

@@ -1,0 +1,117 @@
+//! Short constructors for the rows of an adapter's variable table (the FMI 2.0 causality /
+//! variability / initial triples used by our FMUs, spec table in section 2.2.7).
+
+use crate::fmi2::model::{Access, Causality, Initial, Start, Unit, Variability, Variable};
+
+/// A fixed Real parameter (`causality="parameter" variability="fixed" initial="exact"`).
+pub const fn parameter<M>(
+    name: &'static str,
+    value_reference: u32,
+    start: f64,
+    unit: Option<Unit>,
+    description: &'static str,
+    get: fn(&M) -> f64,
+    set: fn(&mut M, f64),
+) -> Variable<M> {
+    Variable {
+        name,
+        value_reference,
+        description,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(Start::Real(start)),
+        unit,
+        min: None,
+        max: None,
+        access: Access::Real {
+            get,
+            set: Some(set),
+        },
+    }
+}
+
+/// A fixed Integer parameter (`causality="parameter" variability="fixed" initial="exact"`).
+pub const fn integer_parameter<M>(
+    name: &'static str,
+    value_reference: u32,
+    start: i32,
+    description: &'static str,
+    get: fn(&M) -> i32,
+    set: fn(&mut M, i32),
+) -> Variable<M> {
+    Variable {
+        name,
+        value_reference,
+        description,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(Start::Integer(start)),
+        unit: None,
+        min: None,
+        max: None,
+        access: Access::Integer {
+            get,
+            set: Some(set),
+        },
+    }
+}
+
+/// A continuous Real input (`causality="input" variability="continuous"`, start required).
+pub const fn input<M>(
+    name: &'static str,
+    value_reference: u32,
+    start: f64,
+    unit: Option<Unit>,
+    description: &'static str,
+    get: fn(&M) -> f64,
+    set: fn(&mut M, f64),
+) -> Variable<M> {
+    Variable {
+        name,
+        value_reference,
+        description,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        start: Some(Start::Real(start)),
+        unit,
+        min: None,
+        max: None,
+        access: Access::Real {
+            get,
+            set: Some(set),
+        },
+    }
+}
+
+/// A continuous Real output computed by the model (`causality="output" initial="calculated"`).
+pub const fn output<M>(
+    name: &'static str,
+    value_reference: u32,
+    unit: Option<Unit>,
+    description: &'static str,
+    get: fn(&M) -> f64,
+) -> Variable<M> {
+    Variable {
+        name,
+        value_reference,
+        description,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        initial: Some(Initial::Calculated),
+        start: None,
+        unit,
+        min: None,
+        max: None,
+        access: Access::Real { get, set: None },
+    }
+}
+
+/// Adds a declared (and enforced) range to a row.
+pub const fn bounded<M>(mut v: Variable<M>, min: Option<f64>, max: Option<f64>) -> Variable<M> {
+    v.min = min;
+    v.max = max;
+    v
+}
