@@ -1,0 +1,137 @@
+//! The FMU adapters driven through the `CoSimModel` trait (no FFI): start values from the tables,
+//! the canonical master step of design.md §3, and bit-for-bit agreement with the library closed loop.
+
+use quadrotor_fmu::fmi2::model::{Access, CoSimModel, Start};
+use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
+use quadrotor_fmu::model::closed_loop::{run, Scenario};
+use quadrotor_fmu::model::reference::{command_at, value_at};
+use quadrotor_fmu::model::smc::GainUnits;
+
+/// What the runtime does on instantiation: Default, then every start value through its setter.
+fn instantiate<M: CoSimModel>() -> M {
+    let mut m = M::default();
+    for v in M::variables() {
+        match (&v.access, v.start) {
+            (Access::Real { set: Some(set), .. }, Some(Start::Real(x))) => set(&mut m, x),
+            (Access::Integer { set: Some(set), .. }, Some(Start::Integer(x))) => set(&mut m, x),
+            (Access::Boolean { set: Some(set), .. }, Some(Start::Boolean(x))) => set(&mut m, x),
+            _ => {}
+        }
+    }
+    m
+}
+
+fn set_real<M: CoSimModel>(m: &mut M, name: &str, x: f64) {
+    let v = M::variables().iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}"));
+    match &v.access {
+        Access::Real { set: Some(set), .. } => set(m, x),
+        _ => panic!("{name} is not a settable Real"),
+    }
+}
+
+fn set_integer<M: CoSimModel>(m: &mut M, name: &str, x: i32) {
+    let v = M::variables().iter().find(|v| v.name == name).unwrap();
+    match &v.access {
+        Access::Integer { set: Some(set), .. } => set(m, x),
+        _ => panic!("{name} is not a settable Integer"),
+    }
+}
+
+fn get_real<M: CoSimModel>(m: &M, name: &str) -> f64 {
+    let v = M::variables().iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}"));
+    match &v.access {
+        Access::Real { get, .. } => get(m),
+        _ => panic!("{name} is not Real"),
+    }
+}
+
+const PLANT_OUT: [&str; 6] = ["phi", "theta", "psi", "p", "q", "r"];
+const REFS: [&str; 3] = ["phi_ref", "theta_ref", "psi_ref"];
+const REFS_DOT: [&str; 3] = ["phi_ref_dot", "theta_ref_dot", "psi_ref_dot"];
+const REFS_DDOT: [&str; 3] = ["phi_ref_ddot", "theta_ref_ddot", "psi_ref_ddot"];
+
+#[test]
+fn adapters_reproduce_the_library_closed_loop_bit_for_bit() {
+    for (units, code) in [(GainUnits::Rad, 0), (GainUnits::Deg, 1)] {
+        let mut scn = Scenario::paper_simulation(units);
+        scn.duration = 10.0;
+        let reference = run(&scn).unwrap();
+
+        // The tables' start values are Section IV-A and Table 1, so only the unit convention is set.
+        let mut plant: QuadrotorAttitude = instantiate();
+        let mut ctrl: UsdeSmcController = instantiate();
+        set_integer(&mut ctrl, "gain_units", code);
+        assert!(plant.exit_initialization().unwrap().is_empty());
+        assert!(ctrl.exit_initialization().unwrap().is_empty());
+        let h = scn.step;
+        for (n, sample) in reference.samples.iter().enumerate() {
+            let t = n as f64 * h;
+            plant.update_outputs().unwrap();
+            for name in PLANT_OUT {
+                set_real(&mut ctrl, name, get_real(&plant, name));
+            }
+            let cmd = command_at(&scn.command, t);
+            for i in 0..3 {
+                set_real(&mut ctrl, REFS[i], cmd.x_d[i]);
+                set_real(&mut ctrl, REFS_DOT[i], cmd.x_d_dot[i]);
+                set_real(&mut ctrl, REFS_DDOT[i], cmd.x_d_ddot[i]);
+            }
+            ctrl.update_outputs().unwrap();
+            let d = value_at(&scn.disturbance, t);
+            for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+                let m = get_real(&ctrl, &format!("M_{axis}"));
+                assert_eq!(m, sample.control.m[i], "{units:?} t={t} M_{axis}");
+                set_real(&mut plant, &format!("M_{axis}"), m);
+                set_real(&mut plant, &format!("D_{axis}"), d[i]);
+            }
+            assert_eq!(get_real(&ctrl, "G_hat_2"), sample.control.g_hat.y);
+            assert_eq!(get_real(&ctrl, "s_3"), sample.control.s.z);
+            assert_eq!(get_real(&plant, "theta"), sample.state.attitude.y);
+            plant.do_step(t, h).unwrap();
+            ctrl.do_step(t, h).unwrap();
+        }
+    }
+}
+
+#[test]
+fn invalid_parameters_fail_initialisation_with_a_message_naming_them() {
+    let mut ctrl: UsdeSmcController = instantiate();
+    set_real(&mut ctrl, "k", 0.0);
+    let err = ctrl.exit_initialization().unwrap_err().to_string();
+    assert!(err.contains("k = 0"), "{err}");
+
+    let mut ctrl: UsdeSmcController = instantiate();
+    set_integer(&mut ctrl, "gain_units", 7);
+    assert!(ctrl.exit_initialization().unwrap_err().to_string().contains("gain_units"));
+
+    let mut ctrl: UsdeSmcController = instantiate();
+    set_real(&mut ctrl, "k3_2", 0.3);
+    let warnings = ctrl.exit_initialization().unwrap();
+    assert_eq!(warnings.len(), 1);
+    assert!(warnings[0].contains("k3_2"), "{warnings:?}");
+
+    let mut plant: QuadrotorAttitude = instantiate();
+    set_real(&mut plant, "I_yy", -0.1);
+    assert!(plant.exit_initialization().unwrap_err().to_string().contains("inertia"));
+}
+
+#[test]
+fn plant_reports_gimbal_lock_as_discard() {
+    let mut plant: QuadrotorAttitude = instantiate();
+    set_real(&mut plant, "theta_0", 88f64.to_radians());
+    set_real(&mut plant, "q_0", 1.0);
+    plant.exit_initialization().unwrap();
+    let err = plant.do_step(0.0, 0.1).unwrap_err();
+    assert!(matches!(err, quadrotor_fmu::fmi2::model::ModelError::Discard(_)), "{err:?}");
+    assert!(err.to_string().contains("gimbal lock"));
+}
+
+#[test]
+fn controller_reports_singular_measurement() {
+    let mut ctrl: UsdeSmcController = instantiate();
+    ctrl.exit_initialization().unwrap();
+    set_real(&mut ctrl, "theta", 89.5f64.to_radians());
+    let err = ctrl.update_outputs().unwrap_err();
+    assert!(err.to_string().contains("Assumption 1"), "{err}");
+    assert!(ctrl.do_step(0.0, 1e-3).is_err());
+}
