@@ -6,6 +6,7 @@
 //!   metrics of Section IV. Knows nothing of FMI.
 //! - [`fmi2`]: the generic FMI 2.0 Co-Simulation export runtime. Knows nothing of quadrotors.
 //! - [`fmus`]: one thin adapter per FMU (variable table + step), joining `model` to `fmi2`.
+//! - [`cosim`]: the import side, a co-simulation master that loads `.fmu` files and runs scenarios.
 
 pub mod model;
 
@@ -13,3 +14,6 @@ pub mod model;
 pub mod fmi2;
 #[cfg(feature = "export")]
 pub mod fmus;
+
+#[cfg(feature = "cosim")]
+pub mod cosim;

@@ -1,0 +1,324 @@
+//! A fixed-step co-simulation master: slaves wired output → input by name, external signals, and the
+//! canonical step of design.md §3.
+//!
+//! At each communication point t_n = t0 + n·h the slaves are visited in the order they were added.
+//! For each slave: set its inputs whose source is an external signal or an *earlier* slave (already
+//! evaluated at t_n), then read its outputs. Inputs fed by the same or a *later* slave are set once
+//! every slave has been read. Then every slave does `fmi2DoStep(t_n, h)`. With the order
+//! [plant, controller] this is exactly: get plant outputs → set controller inputs → get M → set plant
+//! M and D(t_n) → step both — correct because the plant has no direct feedthrough.
+
+use std::collections::HashMap;
+
+use rand::SeedableRng;
+use rand_distr::{Distribution, Normal};
+
+use super::slave::Slave;
+use super::CosimError;
+
+/// Where a connected input gets its value.
+#[derive(Debug, Clone, Copy)]
+enum Source {
+    /// Output `value` slot of the cache (filled when its slave is read).
+    Output { slave: usize, slot: usize },
+    /// External signal number `index`.
+    External(usize),
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Link {
+    source: Source,
+    slave: usize,
+    vr: u32,
+    /// Standard deviation of additive Gaussian noise on this connection (0 = none).
+    noise_std: f64,
+}
+
+/// A recorded time series: `time` first, then one column per recorded variable.
+#[derive(Debug, Clone, Default)]
+pub struct Recording {
+    pub columns: Vec<String>,
+    /// Row-major samples, `columns.len()` values per row.
+    pub data: Vec<f64>,
+}
+
+impl Recording {
+    pub fn rows(&self) -> usize {
+        if self.columns.is_empty() {
+            0
+        } else {
+            self.data.len() / self.columns.len()
+        }
+    }
+
+    /// The column called `name`.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.columns.iter().position(|c| c == name)?;
+        Some(
+            self.data
+                .iter()
+                .skip(j)
+                .step_by(self.columns.len())
+                .copied()
+                .collect(),
+        )
+    }
+}
+
+/// Slaves, their connections, external inputs and recorded variables.
+#[derive(Default)]
+pub struct Master {
+    slaves: Vec<Slave>,
+    names: HashMap<String, usize>,
+    links: Vec<Link>,
+    /// (slave, vr) of every value read at each step; links and columns point into it.
+    reads: Vec<(usize, u32)>,
+    columns: Vec<(String, usize)>,
+    externals: Vec<String>,
+    rng: Option<rand::rngs::StdRng>,
+}
+
+impl Master {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a slave; its instance name is how variables are addressed: `"<instance>.<variable>"`.
+    pub fn add(&mut self, slave: Slave) -> usize {
+        let i = self.slaves.len();
+        self.names.insert(slave.name().to_owned(), i);
+        self.slaves.push(slave);
+        i
+    }
+
+    pub fn slave_mut(&mut self, instance: &str) -> Result<&mut Slave, CosimError> {
+        let i = self.index(instance)?;
+        Ok(&mut self.slaves[i])
+    }
+
+    fn index(&self, instance: &str) -> Result<usize, CosimError> {
+        self.names
+            .get(instance)
+            .copied()
+            .ok_or_else(|| CosimError::UnknownSlave(instance.into()))
+    }
+
+    /// Splits `"instance.variable"` and resolves it to (slave, value reference) of a Real.
+    fn resolve(&self, path: &str) -> Result<(usize, u32), CosimError> {
+        let (inst, var) = path.split_once('.').ok_or_else(|| {
+            CosimError::Wiring(format!("{path:?} is not of the form \"instance.variable\""))
+        })?;
+        let i = self.index(inst)?;
+        Ok((i, self.slaves[i].real_vr(var)?))
+    }
+
+    fn slot(&mut self, slave: usize, vr: u32) -> usize {
+        if let Some(k) = self.reads.iter().position(|r| *r == (slave, vr)) {
+            return k;
+        }
+        self.reads.push((slave, vr));
+        self.reads.len() - 1
+    }
+
+    /// Connects output `from` to input `to` (both `"instance.variable"`).
+    pub fn connect(&mut self, from: &str, to: &str) -> Result<(), CosimError> {
+        self.connect_noisy(from, to, 0.0)
+    }
+
+    /// Connects with additive Gaussian noise of standard deviation `noise_std` (seeded by [`Master::seed`]).
+    pub fn connect_noisy(
+        &mut self,
+        from: &str,
+        to: &str,
+        noise_std: f64,
+    ) -> Result<(), CosimError> {
+        let (src, src_vr) = self.resolve(from)?;
+        let (dst, vr) = self.resolve(to)?;
+        let slot = self.slot(src, src_vr);
+        self.check_unconnected(dst, vr, to)?;
+        self.links.push(Link {
+            source: Source::Output { slave: src, slot },
+            slave: dst,
+            vr,
+            noise_std,
+        });
+        Ok(())
+    }
+
+    /// Declares an external signal feeding input `to`; returns its index in the externals closure.
+    pub fn external(&mut self, to: &str) -> Result<usize, CosimError> {
+        let (dst, vr) = self.resolve(to)?;
+        self.check_unconnected(dst, vr, to)?;
+        let index = self.externals.len();
+        self.externals.push(to.to_owned());
+        self.links.push(Link {
+            source: Source::External(index),
+            slave: dst,
+            vr,
+            noise_std: 0.0,
+        });
+        Ok(index)
+    }
+
+    fn check_unconnected(&self, slave: usize, vr: u32, to: &str) -> Result<(), CosimError> {
+        if self.links.iter().any(|l| l.slave == slave && l.vr == vr) {
+            return Err(CosimError::Wiring(format!("input {to} is connected twice")));
+        }
+        Ok(())
+    }
+
+    /// Records `what` (`"instance.variable"`) under the column name `column`.
+    pub fn record(&mut self, what: &str, column: &str) -> Result<(), CosimError> {
+        if column == "time" || self.columns.iter().any(|(c, _)| c == column) {
+            return Err(CosimError::Wiring(format!(
+                "column {column:?} is recorded twice"
+            )));
+        }
+        let (s, vr) = self.resolve(what)?;
+        let slot = self.slot(s, vr);
+        self.columns.push((column.to_owned(), slot));
+        Ok(())
+    }
+
+    /// Seeds the noise generator of noisy connections.
+    pub fn seed(&mut self, seed: u64) {
+        self.rng = Some(rand::rngs::StdRng::seed_from_u64(seed));
+    }
+
+    /// Sets up, initialises and runs all slaves for `n_steps` steps of `h` from `t0`.
+    ///
+    /// `externals(t, values)` fills the external signals at t. `progress(n)` is called every step.
+    pub fn run(
+        &mut self,
+        t0: f64,
+        h: f64,
+        n_steps: usize,
+        mut externals: impl FnMut(f64, &mut [f64]),
+        mut progress: impl FnMut(usize),
+    ) -> Result<Recording, CosimError> {
+        let t_end = t0 + n_steps as f64 * h;
+        for s in &mut self.slaves {
+            s.enter_initialization(t0, t_end)?;
+        }
+        for s in &mut self.slaves {
+            s.exit_initialization(t0)?;
+        }
+        let plan = Plan::new(self);
+        let mut ext = vec![0.0; self.externals.len()];
+        let mut cache = vec![0.0; self.reads.len()];
+        let width = self.columns.len() + 1;
+        let mut rec = Recording {
+            columns: std::iter::once("time".to_owned())
+                .chain(self.columns.iter().map(|(c, _)| c.clone()))
+                .collect(),
+            data: Vec::with_capacity(width * n_steps),
+        };
+        let mut values = Vec::new();
+        let noise = Normal::new(0.0, 1.0).expect("unit normal");
+        for n in 0..n_steps {
+            let t = t0 + n as f64 * h;
+            externals(t, &mut ext);
+            for (i, sp) in plan.slaves.iter().enumerate() {
+                self.apply(&sp.early, &ext, &cache, &mut values, &noise, t)?;
+                let s = &mut self.slaves[i];
+                let mut got = vec![0.0; sp.read_vrs.len()];
+                s.get_real(&sp.read_vrs, &mut got, t)?;
+                for (slot, v) in sp.read_slots.iter().zip(got) {
+                    cache[*slot] = v;
+                }
+            }
+            for sp in &plan.slaves {
+                self.apply(&sp.late, &ext, &cache, &mut values, &noise, t)?;
+            }
+            rec.data.push(t);
+            rec.data
+                .extend(self.columns.iter().map(|(_, slot)| cache[*slot]));
+            for s in &mut self.slaves {
+                s.do_step(t, h)?;
+            }
+            progress(n + 1);
+        }
+        for s in &mut self.slaves {
+            s.terminate()?;
+        }
+        Ok(rec)
+    }
+
+    /// Sets the inputs of `links` (all of one slave) from the cache and the externals.
+    fn apply(
+        &mut self,
+        links: &[usize],
+        ext: &[f64],
+        cache: &[f64],
+        values: &mut Vec<f64>,
+        noise: &Normal<f64>,
+        t: f64,
+    ) -> Result<(), CosimError> {
+        let Some(&first) = links.first() else {
+            return Ok(());
+        };
+        let slave = self.links[first].slave;
+        values.clear();
+        let mut vrs = Vec::with_capacity(links.len());
+        for &k in links {
+            let l = self.links[k];
+            let mut v = match l.source {
+                Source::Output { slot, .. } => cache[slot],
+                Source::External(i) => ext[i],
+            };
+            if l.noise_std > 0.0 {
+                let rng = self
+                    .rng
+                    .get_or_insert_with(|| rand::rngs::StdRng::seed_from_u64(0));
+                v += l.noise_std * noise.sample(rng);
+            }
+            values.push(v);
+            vrs.push(l.vr);
+        }
+        self.slaves[slave].set_real(&vrs, values, t)
+    }
+}
+
+/// Precomputed per-slave work of one step.
+struct SlavePlan {
+    /// Links set before the slave is read (external or earlier source).
+    early: Vec<usize>,
+    /// Links set after all slaves are read (same or later source).
+    late: Vec<usize>,
+    read_vrs: Vec<u32>,
+    read_slots: Vec<usize>,
+}
+
+struct Plan {
+    slaves: Vec<SlavePlan>,
+}
+
+impl Plan {
+    fn new(m: &Master) -> Self {
+        let slaves = (0..m.slaves.len())
+            .map(|i| {
+                let mine = |k: &usize| m.links[*k].slave == i;
+                let early = (0..m.links.len())
+                    .filter(mine)
+                    .filter(|k| match m.links[*k].source {
+                        Source::External(_) => true,
+                        Source::Output { slave, .. } => slave < i,
+                    })
+                    .collect();
+                let late = (0..m.links.len())
+                    .filter(mine)
+                    .filter(|k| matches!(m.links[*k].source, Source::Output { slave, .. } if slave >= i))
+                    .collect();
+                let reads: Vec<(usize, u32)> =
+                    m.reads.iter().enumerate().filter(|(_, r)| r.0 == i).map(|(k, r)| (k, r.1)).collect();
+                SlavePlan {
+                    early,
+                    late,
+                    read_vrs: reads.iter().map(|r| r.1).collect(),
+                    read_slots: reads.iter().map(|r| r.0).collect(),
+                }
+            })
+            .collect();
+        Self { slaves }
+    }
+}

@@ -1,0 +1,51 @@
+//! The import side: a small FMI 2.0 Co-Simulation master on the `fmi` crate (libloading beneath).
+//!
+//! - [`slave`]: one loaded `.fmu` instance, with its variables looked up by name.
+//! - [`master`]: slaves wired output → input by name, external signals, the canonical fixed-step loop.
+//! - [`scenario`]: scenario files (TOML) and how they become a master for our two FMUs.
+//! - [`output`]: CSV time series and PNG plots of a run.
+//!
+//! It is the engine of the main command and of the Rust system tests, not a second copy of the model:
+//! everything it simulates comes from the `.fmu` files.
+
+pub mod master;
+pub mod output;
+pub mod run;
+pub mod scenario;
+pub mod slave;
+
+use thiserror::Error;
+
+/// Anything that can go wrong while loading, wiring or running FMUs.
+#[derive(Debug, Error)]
+pub enum CosimError {
+    #[error("cannot load FMU {path}: {source}")]
+    Load { path: String, source: fmi::Error },
+    #[error("FMU {fmu} has no variable named {name:?}")]
+    UnknownVariable { fmu: String, name: String },
+    #[error("variable {fmu}.{name} is {actual}, not {expected}")]
+    WrongVariable {
+        fmu: String,
+        name: String,
+        actual: String,
+        expected: &'static str,
+    },
+    #[error("{fmu}: {call} failed at t = {t} s: {source}")]
+    Fmi {
+        fmu: String,
+        call: &'static str,
+        t: f64,
+        source: fmi::fmi2::Fmi2Error,
+    },
+    #[error("no FMU instance named {0:?} in this master")]
+    UnknownSlave(String),
+    #[error("{0}")]
+    Wiring(String),
+    #[error("scenario {path}: {message}")]
+    Scenario { path: String, message: String },
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+}

@@ -1,0 +1,208 @@
+//! The main command: builds the FMUs if needed, runs a scenario through them with the Rust
+//! co-simulation master, prints Table 2's indices beside the paper's, and writes
+//! `out/<scenario>/` (CSV time series and PNG plots like Figs. 5–7).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Instant, SystemTime};
+
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+use plotters::style::RGBColor;
+
+use quadrotor_fmu::cosim::output::{plot, write_csv, Panel, Series};
+use quadrotor_fmu::cosim::run::{run, RunResult};
+use quadrotor_fmu::cosim::scenario::{GainUnitsSpec, Scenario};
+use quadrotor_fmu::model::metrics::format_table2;
+
+#[derive(Parser)]
+#[command(version, about = "Run a quadrotor attitude scenario through the QuadrotorAttitude and UsdeSmcController FMUs")]
+struct Cli {
+    /// Scenario file (TOML).
+    #[arg(default_value = "scenarios/paper-simulation.toml")]
+    scenario: PathBuf,
+    /// Directory holding QuadrotorAttitude.fmu and UsdeSmcController.fmu.
+    #[arg(long, default_value = "dist")]
+    fmu_dir: PathBuf,
+    /// Output directory; results go to <out>/<scenario name>/.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Gain-unit convention(s) to run, overriding the scenario's list.
+    #[arg(long, value_parser = parse_units)]
+    units: Vec<GainUnitsSpec>,
+    /// Turn on the scenario's measurement noise.
+    #[arg(long)]
+    noise: bool,
+    /// Do not write the PNG plots.
+    #[arg(long)]
+    no_plots: bool,
+    /// Never (re)build the FMUs, even if missing or older than the sources.
+    #[arg(long)]
+    no_build: bool,
+}
+
+fn parse_units(s: &str) -> Result<GainUnitsSpec, String> {
+    match s {
+        "rad" => Ok(GainUnitsSpec::Rad),
+        "deg" => Ok(GainUnitsSpec::Deg),
+        _ => Err(format!("{s:?}: expected rad or deg")),
+    }
+}
+
+/// Newest modification time of the files the FMUs are built from.
+fn newest_source(root: &Path) -> Option<SystemTime> {
+    fn walk(p: &Path, newest: &mut Option<SystemTime>) {
+        if let Ok(meta) = std::fs::metadata(p) {
+            if meta.is_dir() {
+                for entry in std::fs::read_dir(p).into_iter().flatten().flatten() {
+                    walk(&entry.path(), newest);
+                }
+            } else if let Ok(m) = meta.modified() {
+                *newest = Some(newest.map_or(m, |n| n.max(m)));
+            }
+        }
+    }
+    let mut newest = None;
+    for dir in ["src/model", "src/fmi2", "src/fmus", "fmus", "Cargo.toml"] {
+        walk(&root.join(dir), &mut newest);
+    }
+    newest
+}
+
+/// Runs `cargo build-fmu` when an FMU is missing or older than its sources (workspace checkouts only).
+fn ensure_fmus(fmu_dir: &Path) -> Result<(), String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let fmus = ["QuadrotorAttitude.fmu", "UsdeSmcController.fmu"].map(|f| fmu_dir.join(f));
+    let oldest_fmu = fmus.iter().map(|f| std::fs::metadata(f).and_then(|m| m.modified()).ok()).collect::<Option<Vec<_>>>();
+    let stale = match (oldest_fmu, newest_source(root)) {
+        (None, _) => true,
+        (Some(times), Some(src)) => times.iter().any(|t| *t < src),
+        (Some(_), None) => false,
+    };
+    if !stale {
+        return Ok(());
+    }
+    eprintln!("building the FMUs (cargo build-fmu --out {}) ...", fmu_dir.display());
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let status = std::process::Command::new(cargo)
+        .current_dir(root)
+        .args(["build-fmu", "--out"])
+        .arg(std::path::absolute(fmu_dir).map_err(|e| e.to_string())?)
+        .status()
+        .map_err(|e| format!("cannot run cargo build-fmu: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("cargo build-fmu failed ({status})"))
+    }
+}
+
+const BLUE: RGBColor = RGBColor(31, 119, 180);
+const RED: RGBColor = RGBColor(214, 39, 40);
+const GREEN: RGBColor = RGBColor(44, 160, 44);
+
+fn col(r: &RunResult, name: &str) -> Vec<f64> {
+    r.recording.column(name).unwrap_or_default()
+}
+
+fn write_outputs(dir: &Path, scn: &Scenario, r: &RunResult, plots: bool) -> Result<(), String> {
+    let label = r.units.label();
+    let g: [Vec<f64>; 3] = std::array::from_fn(|i| r.g_true.iter().map(|g| g[i]).collect());
+    let extra = [("G_1", g[0].clone()), ("G_2", g[1].clone()), ("G_3", g[2].clone())];
+    let csv = dir.join(format!("{}-{label}.csv", scn.name));
+    write_csv(&csv, &r.recording, &extra).map_err(|e| e.to_string())?;
+    println!("wrote {}", csv.display());
+    if !plots {
+        return Ok(());
+    }
+    let t = col(r, "time");
+    let deg = |v: Vec<f64>| v.into_iter().map(f64::to_degrees).collect::<Vec<_>>();
+    let axes = [("phi", "phi_ref", "roll [deg]"), ("theta", "theta_ref", "pitch [deg]"), ("psi", "psi_ref", "yaw [deg]")];
+    let att: Vec<(Vec<f64>, Vec<f64>)> = axes.iter().map(|(y, yr, _)| (deg(col(r, y)), deg(col(r, yr)))).collect();
+    let panels: Vec<Panel> = axes
+        .iter()
+        .zip(&att)
+        .map(|((_, _, yl), (y, yr))| Panel {
+            y_label: yl,
+            series: vec![Series { label: "command", color: RED, y: yr }, Series { label: "response", color: BLUE, y }],
+        })
+        .collect();
+    let title = format!("{}: attitude tracking (gains on errors in {label})", scn.name);
+    let mut written = vec![dir.join(format!("attitude-{label}.png"))];
+    plot(&written[0], &title, &t, &panels)?;
+
+    let m: Vec<Vec<f64>> = ["M_x", "M_y", "M_z"].iter().map(|n| col(r, n)).collect();
+    let names = ["M_1 [N.m]", "M_2 [N.m]", "M_3 [N.m]"];
+    let panels: Vec<Panel> =
+        m.iter().zip(names).map(|(y, n)| Panel { y_label: n, series: vec![Series { label: "M", color: GREEN, y }] }).collect();
+    written.push(dir.join(format!("torques-{label}.png")));
+    plot(&written[1], &format!("{}: control torques (gains on errors in {label})", scn.name), &t, &panels)?;
+
+    let gh: Vec<Vec<f64>> = ["G_hat_1", "G_hat_2", "G_hat_3"].iter().map(|n| col(r, n)).collect();
+    let names = ["G_1 [rad/s2]", "G_2 [rad/s2]", "G_3 [rad/s2]"];
+    let panels: Vec<Panel> = (0..3)
+        .map(|i| Panel {
+            y_label: names[i],
+            series: vec![Series { label: "true G", color: RED, y: &g[i] }, Series { label: "USDE G_hat", color: BLUE, y: &gh[i] }],
+        })
+        .collect();
+    written.push(dir.join(format!("disturbance-{label}.png")));
+    plot(&written[2], &format!("{}: USDE estimate vs lumped disturbance (gains in {label})", scn.name), &t, &panels)?;
+    for p in written {
+        println!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn main_inner(cli: Cli) -> Result<(), String> {
+    let mut scn = Scenario::load(&cli.scenario).map_err(|e| e.to_string())?;
+    if cli.noise {
+        match scn.noise.as_mut() {
+            Some(n) => n.enabled = true,
+            None => return Err(format!("{} has no [noise] section", cli.scenario.display())),
+        }
+    }
+    if !cli.no_build {
+        ensure_fmus(&cli.fmu_dir)?;
+    }
+    let units = if cli.units.is_empty() { scn.gain_units.clone() } else { cli.units.clone() };
+    let dir = cli.out.join(&scn.name);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut results = Vec::new();
+    for u in units {
+        let n = scn.n_steps();
+        let bar = ProgressBar::new(n as u64).with_message(format!("{} (gains in {})", scn.name, u.label()));
+        bar.set_style(
+            ProgressStyle::with_template("{msg:32} [{bar:40}] {pos}/{len} steps ({elapsed})")
+                .map_err(|e| e.to_string())?
+                .progress_chars("=> "),
+        );
+        let started = Instant::now();
+        let r = run(&scn, &cli.fmu_dir, u, |k| {
+            if k % 1000 == 0 || k == n {
+                bar.set_position(k as u64);
+            }
+        })
+        .map_err(|e| e.to_string())?;
+        bar.finish_and_clear();
+        eprintln!("ran {} steps of {} through the FMUs in {:.3} s (gains in {})", n, scn.name, started.elapsed().as_secs_f64(), u.label());
+        results.push(r);
+    }
+    let labels: Vec<String> = results.iter().map(|r| format!("FMU ({})", r.units.label())).collect();
+    let runs: Vec<(&str, _)> = labels.iter().map(String::as_str).zip(results.iter().map(|r| r.metrics)).collect();
+    println!("\n{}: {}\n{}", scn.name, scn.description, format_table2(&runs));
+    for r in &results {
+        write_outputs(&dir, &scn, r, !cli.no_plots)?;
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match main_inner(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
