@@ -1,2 +1,41 @@
-//! runtime
+//! The generic FMI 2.0 Co-Simulation export runtime. Knows nothing of quadrotors.
+//!
+//! An FMU adapter implements [`model::CoSimModel`]; a cdylib crate then exports it with
+//! [`export_fmi2!`](crate::export_fmi2), and the packager writes its XML with
+//! [`description::model_description`].
+//!
+//! | module | job |
+//! |---|---|
+//! | [`model`] | the contract: `CoSimModel`, the variable table types |
+//! | [`ffi`] | generic bodies of every `fmi2…` entry point |
+//! | `export` | the `export_fmi2!` macro emitting the `extern "C"` symbols |
+//! | `guard` | null/tag check, state check, panic containment, failure → status + log |
+//! | [`instance`] | one instance: model, logger, runtime state |
+//! | [`state`] | the FMI 2.0 CS state machine (which call is allowed when) |
+//! | [`logger`] | logging through the master's callback, log categories |
+//! | [`values`] | value reference lookup, get/set rules (atomic, validated writes) |
+//! | [`fmu_state`] | FMU state snapshots and their versioned, checksummed byte format |
+//! | [`rules`] | the spec's causality/variability/initial rules |
+//! | [`validate`] | variable table validation |
+//! | [`description`] | `modelDescription.xml` generation |
+//!
+//! Status mapping, in short: bad arguments or call order → `fmi2Error`, logged, instance unchanged;
+//! model errors, panics and non-finite outputs → `fmi2Error` and state `Error`; a discarded step →
+//! `fmi2Discard` and state `StepFailed` (recoverable with `fmi2SetFMUstate`).
+
 pub mod model;
+
+pub mod description;
+mod export;
+pub mod ffi;
+pub mod fmu_state;
+mod guard;
+pub mod instance;
+pub mod logger;
+pub mod rules;
+pub mod state;
+pub mod validate;
+pub mod values;
+
+pub use description::model_description;
+pub use validate::{validate_model, validate_variables};

@@ -1,0 +1,346 @@
+//! `modelDescription.xml` (FMI 2.0 Co-Simulation) generated from a model's variable table and
+//! constants.
+//!
+//! The output is deterministic (no date, no host data) so that a committed copy can be compared with
+//! a freshly generated one. Elements the strict `fmi-schema` parser rejects
+//! (`canHandleMultipleSetPerTimeInstant`, `<Annotations>`) are not written.
+
+use std::collections::BTreeSet;
+
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::Writer;
+
+use super::logger::declared_categories;
+use super::model::Initial;
+use super::model::{Access, Causality, CoSimModel, Start, Unit, Variable};
+use super::rules::{causality_name, effective_initial, initial_name, variability_name};
+use super::validate::validate_model;
+
+/// Display conversion of a unit: `<DisplayUnit name factor>`.
+struct DisplayUnit {
+    name: &'static str,
+    factor: f64,
+}
+
+/// rad → deg.
+const DEG_PER_RAD: f64 = 57.29577951308232;
+
+/// The XML `<Unit>` of a [`Unit`]: name, SI base-unit exponents, optional display unit.
+struct UnitInfo {
+    name: &'static str,
+    base: &'static [(&'static str, i32)],
+    display: Option<DisplayUnit>,
+}
+
+fn unit_info(u: Unit) -> UnitInfo {
+    let deg = |name| {
+        Some(DisplayUnit {
+            name,
+            factor: DEG_PER_RAD,
+        })
+    };
+    match u {
+        Unit::S => UnitInfo {
+            name: "s",
+            base: &[("s", 1)],
+            display: None,
+        },
+        Unit::Rad => UnitInfo {
+            name: "rad",
+            base: &[("rad", 1)],
+            display: deg("deg"),
+        },
+        Unit::RadPerS => UnitInfo {
+            name: "rad/s",
+            base: &[("s", -1), ("rad", 1)],
+            display: deg("deg/s"),
+        },
+        Unit::RadPerS2 => UnitInfo {
+            name: "rad/s2",
+            base: &[("s", -2), ("rad", 1)],
+            display: deg("deg/s2"),
+        },
+        Unit::NewtonMetre => UnitInfo {
+            name: "N.m",
+            base: &[("kg", 1), ("m", 2), ("s", -2)],
+            display: None,
+        },
+        Unit::KgM2 => UnitInfo {
+            name: "kg.m2",
+            base: &[("kg", 1), ("m", 2)],
+            display: None,
+        },
+        Unit::PerS => UnitInfo {
+            name: "1/s",
+            base: &[("s", -1)],
+            display: None,
+        },
+    }
+}
+
+/// A double in XML Schema lexical form that round-trips exactly (`{:?}` is Rust's shortest
+/// round-trip representation; only finite values reach here, table validation guarantees it).
+fn real(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// The generating tool recorded in the XML.
+pub fn generation_tool() -> String {
+    format!(
+        "quadrotor-fmu {} (Rust FMI 2.0 export runtime)",
+        env!("CARGO_PKG_VERSION")
+    )
+}
+
+/// Thin wrapper over `quick_xml::Writer` writing into memory (which cannot fail).
+struct Xml {
+    w: Writer<Vec<u8>>,
+}
+
+const WRITE: &str = "writing XML into memory cannot fail";
+
+impl Xml {
+    fn open(&mut self, tag: &str, attrs: &[(&str, &str)]) {
+        let mut e = BytesStart::new(tag);
+        e.extend_attributes(attrs.iter().copied());
+        self.w.write_event(Event::Start(e)).expect(WRITE);
+    }
+
+    fn empty(&mut self, tag: &str, attrs: &[(&str, &str)]) {
+        let mut e = BytesStart::new(tag);
+        e.extend_attributes(attrs.iter().copied());
+        self.w.write_event(Event::Empty(e)).expect(WRITE);
+    }
+
+    fn close(&mut self, tag: &str) {
+        self.w
+            .write_event(Event::End(BytesEnd::new(tag)))
+            .expect(WRITE);
+    }
+}
+
+/// Generates the complete `modelDescription.xml` for `M`.
+///
+/// # Panics
+/// If the model's table or constants are invalid ([`validate_model`]); the message lists every
+/// problem. This is intended: the packager and the tests call this, so an invalid table fails early.
+pub fn model_description<M: CoSimModel>() -> String {
+    if let Err(errors) = validate_model::<M>() {
+        panic!(
+            "invalid variable table of FMU '{}':\n  - {}",
+            M::MODEL_IDENTIFIER,
+            errors.join("\n  - ")
+        );
+    }
+    let vars = M::variables();
+    let mut x = Xml {
+        w: Writer::new_with_indent(Vec::new(), b' ', 2),
+    };
+    x.w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+        .expect(WRITE);
+
+    let tool = generation_tool();
+    x.open(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "2.0"),
+            ("modelName", M::MODEL_IDENTIFIER),
+            ("guid", M::GUID),
+            ("description", M::DESCRIPTION),
+            ("generationTool", &tool),
+            ("variableNamingConvention", "structured"),
+            ("numberOfEventIndicators", "0"),
+        ],
+    );
+    write_co_simulation::<M>(&mut x);
+    write_unit_definitions(&mut x, vars);
+    write_log_categories(&mut x);
+    write_default_experiment::<M>(&mut x);
+    write_model_variables(&mut x, vars);
+    write_model_structure(&mut x, vars, M::DIRECT_FEEDTHROUGH);
+    x.close("fmiModelDescription");
+
+    let mut text = String::from_utf8(x.w.into_inner()).expect("quick-xml writes UTF-8");
+    text.push('\n');
+    text
+}
+
+fn write_co_simulation<M: CoSimModel>(x: &mut Xml) {
+    x.empty(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", M::MODEL_IDENTIFIER),
+            ("needsExecutionTool", "false"),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("canInterpolateInputs", "false"),
+            ("maxOutputDerivativeOrder", "0"),
+            ("canRunAsynchronuously", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
+            ("providesDirectionalDerivative", "false"),
+        ],
+    );
+}
+
+fn write_unit_definitions<M>(x: &mut Xml, vars: &[Variable<M>]) {
+    let units: BTreeSet<Unit> = vars.iter().filter_map(|v| v.unit).collect();
+    if units.is_empty() {
+        return;
+    }
+    x.open("UnitDefinitions", &[]);
+    for u in units {
+        let info = unit_info(u);
+        x.open("Unit", &[("name", info.name)]);
+        let exps: Vec<(&str, String)> =
+            info.base.iter().map(|(k, e)| (*k, e.to_string())).collect();
+        let attrs: Vec<(&str, &str)> = exps.iter().map(|(k, e)| (*k, e.as_str())).collect();
+        x.empty("BaseUnit", &attrs);
+        if let Some(d) = info.display {
+            x.empty(
+                "DisplayUnit",
+                &[("name", d.name), ("factor", &real(d.factor))],
+            );
+        }
+        x.close("Unit");
+    }
+    x.close("UnitDefinitions");
+}
+
+fn write_log_categories(x: &mut Xml) {
+    x.open("LogCategories", &[]);
+    for (name, description) in declared_categories() {
+        x.empty("Category", &[("name", name), ("description", description)]);
+    }
+    x.close("LogCategories");
+}
+
+fn write_default_experiment<M: CoSimModel>(x: &mut Xml) {
+    x.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", &real(M::DEFAULT_START_TIME)),
+            ("stopTime", &real(M::DEFAULT_STOP_TIME)),
+            ("stepSize", &real(M::DEFAULT_STEP_SIZE)),
+        ],
+    );
+}
+
+fn write_model_variables<M>(x: &mut Xml, vars: &[Variable<M>]) {
+    x.open("ModelVariables", &[]);
+    for (i, v) in vars.iter().enumerate() {
+        x.w.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(
+            " index {} ",
+            i + 1
+        ))))
+        .expect(WRITE);
+        let vr = v.value_reference.to_string();
+        let mut attrs = vec![("name", v.name), ("valueReference", vr.as_str())];
+        if !v.description.is_empty() {
+            attrs.push(("description", v.description));
+        }
+        attrs.push(("causality", causality_name(v.causality)));
+        attrs.push(("variability", variability_name(v.variability)));
+        if let Some(initial) = v.initial {
+            attrs.push(("initial", initial_name(initial)));
+        }
+        x.open("ScalarVariable", &attrs);
+        write_type_element(x, v);
+        x.close("ScalarVariable");
+    }
+    x.close("ModelVariables");
+}
+
+/// The `<Real>`/`<Integer>`/`<Boolean>` child with unit, bounds and start.
+fn write_type_element<M>(x: &mut Xml, v: &Variable<M>) {
+    let mut owned: Vec<(&str, String)> = Vec::new();
+    let tag = match v.access {
+        Access::Real { .. } => {
+            if let Some(u) = v.unit {
+                let info = unit_info(u);
+                owned.push(("unit", info.name.to_owned()));
+                if let Some(d) = info.display {
+                    owned.push(("displayUnit", d.name.to_owned()));
+                }
+            }
+            if let Some(min) = v.min {
+                owned.push(("min", real(min)));
+            }
+            if let Some(max) = v.max {
+                owned.push(("max", real(max)));
+            }
+            "Real"
+        }
+        Access::Integer { .. } => "Integer",
+        Access::Boolean { .. } => "Boolean",
+    };
+    match v.start {
+        Some(Start::Real(s)) => owned.push(("start", real(s))),
+        Some(Start::Integer(s)) => owned.push(("start", s.to_string())),
+        Some(Start::Boolean(s)) => owned.push(("start", s.to_string())),
+        None => {}
+    }
+    let attrs: Vec<(&str, &str)> = owned.iter().map(|(k, s)| (*k, s.as_str())).collect();
+    x.empty(tag, &attrs);
+}
+
+/// `<ModelStructure>` per spec 2.2.8:
+/// - `<Outputs>`: every output, in index order. In Co-Simulation the knowns at a communication
+///   point are the inputs: `dependencies=""` without direct feedthrough, else every input with
+///   `dependenciesKind="dependent"` (the runtime cannot know a finer structure).
+/// - `<InitialUnknowns>`: outputs with initial approx/calculated and calculated parameters, in
+///   index order, `dependencies` omitted (= may depend on every known; always correct).
+fn write_model_structure<M>(x: &mut Xml, vars: &[Variable<M>], direct_feedthrough: bool) {
+    let index_of = |i: usize| (i + 1).to_string();
+    let inputs: Vec<String> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Input)
+        .map(|(i, _)| index_of(i))
+        .collect();
+    let (deps, kinds) = if direct_feedthrough {
+        (inputs.join(" "), vec!["dependent"; inputs.len()].join(" "))
+    } else {
+        (String::new(), String::new())
+    };
+    x.open("ModelStructure", &[]);
+    let outputs: Vec<usize> = (0..vars.len())
+        .filter(|i| vars[*i].causality == Causality::Output)
+        .collect();
+    if !outputs.is_empty() {
+        x.open("Outputs", &[]);
+        for i in &outputs {
+            let idx = index_of(*i);
+            let mut attrs = vec![("index", idx.as_str()), ("dependencies", deps.as_str())];
+            if !kinds.is_empty() {
+                attrs.push(("dependenciesKind", kinds.as_str()));
+            }
+            x.empty("Unknown", &attrs);
+        }
+        x.close("Outputs");
+    }
+    let initial_unknowns: Vec<usize> = (0..vars.len())
+        .filter(|i| is_initial_unknown(&vars[*i]))
+        .collect();
+    if !initial_unknowns.is_empty() {
+        x.open("InitialUnknowns", &[]);
+        for i in initial_unknowns {
+            x.empty("Unknown", &[("index", &index_of(i))]);
+        }
+        x.close("InitialUnknowns");
+    }
+    x.close("ModelStructure");
+}
+
+/// Spec 2.2.8 `<InitialUnknowns>` (no continuous states are exposed in Co-Simulation here).
+fn is_initial_unknown<M>(v: &Variable<M>) -> bool {
+    match v.causality {
+        Causality::Output => matches!(
+            effective_initial(v),
+            Some(Initial::Approx | Initial::Calculated)
+        ),
+        Causality::CalculatedParameter => true,
+        _ => false,
+    }
+}

@@ -1,0 +1,227 @@
+//! `fmi2GetFMUstate`, `fmi2SetFMUstate`, `fmi2FreeFMUstate`, `fmi2SerializedFMUstateSize`,
+//! `fmi2SerializeFMUstate`, `fmi2DeSerializeFMUstate`.
+//!
+//! An FMU state is a separate `Box<Snapshot<M>>` (model clone + runtime state, including the
+//! state-machine state), owned by the master until `fmi2FreeFMUstate`. Restoring a state restores
+//! its state-machine state too: a state saved in `StepComplete` brings an instance back from
+//! `StepFailed` (or `Error`) to `StepComplete`.
+
+use std::ptr::null_mut;
+
+use fmi_sys::fmi2::{fmi2Byte, fmi2Component, fmi2FMUstate, fmi2Status, fmi2Status_fmi2OK};
+
+use super::super::fmu_state::Snapshot;
+use super::super::guard::{out, slice, slice_mut, usage, with_instance, Failure};
+use super::super::model::CoSimModel;
+use super::super::state::{Func, Phase};
+
+/// The snapshot behind `state`, rejecting NULL and pointers without the snapshot tag.
+///
+/// # Safety
+/// `state` must be NULL or a pointer produced by this FMU's `fmi2GetFMUstate` /
+/// `fmi2DeSerializeFMUstate` and not yet freed (the tag check is best effort).
+unsafe fn snapshot<'a, M: CoSimModel>(state: fmi2FMUstate) -> Result<&'a mut Snapshot<M>, Failure> {
+    if state.is_null() {
+        return usage("FMUstate is NULL");
+    }
+    let p = state.cast::<Snapshot<M>>();
+    // SAFETY: forwarded contract.
+    let s = unsafe { &mut *p };
+    if s.tag_ok() {
+        Ok(s)
+    } else {
+        usage(format!(
+            "FMUstate {state:?} is not an FMU state of '{}' (or was already freed)",
+            M::MODEL_IDENTIFIER
+        ))
+    }
+}
+
+/// Stores `snap` into `*slot`: a new box if `*slot` is NULL, else overwriting the state there.
+///
+/// # Safety
+/// `*slot` must be NULL or a live FMU state of this FMU.
+unsafe fn store<M: CoSimModel>(slot: &mut fmi2FMUstate, snap: Snapshot<M>) -> Result<(), Failure> {
+    if slot.is_null() {
+        *slot = Box::into_raw(Box::new(snap)).cast();
+    } else {
+        // SAFETY: forwarded contract.
+        *unsafe { snapshot::<M>(*slot) }? = snap;
+    }
+    Ok(())
+}
+
+/// `fmi2GetFMUstate`: saves model and runtime state; reuses `*FMUstate` if it is not NULL.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn get_fmu_state<M: CoSimModel>(
+    c: fmi2Component,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            Func::GetFMUstate,
+            || format!("FMUstate={fmu_state:?}"),
+            |inst| {
+                let slot = out(fmu_state, "FMUstate")?;
+                store(slot, Snapshot::new(inst.rt.clone(), inst.model.clone()))?;
+                Ok(fmi2Status_fmi2OK)
+            },
+        )
+    }
+}
+
+/// `fmi2SetFMUstate`: restores model and runtime state (time, experiment, state-machine state).
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn set_fmu_state<M: CoSimModel>(
+    c: fmi2Component,
+    fmu_state: fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            Func::SetFMUstate,
+            || format!("FMUstate={fmu_state:?}"),
+            |inst| {
+                let snap = snapshot::<M>(fmu_state)?;
+                let from = inst.rt.phase;
+                inst.model = snap.model.clone();
+                inst.rt = snap.rt.clone();
+                inst.logger.call(|| {
+                    format!(
+                        "fmi2SetFMUstate: restored t = {}, state {from:?} -> {:?}",
+                        inst.rt.time, inst.rt.phase
+                    )
+                });
+                Ok(fmi2Status_fmi2OK)
+            },
+        )
+    }
+}
+
+/// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL; `*FMUstate == NULL` is a no-op.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn free_fmu_state<M: CoSimModel>(
+    c: fmi2Component,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            Func::FreeFMUstate,
+            || format!("FMUstate={fmu_state:?}"),
+            |_inst| {
+                let slot = out(fmu_state, "FMUstate")?;
+                if slot.is_null() {
+                    return Ok(fmi2Status_fmi2OK);
+                }
+                let snap = snapshot::<M>(*slot)?;
+                snap.invalidate();
+                drop(Box::from_raw((*slot).cast::<Snapshot<M>>()));
+                *slot = null_mut();
+                Ok(fmi2Status_fmi2OK)
+            },
+        )
+    }
+}
+
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
+    c: fmi2Component,
+    fmu_state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            Func::SerializedFMUstateSize,
+            || format!("FMUstate={fmu_state:?}"),
+            |_inst| {
+                let size = out(size, "size")?;
+                let bytes = snapshot::<M>(fmu_state)?.encode().map_err(Failure::Usage)?;
+                *size = bytes.len();
+                Ok(fmi2Status_fmi2OK)
+            },
+        )
+    }
+}
+
+/// `fmi2SerializeFMUstate`: `size` must equal what `fmi2SerializedFMUstateSize` returned.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn serialize_fmu_state<M: CoSimModel>(
+    c: fmi2Component,
+    fmu_state: fmi2FMUstate,
+    serialized_state: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            Func::SerializeFMUstate,
+            || format!("FMUstate={fmu_state:?}, size={size}"),
+            |_inst| {
+                let bytes = snapshot::<M>(fmu_state)?.encode().map_err(Failure::Usage)?;
+                if size != bytes.len() {
+                    return usage(format!(
+                        "buffer size {size} does not match the serialized size {} (call fmi2SerializedFMUstateSize)",
+                        bytes.len()
+                    ));
+                }
+                let dest = slice_mut(serialized_state, size, "serializedState")?;
+                for (d, s) in dest.iter_mut().zip(&bytes) {
+                    *d = *s as fmi2Byte;
+                }
+                Ok(fmi2Status_fmi2OK)
+            },
+        )
+    }
+}
+
+/// `fmi2DeSerializeFMUstate`: rebuilds an FMU state from bytes (rejecting truncated, corrupted or
+/// foreign blobs); reuses `*FMUstate` if it is not NULL. The instance itself is not touched.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn de_serialize_fmu_state<M: CoSimModel>(
+    c: fmi2Component,
+    serialized_state: *const fmi2Byte,
+    size: usize,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            Func::DeSerializeFMUstate,
+            || format!("size={size}, FMUstate={fmu_state:?}"),
+            |_inst| {
+                let src = slice(serialized_state, size, "serializedState")?;
+                let bytes: Vec<u8> = src.iter().map(|b| *b as u8).collect();
+                let snap = Snapshot::<M>::decode(&bytes)
+                    .map_err(|e| Failure::Usage(format!("cannot deserialize: {e}")))?;
+                if snap.rt.phase == Phase::Fatal || !snap.rt.time.is_finite() {
+                    return usage("cannot deserialize: the blob describes an unusable state");
+                }
+                let slot = out(fmu_state, "FMUstate")?;
+                store(slot, snap)?;
+                Ok(fmi2Status_fmi2OK)
+            },
+        )
+    }
+}

@@ -1,0 +1,361 @@
+//! Instance lifecycle: platform/version, instantiate/free, debug logging, experiment setup,
+//! initialization, terminate, reset.
+
+use std::os::raw::c_char;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ptr::null_mut;
+
+use fmi_sys::fmi2::{
+    fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2Real, fmi2Status, fmi2Status_fmi2OK,
+    fmi2Status_fmi2Warning, fmi2String, fmi2Type, fmi2Type_fmi2CoSimulation,
+    fmi2Type_fmi2ModelExchange, fmi2TypesPlatform, fmi2Version,
+};
+
+use super::super::guard::{instance_ptr, panic_message, slice, usage, with_instance, Failure};
+use super::super::instance::Instance;
+use super::super::logger::{declared_categories, parse_category, Category, Logger};
+use super::super::model::{CoSimModel, ModelError};
+use super::super::state::{Func, Phase};
+use super::super::validate::validate_model;
+use super::c_str;
+
+/// `fmi2GetTypesPlatform`: `"default"`.
+pub fn get_types_platform<M: CoSimModel>() -> *const c_char {
+    fmi2TypesPlatform.as_ptr().cast()
+}
+
+/// `fmi2GetVersion`: `"2.0"`.
+pub fn get_version<M: CoSimModel>() -> *const c_char {
+    fmi2Version.as_ptr().cast()
+}
+
+/// `fmi2Instantiate`: checks every argument, validates the table, builds the instance with start
+/// values applied. Returns NULL (with the reason logged, when a logger exists) on any problem.
+///
+/// # Safety
+/// Pointer arguments must be NULL or valid as the FMI 2.0 standard describes.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate<M: CoSimModel>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    fmu_guid: fmi2String,
+    fmu_resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    if functions.is_null() {
+        return null_mut();
+    }
+    // SAFETY: non-null and, per the standard, pointing to a callback struct.
+    let f: fmi2CallbackFunctions = unsafe { *functions };
+    if f.logger.is_none() {
+        return null_mut();
+    }
+    // SAFETY: forwarded contract.
+    let name = unsafe { c_str(instance_name, "instanceName") };
+    let shown_name = name.as_ref().map_or("(invalid instanceName)", |s| s);
+    let logger = Logger::new(
+        f.logger,
+        f.componentEnvironment,
+        shown_name,
+        logging_on != 0,
+    );
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: forwarded contract.
+        unsafe {
+            try_instantiate::<M>(
+                name,
+                fmu_type,
+                fmu_guid,
+                fmu_resource_location,
+                &f,
+                visible,
+                logging_on,
+                &logger,
+            )
+        }
+    }));
+    match result {
+        Ok(Ok(c)) => c,
+        Ok(Err(Failure::Usage(msg) | Failure::Model(msg))) => {
+            logger.error(&format!("fmi2Instantiate: {msg}; returning NULL"));
+            null_mut()
+        }
+        Err(payload) => {
+            logger.error(&format!(
+                "fmi2Instantiate: internal error (panic: {}); returning NULL",
+                panic_message(payload.as_ref())
+            ));
+            null_mut()
+        }
+    }
+}
+
+/// The checks and construction of [`instantiate`] once a logger exists.
+#[allow(clippy::too_many_arguments)]
+unsafe fn try_instantiate<M: CoSimModel>(
+    name: Result<&str, Failure>,
+    fmu_type: fmi2Type,
+    fmu_guid: fmi2String,
+    fmu_resource_location: fmi2String,
+    f: &fmi2CallbackFunctions,
+    visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+    logger: &Logger,
+) -> Result<fmi2Component, Failure> {
+    // SAFETY (all c_str calls): forwarded contract of `instantiate`.
+    let guid = unsafe { c_str(fmu_guid, "fmuGUID") };
+    let resources = if fmu_resource_location.is_null() {
+        None
+    } else {
+        Some(
+            unsafe { std::ffi::CStr::from_ptr(fmu_resource_location) }
+                .to_string_lossy()
+                .into_owned(),
+        )
+        .filter(|s| !s.is_empty())
+    };
+    logger.call(|| {
+        format!(
+            "fmi2Instantiate(instanceName={:?}, fmuType={fmu_type}, fmuGUID={:?}, fmuResourceLocation={resources:?}, visible={visible}, loggingOn={logging_on})",
+            name.as_ref().ok(),
+            guid.as_ref().ok()
+        )
+    });
+    let name = name?;
+    if name.is_empty() {
+        return usage("instanceName is empty");
+    }
+    if f.allocateMemory.is_none() || f.freeMemory.is_none() {
+        return usage(
+            "functions->allocateMemory or functions->freeMemory is NULL (FMI 2.0 requires both, \
+             although this FMU does not use them: canNotUseMemoryManagementFunctions=true)",
+        );
+    }
+    if fmu_type != fmi2Type_fmi2CoSimulation {
+        let what = if fmu_type == fmi2Type_fmi2ModelExchange {
+            "fmi2ModelExchange".to_owned()
+        } else {
+            format!("unknown value {fmu_type}")
+        };
+        return usage(format!(
+            "fmuType {what} is not supported: '{}' implements FMI 2.0 Co-Simulation only",
+            M::MODEL_IDENTIFIER
+        ));
+    }
+    let guid = guid.map_err(|e| match e {
+        Failure::Usage(m) | Failure::Model(m) => {
+            Failure::Usage(format!("{m} (expected GUID {})", M::GUID))
+        }
+    })?;
+    if guid != M::GUID {
+        return usage(format!(
+            "GUID mismatch: expected {}, got {guid:?} (modelDescription.xml and binary differ)",
+            M::GUID
+        ));
+    }
+    if let Err(errors) = validate_model::<M>() {
+        return usage(format!(
+            "the FMU's variable table is invalid: {}",
+            errors.join("; ")
+        ));
+    }
+    let instance = Box::new(Instance::<M>::new(logger.clone(), resources, visible != 0));
+    Ok(Box::into_raw(instance).cast())
+}
+
+/// `fmi2FreeInstance`: frees the instance (FMU states are separate and freed by
+/// `fmi2FreeFMUstate`). NULL or foreign pointers are ignored.
+///
+/// # Safety
+/// `c` must be NULL or an instance of this FMU not yet freed.
+pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
+    // SAFETY: forwarded contract.
+    let Some(ptr) = (unsafe { instance_ptr::<M>(c) }) else {
+        return;
+    };
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `ptr` came from `Box::into_raw` in `instantiate` and is freed exactly once here.
+        unsafe {
+            (*ptr).logger.call(|| "fmi2FreeInstance()".to_owned());
+            (*ptr).invalidate();
+            drop(Box::from_raw(ptr));
+        }
+    }));
+}
+
+/// `fmi2SetDebugLogging`: switches the named categories (all if `nCategories == 0`) on or off.
+/// Unknown names are rejected and nothing is changed.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn set_debug_logging<M: CoSimModel>(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n_categories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            Func::SetDebugLogging,
+            || format!("loggingOn={logging_on}, nCategories={n_categories}"),
+            |inst| {
+                let names = slice(categories, n_categories, "categories")?;
+                let mut selected = Vec::new();
+                if names.is_empty() {
+                    selected.extend(Category::ALL);
+                }
+                for (k, p) in names.iter().enumerate() {
+                    let name = c_str(*p, &format!("categories[{k}]"))?;
+                    match parse_category(name) {
+                        Some(cats) => selected.extend(cats),
+                        None => {
+                            let known: Vec<&str> =
+                                declared_categories().iter().map(|(n, _)| *n).collect();
+                            return usage(format!(
+                                "unknown log category {name:?} (declared: {}); nothing changed",
+                                known.join(", ")
+                            ));
+                        }
+                    }
+                }
+                for cat in selected {
+                    inst.logger.set_enabled(cat, logging_on != 0);
+                }
+                Ok(fmi2Status_fmi2OK)
+            },
+        )
+    }
+}
+
+/// `fmi2SetupExperiment`: records start and stop time (the tolerance is accepted and ignored: the
+/// models integrate with their own fixed internal schemes).
+///
+/// # Safety
+/// `c` must be NULL or a live instance of this FMU.
+pub unsafe fn setup_experiment<M: CoSimModel>(
+    c: fmi2Component,
+    tolerance_defined: fmi2Boolean,
+    tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(
+            c,
+            Func::SetupExperiment,
+            || {
+                format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}")
+            },
+            |inst| {
+                if !start_time.is_finite() {
+                    return usage(format!("startTime = {start_time} is not finite"));
+                }
+                let stop = if stop_time_defined != 0 {
+                    if !stop_time.is_finite() || stop_time < start_time {
+                        return usage(format!(
+                            "stopTime = {stop_time} must be finite and >= startTime = {start_time}"
+                        ));
+                    }
+                    Some(stop_time)
+                } else {
+                    None
+                };
+                inst.rt.start_time = start_time;
+                inst.rt.time = start_time;
+                inst.rt.stop_time = stop;
+                Ok(fmi2Status_fmi2OK)
+            },
+        )
+    }
+}
+
+/// `fmi2EnterInitializationMode`.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of this FMU.
+pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, Func::EnterInitializationMode, String::new, |inst| {
+            inst.rt.phase = Phase::InitializationMode;
+            Ok(fmi2Status_fmi2OK)
+        })
+    }
+}
+
+/// `fmi2ExitInitializationMode`: the model validates its parameters and initialises its states;
+/// its warnings are logged one by one and yield `fmi2Warning`; its errors put the instance in
+/// `Error`. Outputs are recomputed and must be finite.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of this FMU.
+pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, Func::ExitInitializationMode, String::new, |inst| {
+            let warnings = match inst.model.exit_initialization() {
+                Ok(w) => w,
+                Err(ModelError::Error(m)) => {
+                    return Err(Failure::Model(format!("initialization failed: {m}")))
+                }
+                Err(ModelError::Discard(m)) => {
+                    return Err(Failure::Model(format!(
+                        "initialization failed (the model discarded it, which has no meaning during initialization): {m}"
+                    )))
+                }
+            };
+            inst.recompute_and_check_outputs().map_err(|e| {
+                Failure::Model(format!(
+                    "computing the outputs after initialization failed: {e}"
+                ))
+            })?;
+            inst.rt.phase = Phase::StepComplete;
+            for w in &warnings {
+                inst.logger
+                    .warning(&format!("fmi2ExitInitializationMode: {w}"));
+            }
+            Ok(if warnings.is_empty() {
+                fmi2Status_fmi2OK
+            } else {
+                fmi2Status_fmi2Warning
+            })
+        })
+    }
+}
+
+/// `fmi2Terminate`.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of this FMU.
+pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, Func::Terminate, String::new, |inst| {
+            inst.rt.phase = Phase::Terminated;
+            Ok(fmi2Status_fmi2OK)
+        })
+    }
+}
+
+/// `fmi2Reset`: back to `Instantiated` with the table's start values and no experiment; logging
+/// settings are kept. A panic while rebuilding the model leaves the instance `Fatal`.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of this FMU.
+pub unsafe fn reset<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, Func::Reset, String::new, |inst| {
+            // Fatal until the rebuild succeeded: a panic in `Default`/setters cannot be recovered.
+            inst.rt.phase = Phase::Fatal;
+            inst.reset();
+            Ok(fmi2Status_fmi2OK)
+        })
+    }
+}

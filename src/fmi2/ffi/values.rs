@@ -1,0 +1,335 @@
+//! `fmi2Get*` / `fmi2Set*` for Real, Integer, Boolean and String.
+//!
+//! Gets recompute stale outputs first. Sets are all-or-nothing (see [`crate::fmi2::values`]) and mark
+//! the outputs stale. Booleans: any non-zero `fmi2Boolean` is true; gets write `fmi2True`/`fmi2False`.
+
+use fmi_sys::fmi2::{
+    fmi2Boolean, fmi2Component, fmi2False, fmi2Integer, fmi2Real, fmi2Status, fmi2Status_fmi2OK,
+    fmi2String, fmi2True, fmi2ValueReference,
+};
+
+use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
+use super::super::model::{Access, CoSimModel, Variable};
+use super::super::state::Func;
+use super::super::values::{check_real, get_all, resolve, set_all, VarType};
+use super::{c_str, show};
+
+/// Shared body of the numeric getters.
+///
+/// # Safety
+/// Pointer arguments must be valid for `nvr` elements (or NULL with `nvr == 0`).
+unsafe fn get_typed<M: CoSimModel, T: Copy + std::fmt::Debug>(
+    c: fmi2Component,
+    func: Func,
+    ty: VarType,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    getter: impl Fn(&'static Variable<M>, &M) -> Option<T>,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            func,
+            || format!("nvr={nvr}, vr={}", show(vr, nvr)),
+            |inst| {
+                let vrs = slice(vr, nvr, "vr")?;
+                let out = slice_mut(value, nvr, "value")?;
+                if nvr == 0 {
+                    return Ok(fmi2Status_fmi2OK);
+                }
+                inst.refresh_outputs().map_err(|e| {
+                    Failure::Usage(format!(
+                        "cannot compute the outputs from the current inputs and parameters: {e} (outputs stay stale; set valid inputs and retry)"
+                    ))
+                })?;
+                get_all(&inst.model, &inst.index, ty, vrs, out, getter).map_err(Failure::Usage)?;
+                inst.logger
+                    .call(|| format!("{}: values = {}", func.name(), show(value, nvr)));
+                Ok(fmi2Status_fmi2OK)
+            },
+        )
+    }
+}
+
+/// Shared body of the numeric setters.
+///
+/// # Safety
+/// Pointer arguments must be valid for `nvr` elements (or NULL with `nvr == 0`).
+unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug, S>(
+    c: fmi2Component,
+    func: Func,
+    ty: VarType,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    setter: impl Fn(&'static Variable<M>, T) -> Result<(fn(&mut M, S), S), String>,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            func,
+            || {
+                format!(
+                    "nvr={nvr}, vr={}, value={}",
+                    show(vr, nvr),
+                    show(value, nvr)
+                )
+            },
+            |inst| {
+                let vrs = slice(vr, nvr, "vr")?;
+                let values = slice(value, nvr, "value")?;
+                if nvr == 0 {
+                    return Ok(fmi2Status_fmi2OK);
+                }
+                let phase = inst.rt.phase;
+                set_all(&mut inst.model, &inst.index, phase, ty, vrs, values, setter)
+                    .map_err(Failure::Usage)?;
+                inst.rt.outputs_stale = true;
+                Ok(fmi2Status_fmi2OK)
+            },
+        )
+    }
+}
+
+const TYPE_MISMATCH: &str = "internal error: accessor type differs from the index";
+
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn get_real<M: CoSimModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_typed::<M, fmi2Real>(
+            c,
+            Func::GetReal,
+            VarType::Real,
+            vr,
+            nvr,
+            value,
+            |v, m| match v.access {
+                Access::Real { get, .. } => Some(get(m)),
+                _ => None,
+            },
+        )
+    }
+}
+
+/// `fmi2GetInteger`.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn get_integer<M: CoSimModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_typed::<M, fmi2Integer>(
+            c,
+            Func::GetInteger,
+            VarType::Integer,
+            vr,
+            nvr,
+            value,
+            |v, m| match v.access {
+                Access::Integer { get, .. } => Some(get(m)),
+                _ => None,
+            },
+        )
+    }
+}
+
+/// `fmi2GetBoolean`.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn get_boolean<M: CoSimModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_typed::<M, fmi2Boolean>(
+            c,
+            Func::GetBoolean,
+            VarType::Boolean,
+            vr,
+            nvr,
+            value,
+            |v, m| match v.access {
+                Access::Boolean { get, .. } => Some(if get(m) {
+                    fmi2True as fmi2Boolean
+                } else {
+                    fmi2False as fmi2Boolean
+                }),
+                _ => None,
+            },
+        )
+    }
+}
+
+/// `fmi2GetString`: this runtime's tables have no String variables, so any value reference is an
+/// error (`nvr == 0` is fine).
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn get_string<M: CoSimModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            Func::GetString,
+            || format!("nvr={nvr}, vr={}", show(vr, nvr)),
+            |inst| {
+                let vrs = slice(vr, nvr, "vr")?;
+                slice_mut(value, nvr, "value")?;
+                let errors: Vec<String> = vrs
+                    .iter()
+                    .filter_map(|vr| resolve::<M>(&inst.index, VarType::String, *vr).err())
+                    .collect();
+                if errors.is_empty() {
+                    Ok(fmi2Status_fmi2OK)
+                } else {
+                    usage(errors.join("; "))
+                }
+            },
+        )
+    }
+}
+
+/// `fmi2SetReal`: every value must be finite and within the variable's `[min, max]`.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn set_real<M: CoSimModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        set_typed::<M, fmi2Real, f64>(c, Func::SetReal, VarType::Real, vr, nvr, value, |v, x| {
+            match v.access {
+                Access::Real { set: Some(set), .. } => {
+                    check_real(v, x)?;
+                    Ok((set, x))
+                }
+                _ => Err(TYPE_MISMATCH.to_owned()),
+            }
+        })
+    }
+}
+
+/// `fmi2SetInteger`.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn set_integer<M: CoSimModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        set_typed::<M, fmi2Integer, i32>(
+            c,
+            Func::SetInteger,
+            VarType::Integer,
+            vr,
+            nvr,
+            value,
+            |v, x| match v.access {
+                Access::Integer { set: Some(set), .. } => Ok((set, x)),
+                _ => Err(TYPE_MISMATCH.to_owned()),
+            },
+        )
+    }
+}
+
+/// `fmi2SetBoolean`.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn set_boolean<M: CoSimModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        set_typed::<M, fmi2Boolean, bool>(
+            c,
+            Func::SetBoolean,
+            VarType::Boolean,
+            vr,
+            nvr,
+            value,
+            |v, x| match v.access {
+                Access::Boolean { set: Some(set), .. } => Ok((set, x != 0)),
+                _ => Err(TYPE_MISMATCH.to_owned()),
+            },
+        )
+    }
+}
+
+/// `fmi2SetString`: no String variables exist, so any value reference is an error. Values are still
+/// checked (non-NULL, UTF-8) so the message says everything that is wrong.
+///
+/// # Safety
+/// Pointer arguments must be valid as the FMI 2.0 standard describes.
+pub unsafe fn set_string<M: CoSimModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: forwarded contract (for every `unsafe` below).
+    unsafe {
+        with_instance::<M>(
+            c,
+            Func::SetString,
+            || format!("nvr={nvr}, vr={}", show(vr, nvr)),
+            |inst| {
+                let vrs = slice(vr, nvr, "vr")?;
+                let values = slice(value, nvr, "value")?;
+                let mut errors = Vec::new();
+                for (k, (vr, p)) in vrs.iter().zip(values).enumerate() {
+                    if let Err(Failure::Usage(e) | Failure::Model(e)) =
+                        c_str(*p, &format!("value[{k}]"))
+                    {
+                        errors.push(e);
+                    }
+                    if let Err(e) = resolve::<M>(&inst.index, VarType::String, *vr) {
+                        errors.push(format!("vr[{k}] = {vr}: {e}"));
+                    }
+                }
+                if errors.is_empty() {
+                    Ok(fmi2Status_fmi2OK)
+                } else {
+                    usage(format!("nothing applied: {}", errors.join("; ")))
+                }
+            },
+        )
+    }
+}

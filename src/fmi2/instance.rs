@@ -1,0 +1,156 @@
+//! One FMU instance: the model value, the master's callbacks, and the runtime's bookkeeping.
+//!
+//! Everything an instance needs lives here (no global mutable state). `fmi2Instantiate` boxes an
+//! [`Instance`] and hands the raw pointer to the master as its `fmi2Component`.
+
+use serde::{Deserialize, Serialize};
+
+use super::logger::Logger;
+use super::model::{Access, CoSimModel, ModelError, Start};
+use super::state::Phase;
+use super::values::{non_finite_outputs, VarIndex};
+
+/// A 64-bit FNV-1a hash, used to tag instances and FMU states with the model's GUID.
+pub const fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut i = 0;
+    while i < bytes.len() {
+        hash ^= bytes[i] as u64;
+        hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+        i += 1;
+    }
+    hash
+}
+
+/// The part of the runtime's state that belongs to the FMU state (saved by `fmi2GetFMUstate`,
+/// serialized with the model).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RuntimeState {
+    /// Where the instance is in the FMI state machine.
+    pub phase: Phase,
+    /// The current communication point (the time the model is at).
+    pub time: f64,
+    /// `startTime` of `fmi2SetupExperiment`.
+    pub start_time: f64,
+    /// `stopTime` of `fmi2SetupExperiment`, if defined.
+    pub stop_time: Option<f64>,
+    /// An input or parameter was set since the outputs were last recomputed.
+    pub outputs_stale: bool,
+    /// The status the last `fmi2DoStep` returned (for `fmi2GetStatus(fmi2DoStepStatus)`).
+    pub last_step_status: u32,
+}
+
+impl RuntimeState {
+    /// The state right after `fmi2Instantiate` / `fmi2Reset`.
+    pub fn new() -> RuntimeState {
+        RuntimeState {
+            phase: Phase::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            outputs_stale: true,
+            last_step_status: fmi_sys::fmi2::fmi2Status_fmi2OK,
+        }
+    }
+}
+
+impl Default for RuntimeState {
+    fn default() -> Self {
+        RuntimeState::new()
+    }
+}
+
+/// A live FMU instance. `#[repr(C)]` so that the tag is the first word, which lets every entry point
+/// reject a pointer that is not an instance of this model (best effort, see [`Instance::TAG`]).
+#[repr(C)]
+pub struct Instance<M: CoSimModel> {
+    tag: u64,
+    /// The master's logger, environment, instance name and log category switches.
+    pub logger: Logger,
+    /// The model value (parameters, inputs, states, outputs).
+    pub model: M,
+    /// State machine, time, experiment.
+    pub rt: RuntimeState,
+    /// Value reference lookup.
+    pub index: VarIndex,
+    /// `fmuResourceLocation` as given (NULL or empty → `None`).
+    pub resource_location: Option<String>,
+    /// `visible` as given (this FMU has no GUI; recorded for completeness).
+    pub visible: bool,
+}
+
+impl<M: CoSimModel> Instance<M> {
+    /// Identifies a live instance of model `M`.
+    pub const TAG: u64 = fnv1a(M::GUID.as_bytes()) ^ 0x4649_4e53_5441_4e43; // "FINSTANC"
+
+    /// A new instance in state `Instantiated`, with the table's start values applied.
+    pub fn new(logger: Logger, resource_location: Option<String>, visible: bool) -> Self {
+        Instance {
+            tag: Self::TAG,
+            logger,
+            model: fresh_model::<M>(),
+            rt: RuntimeState::new(),
+            index: VarIndex::build(M::variables()),
+            resource_location,
+            visible,
+        }
+    }
+
+    /// Whether the tag is intact (the pointer really is a live instance of `M`).
+    pub fn tag_ok(&self) -> bool {
+        self.tag == Self::TAG
+    }
+
+    /// Clears the tag before the instance is freed, so a dangling pointer is more likely rejected.
+    pub fn invalidate(&mut self) {
+        self.tag = 0;
+    }
+
+    /// Back to `Instantiated` with start values (fmi2Reset). Logging settings are kept.
+    pub fn reset(&mut self) {
+        self.model = fresh_model::<M>();
+        self.rt = RuntimeState::new();
+    }
+
+    /// Recomputes the outputs if an input or parameter was set since the last recomputation. On
+    /// error the outputs stay stale, so the next read or step retries (and reports) it.
+    pub fn refresh_outputs(&mut self) -> Result<(), ModelError> {
+        if self.rt.outputs_stale {
+            self.model.update_outputs()?;
+            self.rt.outputs_stale = false;
+        }
+        Ok(())
+    }
+
+    /// Recomputes the outputs unconditionally (after initialisation and steps) and checks that every
+    /// Real output is finite; a non-finite output is a `ModelError::Error` naming the variables.
+    pub fn recompute_and_check_outputs(&mut self) -> Result<(), ModelError> {
+        self.rt.outputs_stale = true;
+        self.refresh_outputs()?;
+        let bad = non_finite_outputs(&self.model);
+        if bad.is_empty() {
+            Ok(())
+        } else {
+            Err(ModelError::Error(format!(
+                "the model produced non-finite outputs: {}",
+                bad.join(", ")
+            )))
+        }
+    }
+}
+
+/// `M::default()` with every table start value applied through its setter.
+pub fn fresh_model<M: CoSimModel>() -> M {
+    let mut model = M::default();
+    for var in M::variables() {
+        match (&var.access, var.start) {
+            (Access::Real { set: Some(set), .. }, Some(Start::Real(x))) => set(&mut model, x),
+            (Access::Integer { set: Some(set), .. }, Some(Start::Integer(x))) => set(&mut model, x),
+            (Access::Boolean { set: Some(set), .. }, Some(Start::Boolean(x))) => set(&mut model, x),
+            // No setter (outputs with initial=exact, constants): the model's Default provides the
+            // value; type mismatches are rejected by table validation before any instance exists.
+            _ => {}
+        }
+    }
+    model
+}

@@ -1,0 +1,239 @@
+//! Validation of a model's variable table and constants against the FMI 2.0 rules.
+//!
+//! Run by `fmi2Instantiate` (an invalid table yields NULL with the reasons logged), by
+//! [`super::description::model_description`] (which panics with the reasons, so an invalid table fails
+//! the build-time packager and the tests) and directly by tests.
+
+use std::collections::{HashMap, HashSet};
+
+use super::model::{Access, CoSimModel, Start, Variable};
+use super::rules::{
+    allowed_initials, causality_name, has_setter, initial_name, is_settable, requires_start,
+    start_type_name, type_name, variability_name,
+};
+
+/// Checks the whole model: its constants and its variable table.
+///
+/// Returns every problem found (not just the first), each naming the offending variable.
+pub fn validate_model<M: CoSimModel>() -> Result<(), Vec<String>> {
+    let mut errors = match validate_variables(M::variables()) {
+        Ok(()) => Vec::new(),
+        Err(e) => e,
+    };
+    if !is_c_identifier(M::MODEL_IDENTIFIER) {
+        errors.push(format!(
+            "MODEL_IDENTIFIER {:?} is not a valid C identifier",
+            M::MODEL_IDENTIFIER
+        ));
+    }
+    if M::GUID.trim().is_empty() {
+        errors.push("GUID is empty".to_owned());
+    }
+    let (t0, t1, h) = (
+        M::DEFAULT_START_TIME,
+        M::DEFAULT_STOP_TIME,
+        M::DEFAULT_STEP_SIZE,
+    );
+    if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
+        errors.push(format!(
+            "DefaultExperiment: need finite start {t0} < stop {t1}"
+        ));
+    }
+    if !(h.is_finite() && h > 0.0) {
+        errors.push(format!(
+            "DefaultExperiment: step size {h} must be finite and > 0"
+        ));
+    }
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(errors)
+    }
+}
+
+/// Checks a variable table: unique names, unique value references per type, legal
+/// causality/variability/initial combinations, start values present exactly where the spec wants
+/// them and of the right type, Real-only attributes only on Reals, `min <= start <= max`, and a
+/// setter present exactly for the settable variables (parameters and inputs).
+pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
+    let mut errors = Vec::new();
+    let mut names = HashSet::new();
+    let mut refs: HashMap<(&str, u32), &str> = HashMap::new();
+    for var in vars {
+        let mut err = |msg: String| errors.push(format!("variable '{}': {msg}", var.name));
+        if !is_structured_name(var.name) {
+            err(
+                "name is not a valid structured name (variableNamingConvention=\"structured\")"
+                    .into(),
+            );
+        }
+        if !names.insert(var.name) {
+            err("duplicate name".into());
+        }
+        let ty = type_name(&var.access);
+        if let Some(other) = refs.insert((ty, var.value_reference), var.name) {
+            err(format!(
+                "value reference {} is already used by {ty} variable '{other}'",
+                var.value_reference
+            ));
+        }
+        check_combination(var, &mut err);
+        check_start(var, &mut err);
+        check_real_attributes(var, &mut err);
+        let settable = is_settable(var);
+        if settable != has_setter(&var.access) {
+            err(if settable {
+                format!("causality {} needs a setter", causality_name(var.causality))
+            } else {
+                format!(
+                    "causality {} must not have a setter",
+                    causality_name(var.causality)
+                )
+            });
+        }
+    }
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(errors)
+    }
+}
+
+/// Causality × variability legal, and `initial` one of the allowed values for it.
+fn check_combination<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
+    let (c, v) = (
+        causality_name(var.causality),
+        variability_name(var.variability),
+    );
+    match allowed_initials(var.causality, var.variability) {
+        None => err(format!(
+            "causality {c} with variability {v} is not allowed by FMI 2.0"
+        )),
+        Some(allowed) => {
+            if let Some(initial) = var.initial {
+                if !allowed.contains(&initial) {
+                    let list: Vec<&str> = allowed.iter().map(|i| initial_name(*i)).collect();
+                    err(format!(
+                        "initial {} is not allowed for causality {c}, variability {v} (allowed: {})",
+                        initial_name(initial),
+                        if list.is_empty() {
+                            "none, omit it".to_owned()
+                        } else {
+                            list.join(", ")
+                        }
+                    ));
+                }
+            }
+        }
+    }
+}
+
+/// Start present exactly when required, of the variable's type, finite and within bounds.
+fn check_start<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
+    match (&var.start, requires_start(var)) {
+        (None, true) => err("a start value is required (input, or initial exact/approx)".into()),
+        (Some(_), false) => err("a start value is not allowed (initial calculated)".into()),
+        _ => {}
+    }
+    let Some(start) = var.start else { return };
+    let ty = type_name(&var.access);
+    if start_type_name(&start) != ty {
+        err(format!(
+            "start value is {}, but the variable is {ty}",
+            start_type_name(&start)
+        ));
+    }
+    if let Start::Real(x) = start {
+        if !x.is_finite() {
+            err(format!("start value {x} is not finite"));
+        }
+        if var.min.is_some_and(|m| x < m) || var.max.is_some_and(|m| x > m) {
+            err(format!(
+                "start value {x} is outside [{:?}, {:?}]",
+                var.min, var.max
+            ));
+        }
+    }
+}
+
+/// `unit`, `min`, `max` only on Reals; bounds finite and ordered.
+fn check_real_attributes<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
+    let is_real = matches!(var.access, Access::Real { .. });
+    if !is_real && (var.unit.is_some() || var.min.is_some() || var.max.is_some()) {
+        err("unit/min/max are only supported on Real variables".into());
+    }
+    for (what, bound) in [("min", var.min), ("max", var.max)] {
+        if bound.is_some_and(|b| !b.is_finite()) {
+            err(format!("{what} {bound:?} is not finite"));
+        }
+    }
+    if let (Some(lo), Some(hi)) = (var.min, var.max) {
+        if lo > hi {
+            err(format!("min {lo} > max {hi}"));
+        }
+    }
+}
+
+/// A C identifier: `[A-Za-z_][A-Za-z0-9_]*`.
+fn is_c_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// A structured name (spec 2.2.9), restricted to the unquoted form: identifiers separated by `.`,
+/// each optionally followed by array subscripts `[1]` or `[1,2]`.
+fn is_structured_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.split('.').all(|part| {
+            let (ident, subscripts) = match part.find('[') {
+                Some(i) => (&part[..i], &part[i..]),
+                None => (part, ""),
+            };
+            is_c_identifier(ident) && is_subscripts(subscripts)
+        })
+}
+
+/// Zero or more `[n(,n)*]` groups of unsigned integers.
+fn is_subscripts(mut s: &str) -> bool {
+    while !s.is_empty() {
+        let Some(rest) = s.strip_prefix('[') else {
+            return false;
+        };
+        let Some(end) = rest.find(']') else {
+            return false;
+        };
+        let ok = rest[..end]
+            .split(',')
+            .all(|n| !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()));
+        if !ok {
+            return false;
+        }
+        s = &rest[end + 1..];
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn structured_names() {
+        for ok in ["M_x", "G_hat_1", "a.b", "x[1]", "x[1,2].y", "_k"] {
+            assert!(is_structured_name(ok), "{ok}");
+        }
+        for bad in ["", "1x", "a..b", "x[", "x[a]", "a b", "x[1]y"] {
+            assert!(!is_structured_name(bad), "{bad}");
+        }
+    }
+
+    #[test]
+    fn c_identifiers() {
+        assert!(is_c_identifier("QuadrotorAttitude"));
+        assert!(!is_c_identifier("Quadrotor-Attitude"));
+        assert!(!is_c_identifier(""));
+    }
+}
