@@ -11,8 +11,7 @@ use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
 use super::logger::declared_categories;
-use super::model::Initial;
-use super::model::{Access, Causality, CoSimModel, Start, Unit, Variable};
+use super::model::{Access, Causality, CoSimModel, Initial, Start, Unit, Variable};
 use super::rules::{causality_name, effective_initial, initial_name, variability_name};
 use super::validate::validate_model;
 
