@@ -22,10 +22,7 @@ pub fn link_version_script() {
     println!("cargo:rerun-if-changed={}", map.display());
     let target_os = std::env::var("CARGO_CFG_TARGET_OS").unwrap_or_default();
     if target_os == "linux" {
-        println!(
-            "cargo:rustc-cdylib-link-arg=-Wl,--version-script={}",
-            map.display()
-        );
+        println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={}", map.display());
         println!("cargo:rustc-cdylib-link-arg=-Wl,--exclude-libs,ALL");
     }
 }

@@ -16,7 +16,10 @@ use quadrotor_fmu::cosim::scenario::{GainUnitsSpec, Scenario};
 use quadrotor_fmu::model::metrics::format_table2;
 
 #[derive(Parser)]
-#[command(version, about = "Run a quadrotor attitude scenario through the QuadrotorAttitude and UsdeSmcController FMUs")]
+#[command(
+    version,
+    about = "Run a quadrotor attitude scenario through the QuadrotorAttitude and UsdeSmcController FMUs"
+)]
 struct Cli {
     /// Scenario file (TOML).
     #[arg(default_value = "scenarios/paper-simulation.toml")]
@@ -73,7 +76,10 @@ fn newest_source(root: &Path) -> Option<SystemTime> {
 fn ensure_fmus(fmu_dir: &Path) -> Result<(), String> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let fmus = ["QuadrotorAttitude.fmu", "UsdeSmcController.fmu"].map(|f| fmu_dir.join(f));
-    let oldest_fmu = fmus.iter().map(|f| std::fs::metadata(f).and_then(|m| m.modified()).ok()).collect::<Option<Vec<_>>>();
+    let oldest_fmu = fmus
+        .iter()
+        .map(|f| std::fs::metadata(f).and_then(|m| m.modified()).ok())
+        .collect::<Option<Vec<_>>>();
     let stale = match (oldest_fmu, newest_source(root)) {
         (None, _) => true,
         (Some(times), Some(src)) => times.iter().any(|t| *t < src),
@@ -117,14 +123,32 @@ fn write_outputs(dir: &Path, scn: &Scenario, r: &RunResult, plots: bool) -> Resu
     }
     let t = col(r, "time");
     let deg = |v: Vec<f64>| v.into_iter().map(f64::to_degrees).collect::<Vec<_>>();
-    let axes = [("phi", "phi_ref", "roll [deg]"), ("theta", "theta_ref", "pitch [deg]"), ("psi", "psi_ref", "yaw [deg]")];
-    let att: Vec<(Vec<f64>, Vec<f64>)> = axes.iter().map(|(y, yr, _)| (deg(col(r, y)), deg(col(r, yr)))).collect();
+    let axes = [
+        ("phi", "phi_ref", "roll [deg]"),
+        ("theta", "theta_ref", "pitch [deg]"),
+        ("psi", "psi_ref", "yaw [deg]"),
+    ];
+    let att: Vec<(Vec<f64>, Vec<f64>)> = axes
+        .iter()
+        .map(|(y, yr, _)| (deg(col(r, y)), deg(col(r, yr))))
+        .collect();
     let panels: Vec<Panel> = axes
         .iter()
         .zip(&att)
         .map(|((_, _, yl), (y, yr))| Panel {
             y_label: yl,
-            series: vec![Series { label: "command", color: RED, y: yr }, Series { label: "response", color: BLUE, y }],
+            series: vec![
+                Series {
+                    label: "command",
+                    color: RED,
+                    y: yr,
+                },
+                Series {
+                    label: "response",
+                    color: BLUE,
+                    y,
+                },
+            ],
         })
         .collect();
     let title = format!("{}: attitude tracking (gains on errors in {label})", scn.name);
@@ -133,21 +157,52 @@ fn write_outputs(dir: &Path, scn: &Scenario, r: &RunResult, plots: bool) -> Resu
 
     let m: Vec<Vec<f64>> = ["M_x", "M_y", "M_z"].iter().map(|n| col(r, n)).collect();
     let names = ["M_1 [N.m]", "M_2 [N.m]", "M_3 [N.m]"];
-    let panels: Vec<Panel> =
-        m.iter().zip(names).map(|(y, n)| Panel { y_label: n, series: vec![Series { label: "M", color: GREEN, y }] }).collect();
+    let panels: Vec<Panel> = m
+        .iter()
+        .zip(names)
+        .map(|(y, n)| Panel {
+            y_label: n,
+            series: vec![Series {
+                label: "M",
+                color: GREEN,
+                y,
+            }],
+        })
+        .collect();
     written.push(dir.join(format!("torques-{label}.png")));
-    plot(&written[1], &format!("{}: control torques (gains on errors in {label})", scn.name), &t, &panels)?;
+    plot(
+        &written[1],
+        &format!("{}: control torques (gains on errors in {label})", scn.name),
+        &t,
+        &panels,
+    )?;
 
     let gh: Vec<Vec<f64>> = ["G_hat_1", "G_hat_2", "G_hat_3"].iter().map(|n| col(r, n)).collect();
     let names = ["G_1 [rad/s2]", "G_2 [rad/s2]", "G_3 [rad/s2]"];
     let panels: Vec<Panel> = (0..3)
         .map(|i| Panel {
             y_label: names[i],
-            series: vec![Series { label: "true G", color: RED, y: &g[i] }, Series { label: "USDE G_hat", color: BLUE, y: &gh[i] }],
+            series: vec![
+                Series {
+                    label: "true G",
+                    color: RED,
+                    y: &g[i],
+                },
+                Series {
+                    label: "USDE G_hat",
+                    color: BLUE,
+                    y: &gh[i],
+                },
+            ],
         })
         .collect();
     written.push(dir.join(format!("disturbance-{label}.png")));
-    plot(&written[2], &format!("{}: USDE estimate vs lumped disturbance (gains in {label})", scn.name), &t, &panels)?;
+    plot(
+        &written[2],
+        &format!("{}: USDE estimate vs lumped disturbance (gains in {label})", scn.name),
+        &t,
+        &panels,
+    )?;
     for p in written {
         println!("wrote {}", p.display());
     }
@@ -165,7 +220,11 @@ fn main_inner(cli: Cli) -> Result<(), String> {
     if !cli.no_build {
         ensure_fmus(&cli.fmu_dir)?;
     }
-    let units = if cli.units.is_empty() { scn.gain_units.clone() } else { cli.units.clone() };
+    let units = if cli.units.is_empty() {
+        scn.gain_units.clone()
+    } else {
+        cli.units.clone()
+    };
     let dir = cli.out.join(&scn.name);
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut results = Vec::new();
@@ -185,11 +244,21 @@ fn main_inner(cli: Cli) -> Result<(), String> {
         })
         .map_err(|e| e.to_string())?;
         bar.finish_and_clear();
-        eprintln!("ran {} steps of {} through the FMUs in {:.3} s (gains in {})", n, scn.name, started.elapsed().as_secs_f64(), u.label());
+        eprintln!(
+            "ran {} steps of {} through the FMUs in {:.3} s (gains in {})",
+            n,
+            scn.name,
+            started.elapsed().as_secs_f64(),
+            u.label()
+        );
         results.push(r);
     }
     let labels: Vec<String> = results.iter().map(|r| format!("FMU ({})", r.units.label())).collect();
-    let runs: Vec<(&str, _)> = labels.iter().map(String::as_str).zip(results.iter().map(|r| r.metrics)).collect();
+    let runs: Vec<(&str, _)> = labels
+        .iter()
+        .map(String::as_str)
+        .zip(results.iter().map(|r| r.metrics))
+        .collect();
     println!("\n{}: {}\n{}", scn.name, scn.description, format_table2(&runs));
     for r in &results {
         write_outputs(&dir, &scn, r, !cli.no_plots)?;

@@ -22,7 +22,10 @@ fn instantiate<M: CoSimModel>() -> M {
 }
 
 fn set_real<M: CoSimModel>(m: &mut M, name: &str, x: f64) {
-    let v = M::variables().iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}"));
+    let v = M::variables()
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"));
     match &v.access {
         Access::Real { set: Some(set), .. } => set(m, x),
         _ => panic!("{name} is not a settable Real"),
@@ -38,7 +41,10 @@ fn set_integer<M: CoSimModel>(m: &mut M, name: &str, x: i32) {
 }
 
 fn get_real<M: CoSimModel>(m: &M, name: &str) -> f64 {
-    let v = M::variables().iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}"));
+    let v = M::variables()
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"));
     match &v.access {
         Access::Real { get, .. } => get(m),
         _ => panic!("{name} is not Real"),
@@ -102,7 +108,11 @@ fn invalid_parameters_fail_initialisation_with_a_message_naming_them() {
 
     let mut ctrl: UsdeSmcController = instantiate();
     set_integer(&mut ctrl, "gain_units", 7);
-    assert!(ctrl.exit_initialization().unwrap_err().to_string().contains("gain_units"));
+    assert!(ctrl
+        .exit_initialization()
+        .unwrap_err()
+        .to_string()
+        .contains("gain_units"));
 
     let mut ctrl: UsdeSmcController = instantiate();
     set_real(&mut ctrl, "k3_2", 0.3);
@@ -122,7 +132,10 @@ fn plant_reports_gimbal_lock_as_discard() {
     set_real(&mut plant, "q_0", 1.0);
     plant.exit_initialization().unwrap();
     let err = plant.do_step(0.0, 0.1).unwrap_err();
-    assert!(matches!(err, quadrotor_fmu::fmi2::model::ModelError::Discard(_)), "{err:?}");
+    assert!(
+        matches!(err, quadrotor_fmu::fmi2::model::ModelError::Discard(_)),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("gimbal lock"));
 }
 

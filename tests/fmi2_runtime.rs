@@ -15,8 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use quadrotor_fmu::fmi2::ffi::sys::*;
 use quadrotor_fmu::fmi2::model::{
-    Access, Causality, CoSimModel, Initial, ModelError, Start, Unit, Variability, Variable,
-    Warnings,
+    Access, Causality, CoSimModel, Initial, ModelError, Start, Unit, Variability, Variable, Warnings,
 };
 use quadrotor_fmu::fmi2::{model_description, validate_model, validate_variables};
 
@@ -163,8 +162,7 @@ static TOY_VARIABLES: [Variable<Toy>; 10] = [
     Variable {
         name: "mode",
         value_reference: VR_MODE,
-        description:
-            "0 normal, 1 panic, 2 discard at t >= 0.5, 3 NaN, 4 error, 5 domain error for u > 5",
+        description: "0 normal, 1 panic, 2 discard at t >= 0.5, 3 NaN, 4 error, 5 domain error for u > 5",
         causality: Causality::Parameter,
         variability: Variability::Fixed,
         initial: None,
@@ -254,10 +252,7 @@ impl CoSimModel for Toy {
 
     fn update_outputs(&mut self) -> Result<(), ModelError> {
         if self.mode == MODE_DOMAIN && self.u > 5.0 {
-            return Err(ModelError::Error(format!(
-                "u = {} is outside the domain",
-                self.u
-            )));
+            return Err(ModelError::Error(format!("u = {} is outside the domain", self.u)));
         }
         self.z = self.gain * self.u;
         self.settled = (self.y - self.u).abs() < 1e-3;
@@ -267,9 +262,7 @@ impl CoSimModel for Toy {
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
         match self.mode {
             MODE_PANIC => panic!("toy panics at t = {t}"),
-            MODE_DISCARD_AT_HALF if t >= 0.5 - 1e-12 => {
-                return Err(ModelError::Discard("toy refuses t >= 0.5".into()))
-            }
+            MODE_DISCARD_AT_HALF if t >= 0.5 - 1e-12 => return Err(ModelError::Discard("toy refuses t >= 0.5".into())),
             MODE_NAN => self.y = f64::NAN,
             MODE_ERROR => return Err(ModelError::Error("toy failed on purpose".into())),
             _ => self.y = self.u + (self.y - self.u) * (-h / self.tau).exp(),
@@ -285,12 +278,7 @@ quadrotor_fmu::export_fmi2!(Toy);
 extern "C" {
     fn fmi2GetTypesPlatform() -> *const std::os::raw::c_char;
     fn fmi2GetVersion() -> *const std::os::raw::c_char;
-    fn fmi2SetDebugLogging(
-        c: fmi2Component,
-        on: fmi2Boolean,
-        n: usize,
-        cats: *const fmi2String,
-    ) -> fmi2Status;
+    fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status;
     fn fmi2Instantiate(
         name: fmi2String,
         ty: fmi2Type,
@@ -314,58 +302,20 @@ extern "C" {
     fn fmi2Terminate(c: fmi2Component) -> fmi2Status;
     fn fmi2Reset(c: fmi2Component) -> fmi2Status;
     fn fmi2GetReal(c: fmi2Component, vr: *const u32, n: usize, v: *mut fmi2Real) -> fmi2Status;
-    fn fmi2GetInteger(
-        c: fmi2Component,
-        vr: *const u32,
-        n: usize,
-        v: *mut fmi2Integer,
-    ) -> fmi2Status;
-    fn fmi2GetBoolean(
-        c: fmi2Component,
-        vr: *const u32,
-        n: usize,
-        v: *mut fmi2Boolean,
-    ) -> fmi2Status;
+    fn fmi2GetInteger(c: fmi2Component, vr: *const u32, n: usize, v: *mut fmi2Integer) -> fmi2Status;
+    fn fmi2GetBoolean(c: fmi2Component, vr: *const u32, n: usize, v: *mut fmi2Boolean) -> fmi2Status;
     fn fmi2GetString(c: fmi2Component, vr: *const u32, n: usize, v: *mut fmi2String) -> fmi2Status;
     fn fmi2SetReal(c: fmi2Component, vr: *const u32, n: usize, v: *const fmi2Real) -> fmi2Status;
-    fn fmi2SetInteger(
-        c: fmi2Component,
-        vr: *const u32,
-        n: usize,
-        v: *const fmi2Integer,
-    ) -> fmi2Status;
-    fn fmi2SetBoolean(
-        c: fmi2Component,
-        vr: *const u32,
-        n: usize,
-        v: *const fmi2Boolean,
-    ) -> fmi2Status;
-    fn fmi2SetString(
-        c: fmi2Component,
-        vr: *const u32,
-        n: usize,
-        v: *const fmi2String,
-    ) -> fmi2Status;
+    fn fmi2SetInteger(c: fmi2Component, vr: *const u32, n: usize, v: *const fmi2Integer) -> fmi2Status;
+    fn fmi2SetBoolean(c: fmi2Component, vr: *const u32, n: usize, v: *const fmi2Boolean) -> fmi2Status;
+    fn fmi2SetString(c: fmi2Component, vr: *const u32, n: usize, v: *const fmi2String) -> fmi2Status;
     fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status;
     fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status;
     fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status;
-    fn fmi2SerializedFMUstateSize(
-        c: fmi2Component,
-        s: fmi2FMUstate,
-        size: *mut usize,
-    ) -> fmi2Status;
-    fn fmi2SerializeFMUstate(
-        c: fmi2Component,
-        s: fmi2FMUstate,
-        buf: *mut fmi2Byte,
-        size: usize,
-    ) -> fmi2Status;
-    fn fmi2DeSerializeFMUstate(
-        c: fmi2Component,
-        buf: *const fmi2Byte,
-        size: usize,
-        s: *mut fmi2FMUstate,
-    ) -> fmi2Status;
+    fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status;
+    fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, buf: *mut fmi2Byte, size: usize) -> fmi2Status;
+    fn fmi2DeSerializeFMUstate(c: fmi2Component, buf: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate)
+        -> fmi2Status;
     fn fmi2GetDirectionalDerivative(
         c: fmi2Component,
         vu: *const u32,
@@ -393,10 +343,8 @@ extern "C" {
     fn fmi2CancelStep(c: fmi2Component) -> fmi2Status;
     fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Status) -> fmi2Status;
     fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Real) -> fmi2Status;
-    fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Integer)
-        -> fmi2Status;
-    fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Boolean)
-        -> fmi2Status;
+    fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Integer) -> fmi2Status;
+    fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Boolean) -> fmi2Status;
     fn fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2String) -> fmi2Status;
 }
 
@@ -441,10 +389,7 @@ fn install_logger() {
 
 fn logs_of(name: &str) -> Vec<(log::Level, String)> {
     let logs = LOGS.lock().unwrap_or_else(|e| e.into_inner());
-    logs.as_ref()
-        .and_then(|m| m.get(name))
-        .cloned()
-        .unwrap_or_default()
+    logs.as_ref().and_then(|m| m.get(name)).cloned().unwrap_or_default()
 }
 
 fn errors_of(name: &str) -> Vec<String> {
@@ -458,9 +403,7 @@ fn errors_of(name: &str) -> Vec<String> {
 /// Asserts that the last error logged for `name` contains every needle.
 fn assert_last_error(name: &str, needles: &[&str]) {
     let errors = errors_of(name);
-    let last = errors
-        .last()
-        .unwrap_or_else(|| panic!("no error logged for {name}"));
+    let last = errors.last().unwrap_or_else(|| panic!("no error logged for {name}"));
     for n in needles {
         assert!(last.contains(n), "error {last:?} lacks {n:?}");
     }
@@ -602,15 +545,9 @@ impl Fmu {
 
     fn serialize(&self, s: fmi2FMUstate) -> Vec<fmi2Byte> {
         let mut size = 0;
-        assert_eq!(
-            unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut size) },
-            OK
-        );
+        assert_eq!(unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut size) }, OK);
         let mut buf = vec![0 as fmi2Byte; size];
-        assert_eq!(
-            unsafe { fmi2SerializeFMUstate(self.c, s, buf.as_mut_ptr(), size) },
-            OK
-        );
+        assert_eq!(unsafe { fmi2SerializeFMUstate(self.c, s, buf.as_mut_ptr(), size) }, OK);
         buf
     }
 
@@ -653,14 +590,7 @@ fn instantiate_accepts_null_or_empty_resource_location() {
     let f = callbacks();
     for (i, res) in [None, Some(""), Some("file:///x")].into_iter().enumerate() {
         let name = format!("res{i}");
-        let c = instantiate_raw(
-            &name,
-            fmi2Type_fmi2CoSimulation,
-            Some(GUID),
-            res,
-            Some(&f),
-            false,
-        );
+        let c = instantiate_raw(&name, fmi2Type_fmi2CoSimulation, Some(GUID), res, Some(&f), false);
         assert!(!c.is_null(), "{res:?}: {:?}", logs_of(&name));
         unsafe { fmi2FreeInstance(c) };
     }
@@ -679,14 +609,7 @@ fn instantiate_rejects_bad_guid_with_expected_and_got() {
     );
     assert!(c.is_null());
     assert_last_error("badguid", &["GUID mismatch", GUID, "{nope}"]);
-    let c = instantiate_raw(
-        "nullguid",
-        fmi2Type_fmi2CoSimulation,
-        None,
-        None,
-        Some(&f),
-        false,
-    );
+    let c = instantiate_raw("nullguid", fmi2Type_fmi2CoSimulation, None, None, Some(&f), false);
     assert!(c.is_null());
     assert_last_error("nullguid", &["fmuGUID is NULL", GUID]);
 }
@@ -694,14 +617,7 @@ fn instantiate_rejects_bad_guid_with_expected_and_got() {
 #[test]
 fn instantiate_rejects_model_exchange() {
     let f = callbacks();
-    let c = instantiate_raw(
-        "me",
-        fmi2Type_fmi2ModelExchange,
-        Some(GUID),
-        None,
-        Some(&f),
-        false,
-    );
+    let c = instantiate_raw("me", fmi2Type_fmi2ModelExchange, Some(GUID), None, Some(&f), false);
     assert!(c.is_null());
     assert_last_error("me", &["fmi2ModelExchange", "Co-Simulation only"]);
 }
@@ -779,11 +695,7 @@ fn do_step_matches_closed_form() {
 fn wrong_call_order_is_an_error_and_changes_nothing() {
     let fmu = Fmu::new("order");
     assert_eq!(fmu.step(0.0, 0.1), ERROR);
-    fmu.last_error(&[
-        "fmi2DoStep",
-        "not allowed in state Instantiated",
-        "StepComplete",
-    ]);
+    fmu.last_error(&["fmi2DoStep", "not allowed in state Instantiated", "StepComplete"]);
     assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, ERROR);
     fmu.last_error(&["fmi2ExitInitializationMode", "Instantiated"]);
     let (s, _) = fmu.try_real(VR_Y);
@@ -791,10 +703,7 @@ fn wrong_call_order_is_an_error_and_changes_nothing() {
     assert_eq!(unsafe { fmi2Terminate(fmu.c) }, ERROR);
     // The instance is still usable in the right order.
     assert_eq!(fmu.init(), OK);
-    assert_eq!(
-        unsafe { fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0) },
-        ERROR
-    );
+    assert_eq!(unsafe { fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0) }, ERROR);
     fmu.last_error(&["fmi2SetupExperiment", "StepComplete"]);
     assert_eq!(unsafe { fmi2EnterInitializationMode(fmu.c) }, ERROR);
     assert_eq!(fmu.step(0.0, 0.1), OK);
@@ -828,21 +737,14 @@ fn unknown_reference_wrong_type_and_outputs_are_rejected() {
     assert_eq!(fmu.set_real(99, 1.0), ERROR);
     fmu.last_error(&["unknown Real value reference 99"]);
     assert_eq!(fmu.set_int(VR_U, 1), ERROR);
-    fmu.last_error(&[
-        "value reference 3 is not a Integer variable",
-        "Real variable 'u'",
-    ]);
+    fmu.last_error(&["value reference 3 is not a Integer variable", "Real variable 'u'"]);
     assert_eq!(fmu.set_real(VR_Y, 1.0), ERROR);
     fmu.last_error(&["'y'", "causality output", "cannot be set"]);
     let t = fmi2True as fmi2Boolean;
     assert_eq!(unsafe { fmi2SetBoolean(fmu.c, &VR_SETTLED, 1, &t) }, ERROR);
     assert_eq!(fmu.init(), OK);
     let (s, v) = fmu.try_real(42);
-    assert_eq!(
-        (s, v),
-        (ERROR, -12345.0),
-        "unknown get leaves the output untouched"
-    );
+    assert_eq!((s, v), (ERROR, -12345.0), "unknown get leaves the output untouched");
     fmu.last_error(&["fmi2GetReal", "42"]);
 }
 
@@ -850,16 +752,9 @@ fn unknown_reference_wrong_type_and_outputs_are_rejected() {
 fn fixed_parameters_only_before_init_tunable_and_inputs_after() {
     let fmu = Fmu::new("tunable");
     assert_eq!(fmu.set_int(VR_MODE, 0), OK);
-    assert_eq!(
-        unsafe { fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0) },
-        OK
-    );
+    assert_eq!(unsafe { fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0) }, OK);
     assert_eq!(unsafe { fmi2EnterInitializationMode(fmu.c) }, OK);
-    assert_eq!(
-        fmu.set_real(VR_TAU, 2.0),
-        OK,
-        "fixed parameter in initialization mode"
-    );
+    assert_eq!(fmu.set_real(VR_TAU, 2.0), OK, "fixed parameter in initialization mode");
     assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, OK);
     assert_eq!(fmu.set_real(VR_TAU, 3.0), ERROR);
     fmu.last_error(&["'tau'", "variability fixed", "StepComplete"]);
@@ -897,10 +792,7 @@ fn step_size_communication_point_and_stop_time_are_checked() {
     fmu.last_error(&["stopTime = 0.25"]);
     assert_eq!(fmu.step(0.2, 0.05), OK);
     let bad = Fmu::new("badstop");
-    assert_eq!(
-        unsafe { fmi2SetupExperiment(bad.c, 0, 0.0, 1.0, 1, 0.5) },
-        ERROR
-    );
+    assert_eq!(unsafe { fmi2SetupExperiment(bad.c, 0, 0.0, 1.0, 1, 0.5) }, ERROR);
     bad.last_error(&["stopTime = 0.5", "startTime = 1"]);
 }
 
@@ -921,11 +813,7 @@ fn null_pointers_and_zero_lengths() {
         assert_eq!(fmi2SetFMUstate(fmu.c, null_mut()), ERROR);
         assert_eq!(fmi2FreeFMUstate(fmu.c, null_mut()), ERROR);
         let mut none: fmi2FMUstate = null_mut();
-        assert_eq!(
-            fmi2FreeFMUstate(fmu.c, &mut none),
-            OK,
-            "*FMUstate == NULL is a no-op"
-        );
+        assert_eq!(fmi2FreeFMUstate(fmu.c, &mut none), OK, "*FMUstate == NULL is a no-op");
         assert_eq!(
             fmi2GetRealStatus(fmu.c, fmi2StatusKind_fmi2LastSuccessfulTime, null_mut()),
             ERROR
@@ -953,44 +841,26 @@ fn percent_in_messages_reaches_the_master_verbatim() {
         .filter(|(l, _)| *l == log::Level::Warn)
         .map(|(_, m)| m)
         .collect();
-    assert_eq!(
-        warnings,
-        vec![format!("fmi2ExitInitializationMode: {WARNING_TEXT}")]
-    );
-    assert_eq!(
-        fmu.step(0.0, 0.1),
-        OK,
-        "a warning does not stop the simulation"
-    );
+    assert_eq!(warnings, vec![format!("fmi2ExitInitializationMode: {WARNING_TEXT}")]);
+    assert_eq!(fmu.step(0.0, 0.1), OK, "a warning does not stop the simulation");
 }
 
 #[test]
 fn debug_logging_categories() {
     let fmu = Fmu::with_logging("calls", true);
-    let infos = |n: &str| {
-        logs_of(n)
-            .into_iter()
-            .filter(|(l, _)| *l == log::Level::Info)
-            .count()
-    };
+    let infos = |n: &str| logs_of(n).into_iter().filter(|(l, _)| *l == log::Level::Info).count();
     assert_eq!(fmu.init(), OK);
     let traced = infos("calls");
     assert!(traced >= 4, "calls traced with loggingOn: {traced}");
     let off = [cstr("logCalls")];
     let ptrs: Vec<fmi2String> = off.iter().map(|c| c.as_ptr()).collect();
-    assert_eq!(
-        unsafe { fmi2SetDebugLogging(fmu.c, 0, 1, ptrs.as_ptr()) },
-        OK
-    );
+    assert_eq!(unsafe { fmi2SetDebugLogging(fmu.c, 0, 1, ptrs.as_ptr()) }, OK);
     let before = infos("calls");
     assert_eq!(fmu.step(0.0, 0.1), OK);
     assert_eq!(infos("calls"), before, "logCalls off: no trace");
     let bad = [cstr("logAll"), cstr("logBogus")];
     let ptrs: Vec<fmi2String> = bad.iter().map(|c| c.as_ptr()).collect();
-    assert_eq!(
-        unsafe { fmi2SetDebugLogging(fmu.c, 1, 2, ptrs.as_ptr()) },
-        ERROR
-    );
+    assert_eq!(unsafe { fmi2SetDebugLogging(fmu.c, 1, 2, ptrs.as_ptr()) }, ERROR);
     fmu.last_error(&["unknown log category \"logBogus\"", "logStatusError"]);
     assert_eq!(fmu.step(0.1, 0.1), OK);
     assert_eq!(infos("calls"), before, "a rejected call changed nothing");
@@ -1002,9 +872,7 @@ fn debug_logging_categories() {
     let quiet = Fmu::new("quiet");
     assert_eq!(quiet.init(), OK);
     assert_eq!(quiet.step(5.0, 0.1), ERROR);
-    assert!(logs_of("quiet")
-        .iter()
-        .all(|(l, _)| *l == log::Level::Error));
+    assert!(logs_of("quiet").iter().all(|(l, _)| *l == log::Level::Error));
     assert_eq!(errors_of("quiet").len(), 1);
 }
 
@@ -1136,10 +1004,7 @@ fn discard_then_restore_returns_to_step_complete() {
         );
         assert_eq!(term, fmi2False as fmi2Boolean);
         let mut st = 0;
-        assert_eq!(
-            fmi2GetStatus(fmu.c, fmi2StatusKind_fmi2DoStepStatus, &mut st),
-            OK
-        );
+        assert_eq!(fmi2GetStatus(fmu.c, fmi2StatusKind_fmi2DoStepStatus, &mut st), OK);
         assert_eq!(st, DISCARD);
     }
     assert!((last - 0.5).abs() < 1e-12);
@@ -1247,15 +1112,9 @@ fn strings_and_unsupported_functions_fail_with_a_reason() {
             ERROR
         );
         fmu.last_error(&["providesDirectionalDerivative"]);
-        assert_eq!(
-            fmi2SetRealInputDerivatives(fmu.c, &VR_U, 1, &1, &1.0),
-            ERROR
-        );
+        assert_eq!(fmi2SetRealInputDerivatives(fmu.c, &VR_U, 1, &1, &1.0), ERROR);
         fmu.last_error(&["canInterpolateInputs"]);
-        assert_eq!(
-            fmi2GetRealOutputDerivatives(fmu.c, &VR_Y, 1, &1, &mut d),
-            ERROR
-        );
+        assert_eq!(fmi2GetRealOutputDerivatives(fmu.c, &VR_Y, 1, &1, &mut d), ERROR);
         fmu.last_error(&["maxOutputDerivativeOrder"]);
         assert_eq!(fmi2CancelStep(fmu.c), ERROR);
         fmu.last_error(&["fmi2CancelStep", "asynchronous"]);
@@ -1269,10 +1128,7 @@ fn strings_and_unsupported_functions_fail_with_a_reason() {
             ERROR
         );
         fmu.last_error(&["fmi2PendingStatus"]);
-        assert_eq!(
-            fmi2GetRealStatus(fmu.c, fmi2StatusKind_fmi2DoStepStatus, &mut d),
-            ERROR
-        );
+        assert_eq!(fmi2GetRealStatus(fmu.c, fmi2StatusKind_fmi2DoStepStatus, &mut d), ERROR);
     }
     assert_eq!(fmu.step(0.0, 0.1), OK, "the instance is unaffected");
 }
@@ -1310,20 +1166,12 @@ fn generated_xml_has_the_expected_content() {
     ] {
         assert!(xml.contains(needle), "missing {needle}\n{xml}");
     }
-    for absent in [
-        "canHandleMultipleSetPerTimeInstant",
-        "<Annotations",
-        "<Derivatives",
-    ] {
+    for absent in ["canHandleMultipleSetPerTimeInstant", "<Annotations", "<Derivatives"] {
         assert!(!xml.contains(absent), "{absent} must not be written");
     }
     let initial = &xml[xml.find("<InitialUnknowns>").expect("InitialUnknowns")..];
     let unknowns: Vec<&str> = initial.lines().filter(|l| l.contains("<Unknown")).collect();
-    assert_eq!(
-        unknowns.len(),
-        4,
-        "outputs y, z, steps, settled: {unknowns:?}"
-    );
+    assert_eq!(unknowns.len(), 4, "outputs y, z, steps, settled: {unknowns:?}");
     assert_eq!(xml, model_description::<Toy>(), "deterministic");
 }
 
@@ -1366,9 +1214,7 @@ fn toy_table_is_valid_and_broken_tables_are_rejected_with_names() {
             })
             .collect();
         edit(&mut vars[3]); // the input `u`
-        validate_variables(&vars)
-            .expect_err("must be rejected")
-            .join("\n")
+        validate_variables(&vars).expect_err("must be rejected").join("\n")
     };
     let e = broken(|v| v.value_reference = VR_TAU);
     assert!(

@@ -54,14 +54,7 @@ impl Recording {
     /// The column called `name`.
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let j = self.columns.iter().position(|c| c == name)?;
-        Some(
-            self.data
-                .iter()
-                .skip(j)
-                .step_by(self.columns.len())
-                .copied()
-                .collect(),
-        )
+        Some(self.data.iter().skip(j).step_by(self.columns.len()).copied().collect())
     }
 }
 
@@ -105,9 +98,9 @@ impl Master {
 
     /// Splits `"instance.variable"` and resolves it to (slave, value reference) of a Real.
     fn resolve(&self, path: &str) -> Result<(usize, u32), CosimError> {
-        let (inst, var) = path.split_once('.').ok_or_else(|| {
-            CosimError::Wiring(format!("{path:?} is not of the form \"instance.variable\""))
-        })?;
+        let (inst, var) = path
+            .split_once('.')
+            .ok_or_else(|| CosimError::Wiring(format!("{path:?} is not of the form \"instance.variable\"")))?;
         let i = self.index(inst)?;
         Ok((i, self.slaves[i].real_vr(var)?))
     }
@@ -126,12 +119,7 @@ impl Master {
     }
 
     /// Connects with additive Gaussian noise of standard deviation `noise_std` (seeded by [`Master::seed`]).
-    pub fn connect_noisy(
-        &mut self,
-        from: &str,
-        to: &str,
-        noise_std: f64,
-    ) -> Result<(), CosimError> {
+    pub fn connect_noisy(&mut self, from: &str, to: &str, noise_std: f64) -> Result<(), CosimError> {
         let (src, src_vr) = self.resolve(from)?;
         let (dst, vr) = self.resolve(to)?;
         let slot = self.slot(src, src_vr);
@@ -170,9 +158,7 @@ impl Master {
     /// Records `what` (`"instance.variable"`) under the column name `column`.
     pub fn record(&mut self, what: &str, column: &str) -> Result<(), CosimError> {
         if column == "time" || self.columns.iter().any(|(c, _)| c == column) {
-            return Err(CosimError::Wiring(format!(
-                "column {column:?} is recorded twice"
-            )));
+            return Err(CosimError::Wiring(format!("column {column:?} is recorded twice")));
         }
         let (s, vr) = self.resolve(what)?;
         let slot = self.slot(s, vr);
@@ -231,8 +217,7 @@ impl Master {
                 self.apply(&sp.late, &ext, &cache, &mut values, &noise, t)?;
             }
             rec.data.push(t);
-            rec.data
-                .extend(self.columns.iter().map(|(_, slot)| cache[*slot]));
+            rec.data.extend(self.columns.iter().map(|(_, slot)| cache[*slot]));
             for s in &mut self.slaves {
                 s.do_step(t, h)?;
             }
@@ -267,9 +252,7 @@ impl Master {
                 Source::External(i) => ext[i],
             };
             if l.noise_std > 0.0 {
-                let rng = self
-                    .rng
-                    .get_or_insert_with(|| rand::rngs::StdRng::seed_from_u64(0));
+                let rng = self.rng.get_or_insert_with(|| rand::rngs::StdRng::seed_from_u64(0));
                 v += l.noise_std * noise.sample(rng);
             }
             values.push(v);
@@ -309,8 +292,13 @@ impl Plan {
                     .filter(mine)
                     .filter(|k| matches!(m.links[*k].source, Source::Output { slave, .. } if slave >= i))
                     .collect();
-                let reads: Vec<(usize, u32)> =
-                    m.reads.iter().enumerate().filter(|(_, r)| r.0 == i).map(|(k, r)| (k, r.1)).collect();
+                let reads: Vec<(usize, u32)> = m
+                    .reads
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, r)| r.0 == i)
+                    .map(|(k, r)| (k, r.1))
+                    .collect();
                 SlavePlan {
                     early,
                     late,

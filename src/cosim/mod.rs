@@ -44,8 +44,5 @@ pub enum CosimError {
     #[error("scenario {path}: {message}")]
     Scenario { path: String, message: String },
     #[error("{path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    Io { path: String, source: std::io::Error },
 }

@@ -19,11 +19,7 @@ fn io_err(path: &Path) -> impl Fn(std::io::Error) -> CosimError + '_ {
 }
 
 /// Writes the recording (plus optional extra columns) as CSV with full precision.
-pub fn write_csv(
-    path: &Path,
-    rec: &Recording,
-    extra: &[(&str, Vec<f64>)],
-) -> Result<(), CosimError> {
+pub fn write_csv(path: &Path, rec: &Recording, extra: &[(&str, Vec<f64>)]) -> Result<(), CosimError> {
     let file = std::fs::File::create(path).map_err(io_err(path))?;
     let mut w = std::io::BufWriter::new(file);
     let header: Vec<&str> = rec
@@ -37,11 +33,7 @@ pub fn write_csv(
     let mut line = String::new();
     for (r, row) in rec.data.chunks_exact(width).enumerate() {
         line.clear();
-        for (j, x) in row
-            .iter()
-            .chain(extra.iter().map(|(_, c)| &c[r]))
-            .enumerate()
-        {
+        for (j, x) in row.iter().chain(extra.iter().map(|(_, c)| &c[r])).enumerate() {
             if j > 0 {
                 line.push(',');
             }
@@ -63,10 +55,9 @@ const FONT_PATHS: [&str; 3] = [
 pub fn ensure_font() -> Result<(), String> {
     static FONT: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
     FONT.get_or_init(|| {
-        let bytes = FONT_PATHS
-            .iter()
-            .find_map(|p| std::fs::read(p).ok())
-            .ok_or_else(|| format!("no font for plot labels found (tried {FONT_PATHS:?}); install fonts-dejavu-core"))?;
+        let bytes = FONT_PATHS.iter().find_map(|p| std::fs::read(p).ok()).ok_or_else(|| {
+            format!("no font for plot labels found (tried {FONT_PATHS:?}); install fonts-dejavu-core")
+        })?;
         let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
         register_font("sans-serif", FontStyle::Normal, bytes).map_err(|_| "cannot parse the plot font".to_string())
     })
@@ -91,14 +82,9 @@ pub fn plot(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result<(),
     ensure_font()?;
     let root = BitMapBackend::new(path, (1200, 300 * panels.len() as u32 + 40)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let root = root
-        .titled(title, ("sans-serif", 22))
-        .map_err(|e| e.to_string())?;
+    let root = root.titled(title, ("sans-serif", 22)).map_err(|e| e.to_string())?;
     let areas = root.split_evenly((panels.len(), 1));
-    let (t0, t1) = (
-        t.first().copied().unwrap_or(0.0),
-        t.last().copied().unwrap_or(1.0),
-    );
+    let (t0, t1) = (t.first().copied().unwrap_or(0.0), t.last().copied().unwrap_or(1.0));
     for (area, panel) in areas.iter().zip(panels) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for s in &panel.series {
@@ -133,9 +119,7 @@ pub fn plot(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result<(),
                 ))
                 .map_err(|e| e.to_string())?
                 .label(s.label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         }
         chart
             .configure_series_labels()

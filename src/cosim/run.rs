@@ -49,11 +49,7 @@ pub fn run(
         std::array::from_fn(|i| axis_metrics(&t, &e[i], &m[i], scn.step()))
     };
     // Inertias as set (or the FMUs' defaults) for the post-hoc G of eq. (2).
-    let param = |m: &mut super::master::Master,
-                 inst: &str,
-                 name: &str,
-                 set: Option<f64>|
-     -> Result<f64, CosimError> {
+    let param = |m: &mut super::master::Master, inst: &str, name: &str, set: Option<f64>| -> Result<f64, CosimError> {
         match set {
             Some(v) => Ok(v),
             None => m
@@ -65,20 +61,12 @@ pub fn run(
     };
     let plant_params = scn.plant_parameters();
     let mut inertia = [0.0; 6];
-    for (k, name) in ["I_xx", "I_yy", "I_zz", "I_xy", "I_xz", "I_yz"]
-        .iter()
-        .enumerate()
-    {
+    for (k, name) in ["I_xx", "I_yy", "I_zz", "I_xy", "I_xz", "I_yz"].iter().enumerate() {
         inertia[k] = param(&mut master, PLANT, name, plant_params.get(*name).copied())?;
     }
     let mut nominal = [0.0; 3];
     for (k, name) in ["I_xx_nom", "I_yy_nom", "I_zz_nom"].iter().enumerate() {
-        nominal[k] = param(
-            &mut master,
-            CONTROLLER,
-            name,
-            scn.controller.get(*name).copied(),
-        )?;
+        nominal[k] = param(&mut master, CONTROLLER, name, scn.controller.get(*name).copied())?;
     }
     let g_true = lumped_disturbance(&recording, inertia, nominal)?;
     Ok(RunResult {
@@ -89,11 +77,7 @@ pub fn run(
     })
 }
 
-fn lumped_disturbance(
-    rec: &Recording,
-    i: [f64; 6],
-    nominal: [f64; 3],
-) -> Result<Vec<[f64; 3]>, CosimError> {
+fn lumped_disturbance(rec: &Recording, i: [f64; 6], nominal: [f64; 3]) -> Result<Vec<[f64; 3]>, CosimError> {
     let inertia = Matrix3::new(i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]);
     let nominal = Matrix3::from_diagonal(&Vector3::from(nominal));
     let names = [
@@ -109,8 +93,8 @@ fn lumped_disturbance(
         })
         .collect::<Result<_, _>>()?;
     let w = rec.columns.len();
-    let mut plant = AttitudePlant::new(inertia, AttitudeState::default(), 1e-3)
-        .map_err(|e| CosimError::Wiring(e.to_string()))?;
+    let mut plant =
+        AttitudePlant::new(inertia, AttitudeState::default(), 1e-3).map_err(|e| CosimError::Wiring(e.to_string()))?;
     Ok(rec
         .data
         .chunks_exact(w)

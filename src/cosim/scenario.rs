@@ -48,9 +48,7 @@ impl SignalSpec {
     /// The model signal, with amplitudes and values multiplied by `scale` (e.g. deg → rad).
     fn to_signal(&self, scale: f64) -> Signal {
         match *self {
-            SignalSpec::Constant { value } => Signal::Constant {
-                value: value * scale,
-            },
+            SignalSpec::Constant { value } => Signal::Constant { value: value * scale },
             SignalSpec::Sine {
                 amplitude,
                 omega,
@@ -67,11 +65,7 @@ impl SignalSpec {
                 omega,
                 offset,
             } => Signal::cos(amplitude * scale, omega, offset * scale),
-            SignalSpec::Step {
-                time,
-                initial,
-                r#final,
-            } => Signal::Step {
+            SignalSpec::Step { time, initial, r#final } => Signal::Step {
                 time,
                 initial: initial * scale,
                 r#final: r#final * scale,
@@ -220,11 +214,7 @@ fn both_units() -> Vec<GainUnitsSpec> {
 
 /// 1-based line of byte offset `pos` in `text`.
 fn line_of(text: &str, pos: usize) -> usize {
-    text[..pos.min(text.len())]
-        .bytes()
-        .filter(|b| *b == b'\n')
-        .count()
-        + 1
+    text[..pos.min(text.len())].bytes().filter(|b| *b == b'\n').count() + 1
 }
 
 impl Scenario {
@@ -266,13 +256,12 @@ impl Scenario {
         positive("step", &scn.step)?;
         if scn.gain_units.is_empty() {
             return Err(err(
-                "field `gain_units` must list at least one of \"rad\", \"deg\"".into(),
+                "field `gain_units` must list at least one of \"rad\", \"deg\"".into()
             ));
         }
         if scn.controller.contains_key("gain_units") {
             return Err(err(
-                "set the gain units with the top-level field `gain_units`, not in [controller]"
-                    .into(),
+                "set the gain units with the top-level field `gain_units`, not in [controller]".into(),
             ));
         }
         Ok(scn)
@@ -280,6 +269,11 @@ impl Scenario {
 
     pub fn duration(&self) -> f64 {
         *self.duration.get_ref()
+    }
+
+    /// Overrides the run length (e.g. a shorter run in a test).
+    pub fn set_duration(&mut self, duration: f64) {
+        self.duration = Spanned::new(0..0, duration);
     }
 
     pub fn step(&self) -> f64 {
@@ -315,9 +309,7 @@ impl Scenario {
             DisturbanceSpec::Signals { x, y, z } => {
                 Disturbance::Signals([x.to_signal(1.0), y.to_signal(1.0), z.to_signal(1.0)])
             }
-            DisturbanceSpec::Csv { path } => {
-                Disturbance::Table(TimeTable::read(&self.relative(path))?)
-            }
+            DisturbanceSpec::Csv { path } => Disturbance::Table(TimeTable::read(&self.relative(path))?),
         })
     }
 
@@ -395,15 +387,12 @@ impl TimeTable {
             let rec = rec.map_err(|e| err(format!("line {line}: {e}")))?;
             let num = |j: usize| -> Result<f64, CosimError> {
                 let s = rec.get(idx[j]).unwrap_or("").trim();
-                s.parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| {
-                        err(format!(
-                            "line {line}: `{}` = {s:?} is not a finite number",
-                            &headers[idx[j]]
-                        ))
-                    })
+                s.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+                    err(format!(
+                        "line {line}: `{}` = {s:?} is not a finite number",
+                        &headers[idx[j]]
+                    ))
+                })
             };
             let time = num(0)?;
             if t.last().is_some_and(|last| time <= *last) {
@@ -453,17 +442,12 @@ const TORQUES: [&str; 3] = ["M_x", "M_y", "M_z"];
 const DISTURBANCES: [&str; 3] = ["D_x", "D_y", "D_z"];
 /// Controller outputs recorded besides M.
 const DIAGNOSTICS: [&str; 12] = [
-    "G_hat_1", "G_hat_2", "G_hat_3", "s_1", "s_2", "s_3", "e_1", "e_2", "e_3", "tau_1", "tau_2",
-    "tau_3",
+    "G_hat_1", "G_hat_2", "G_hat_3", "s_1", "s_2", "s_3", "e_1", "e_2", "e_3", "tau_1", "tau_2", "tau_3",
 ];
 
 /// Loads both FMUs, sets the parameters and wires the canonical closed loop of design.md §3.
 /// External signals, in order: the 9 command values of [`COMMANDS`], then D_x, D_y, D_z.
-pub fn build_master(
-    scn: &Scenario,
-    fmu_dir: &Path,
-    units: GainUnitsSpec,
-) -> Result<Master, CosimError> {
+pub fn build_master(scn: &Scenario, fmu_dir: &Path, units: GainUnitsSpec) -> Result<Master, CosimError> {
     let (plant_path, ctrl_path) = scn.fmu_paths(fmu_dir);
     let mut m = Master::new();
     m.add(Slave::load(&plant_path, PLANT)?);
@@ -483,19 +467,9 @@ pub fn build_master(
     for (i, name) in MEASUREMENTS.iter().enumerate() {
         let std = noise
             .as_ref()
-            .map_or(0.0, |n| {
-                if i < 3 {
-                    n.attitude_std_deg
-                } else {
-                    n.rate_std_deg_s
-                }
-            })
+            .map_or(0.0, |n| if i < 3 { n.attitude_std_deg } else { n.rate_std_deg_s })
             .to_radians();
-        m.connect_noisy(
-            &format!("{PLANT}.{name}"),
-            &format!("{CONTROLLER}.{name}"),
-            std,
-        )?;
+        m.connect_noisy(&format!("{PLANT}.{name}"), &format!("{CONTROLLER}.{name}"), std)?;
     }
     for name in COMMANDS {
         m.external(&format!("{CONTROLLER}.{name}"))?;
@@ -525,10 +499,7 @@ pub fn build_master(
 }
 
 /// Fills the external signals of [`build_master`] at time t.
-pub fn externals<'a>(
-    command: &'a Signal3,
-    disturbance: &'a Disturbance,
-) -> impl FnMut(f64, &mut [f64]) + 'a {
+pub fn externals<'a>(command: &'a Signal3, disturbance: &'a Disturbance) -> impl FnMut(f64, &mut [f64]) + 'a {
     move |t, out| {
         let c = command_at(command, t);
         for i in 0..3 {

@@ -71,9 +71,7 @@ impl Slave {
                 )
             })
             .collect();
-        let instance = import
-            .instantiate_cs(instance_name, false, false)
-            .map_err(load_err)?;
+        let instance = import.instantiate_cs(instance_name, false, false).map_err(load_err)?;
         Ok(Self {
             instance,
             _import: import,
@@ -88,12 +86,10 @@ impl Slave {
 
     /// The variable called `name`.
     pub fn var(&self, name: &str) -> Result<&VarInfo, CosimError> {
-        self.vars
-            .get(name)
-            .ok_or_else(|| CosimError::UnknownVariable {
-                fmu: self.name.clone(),
-                name: name.into(),
-            })
+        self.vars.get(name).ok_or_else(|| CosimError::UnknownVariable {
+            fmu: self.name.clone(),
+            name: name.into(),
+        })
     }
 
     /// The value reference of the Real variable `name`.
@@ -132,16 +128,12 @@ impl Slave {
         match v.kind {
             Kind::Real => self.set_real(&[v.value_reference], &[value], 0.0),
             Kind::Integer if value.fract() == 0.0 && value.abs() <= i32::MAX as f64 => {
-                let r = self
-                    .instance
-                    .set_integer(&[v.value_reference], &[value as i32]);
+                let r = self.instance.set_integer(&[v.value_reference], &[value as i32]);
                 r.map(|_| ()).map_err(self.fmi("fmi2SetInteger", 0.0))
             }
             Kind::Integer => Err(bad("a whole number")),
             Kind::Boolean if value == 0.0 || value == 1.0 => {
-                let r = self
-                    .instance
-                    .set_boolean(&[v.value_reference], &[value as i32]);
+                let r = self.instance.set_boolean(&[v.value_reference], &[value as i32]);
                 r.map(|_| ()).map_err(self.fmi("fmi2SetBoolean", 0.0))
             }
             Kind::Boolean => Err(bad("0 or 1")),

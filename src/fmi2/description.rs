@@ -112,9 +112,7 @@ impl Xml {
     }
 
     fn close(&mut self, tag: &str) {
-        self.w
-            .write_event(Event::End(BytesEnd::new(tag)))
-            .expect(WRITE);
+        self.w.write_event(Event::End(BytesEnd::new(tag))).expect(WRITE);
     }
 }
 
@@ -192,15 +190,11 @@ fn write_unit_definitions<M>(x: &mut Xml, vars: &[Variable<M>]) {
     for u in units {
         let info = unit_info(u);
         x.open("Unit", &[("name", info.name)]);
-        let exps: Vec<(&str, String)> =
-            info.base.iter().map(|(k, e)| (*k, e.to_string())).collect();
+        let exps: Vec<(&str, String)> = info.base.iter().map(|(k, e)| (*k, e.to_string())).collect();
         let attrs: Vec<(&str, &str)> = exps.iter().map(|(k, e)| (*k, e.as_str())).collect();
         x.empty("BaseUnit", &attrs);
         if let Some(d) = info.display {
-            x.empty(
-                "DisplayUnit",
-                &[("name", d.name), ("factor", &real(d.factor))],
-            );
+            x.empty("DisplayUnit", &[("name", d.name), ("factor", &real(d.factor))]);
         }
         x.close("Unit");
     }
@@ -319,9 +313,7 @@ fn write_model_structure<M>(x: &mut Xml, vars: &[Variable<M>], direct_feedthroug
         }
         x.close("Outputs");
     }
-    let initial_unknowns: Vec<usize> = (0..vars.len())
-        .filter(|i| is_initial_unknown(&vars[*i]))
-        .collect();
+    let initial_unknowns: Vec<usize> = (0..vars.len()).filter(|i| is_initial_unknown(&vars[*i])).collect();
     if !initial_unknowns.is_empty() {
         x.open("InitialUnknowns", &[]);
         for i in initial_unknowns {
@@ -335,10 +327,7 @@ fn write_model_structure<M>(x: &mut Xml, vars: &[Variable<M>], direct_feedthroug
 /// Spec 2.2.8 `<InitialUnknowns>` (no continuous states are exposed in Co-Simulation here).
 fn is_initial_unknown<M>(v: &Variable<M>) -> bool {
     match v.causality {
-        Causality::Output => matches!(
-            effective_initial(v),
-            Some(Initial::Approx | Initial::Calculated)
-        ),
+        Causality::Output => matches!(effective_initial(v), Some(Initial::Approx | Initial::Calculated)),
         Causality::CalculatedParameter => true,
         _ => false,
     }

@@ -95,11 +95,7 @@ impl<M: CoSimModel> Snapshot<M> {
             ));
         }
         let body_end = bytes.len() - 4;
-        let stored_crc = u32::from_le_bytes(
-            bytes[body_end..]
-                .try_into()
-                .map_err(|_| "truncated FMU state")?,
-        );
+        let stored_crc = u32::from_le_bytes(bytes[body_end..].try_into().map_err(|_| "truncated FMU state")?);
         let crc = crc32fast::hash(&bytes[..body_end]);
         if crc != stored_crc {
             return Err(format!(
@@ -119,8 +115,8 @@ impl<M: CoSimModel> Snapshot<M> {
             ));
         }
         let payload = &bytes[r.pos..body_end];
-        let ((rt, model), rest): ((RuntimeState, M), &[u8]) = postcard::take_from_bytes(payload)
-            .map_err(|e| format!("corrupted FMU state payload: {e}"))?;
+        let ((rt, model), rest): ((RuntimeState, M), &[u8]) =
+            postcard::take_from_bytes(payload).map_err(|e| format!("corrupted FMU state payload: {e}"))?;
         if !rest.is_empty() {
             return Err(format!(
                 "corrupted FMU state payload: {} unexpected trailing bytes",
@@ -169,7 +165,6 @@ impl<'a> Reader<'a> {
     fn string(&mut self) -> Result<String, String> {
         let len = u16::from_le_bytes(self.array()?) as usize;
         let s = self.take(len)?;
-        String::from_utf8(s.to_vec())
-            .map_err(|_| "corrupted FMU state: header string is not UTF-8".to_owned())
+        String::from_utf8(s.to_vec()).map_err(|_| "corrupted FMU state: header string is not UTF-8".to_owned())
     }
 }

@@ -14,8 +14,8 @@
 use std::ffi::CString;
 
 use fmi_sys::fmi2::{
-    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard,
-    fmi2Status_fmi2Error, fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
+    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error,
+    fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
 };
 
 /// One log category declared in `<LogCategories>`.
@@ -97,10 +97,7 @@ pub const LOG_ALL_DESCRIPTION: &str = "All of the above";
 
 /// Every category `fmi2SetDebugLogging` accepts, as (name, description), in XML order.
 pub fn declared_categories() -> Vec<(&'static str, &'static str)> {
-    let mut v: Vec<_> = Category::ALL
-        .iter()
-        .map(|c| (c.name(), c.description()))
-        .collect();
+    let mut v: Vec<_> = Category::ALL.iter().map(|c| (c.name(), c.description())).collect();
     v.push((LOG_ALL, LOG_ALL_DESCRIPTION));
     v
 }
@@ -110,10 +107,7 @@ pub fn parse_category(name: &str) -> Option<Vec<Category>> {
     if name == LOG_ALL {
         return Some(Category::ALL.to_vec());
     }
-    Category::ALL
-        .iter()
-        .find(|c| c.name() == name)
-        .map(|c| vec![*c])
+    Category::ALL.iter().find(|c| c.name() == name).map(|c| vec![*c])
 }
 
 /// Makes `message` safe to pass as a printf format string with no arguments.
@@ -224,10 +218,7 @@ mod tests {
 
     #[test]
     fn percent_is_escaped_and_nul_replaced() {
-        assert_eq!(
-            escape_message("100% %s\0x").to_str().ok(),
-            Some("100%% %%s\\0x")
-        );
+        assert_eq!(escape_message("100% %s\0x").to_str().ok(), Some("100%% %%s\\0x"));
     }
 
     #[test]

@@ -48,9 +48,7 @@ pub const fn allowed_initials(c: Causality, v: Variability) -> Option<&'static [
         // (B) parameters
         (C::Parameter, V::Fixed | V::Tunable) => Some(&[Initial::Exact]),
         // (C) calculated parameters and parameter-like locals
-        (C::CalculatedParameter | C::Local, V::Fixed | V::Tunable) => {
-            Some(&[Initial::Calculated, Initial::Approx])
-        }
+        (C::CalculatedParameter | C::Local, V::Fixed | V::Tunable) => Some(&[Initial::Calculated, Initial::Approx]),
         // (D) inputs: no initial attribute
         (C::Input, V::Discrete | V::Continuous) => Some(&[]),
         // (E) outputs and locals that change over time
@@ -63,25 +61,19 @@ pub const fn allowed_initials(c: Causality, v: Variability) -> Option<&'static [
 
 /// The `initial` that applies to `var` (its own, or the spec default); `None` for inputs.
 pub fn effective_initial<M>(var: &Variable<M>) -> Option<Initial> {
-    var.initial.or_else(|| {
-        allowed_initials(var.causality, var.variability).and_then(|a| a.first().copied())
-    })
+    var.initial
+        .or_else(|| allowed_initials(var.causality, var.variability).and_then(|a| a.first().copied()))
 }
 
 /// Whether the spec requires a start value for `var` (inputs, and `initial` exact or approx).
 pub fn requires_start<M>(var: &Variable<M>) -> bool {
-    var.causality == Causality::Input
-        || matches!(
-            effective_initial(var),
-            Some(Initial::Exact | Initial::Approx)
-        )
+    var.causality == Causality::Input || matches!(effective_initial(var), Some(Initial::Exact | Initial::Approx))
 }
 
 /// Whether a master may ever set `var` (and so whether its table row must have a setter):
 /// parameters and inputs.
 pub fn is_settable<M>(var: &Variable<M>) -> bool {
-    matches!(var.causality, Causality::Parameter | Causality::Input)
-        && var.variability != Variability::Constant
+    matches!(var.causality, Causality::Parameter | Causality::Input) && var.variability != Variability::Constant
 }
 
 /// The FMI type name of a variable's accessor ("Real", "Integer", "Boolean").
@@ -119,10 +111,7 @@ mod tests {
     fn spec_table_cases() {
         use Causality as C;
         use Variability as V;
-        assert_eq!(
-            allowed_initials(C::Parameter, V::Fixed),
-            Some(&[Initial::Exact][..])
-        );
+        assert_eq!(allowed_initials(C::Parameter, V::Fixed), Some(&[Initial::Exact][..]));
         assert_eq!(allowed_initials(C::Input, V::Continuous), Some(&[][..]));
         assert_eq!(allowed_initials(C::Input, V::Fixed), None);
         assert_eq!(allowed_initials(C::Parameter, V::Constant), None);

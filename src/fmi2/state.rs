@@ -199,11 +199,7 @@ mod tests {
     #[test]
     fn do_step_only_in_step_complete() {
         for p in Phase::ALL {
-            assert_eq!(
-                Func::DoStep.is_allowed_in(p),
-                p == Phase::StepComplete,
-                "{p:?}"
-            );
+            assert_eq!(Func::DoStep.is_allowed_in(p), p == Phase::StepComplete, "{p:?}");
         }
     }
 
@@ -223,26 +219,16 @@ mod tests {
         .collect();
         assert_eq!(
             allowed,
-            vec![
-                Func::Reset,
-                Func::FreeInstance,
-                Func::GetReal,
-                Func::SetFMUstate
-            ]
+            vec![Func::Reset, Func::FreeInstance, Func::GetReal, Func::SetFMUstate]
         );
     }
 
     #[test]
     fn fatal_allows_only_free_instance() {
-        let n = [
-            Func::FreeInstance,
-            Func::Reset,
-            Func::GetReal,
-            Func::SetFMUstate,
-        ]
-        .iter()
-        .filter(|f| f.is_allowed_in(Phase::Fatal))
-        .count();
+        let n = [Func::FreeInstance, Func::Reset, Func::GetReal, Func::SetFMUstate]
+            .iter()
+            .filter(|f| f.is_allowed_in(Phase::Fatal))
+            .count();
         assert_eq!(n, 1);
         assert!(Func::FreeInstance.is_allowed_in(Phase::Fatal));
     }

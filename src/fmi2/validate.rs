@@ -8,8 +8,8 @@ use std::collections::{HashMap, HashSet};
 
 use super::model::{Access, CoSimModel, Start, Variable};
 use super::rules::{
-    allowed_initials, causality_name, has_setter, initial_name, is_settable, requires_start,
-    start_type_name, type_name, variability_name,
+    allowed_initials, causality_name, has_setter, initial_name, is_settable, requires_start, start_type_name,
+    type_name, variability_name,
 };
 
 /// Checks the whole model: its constants and its variable table.
@@ -29,20 +29,12 @@ pub fn validate_model<M: CoSimModel>() -> Result<(), Vec<String>> {
     if M::GUID.trim().is_empty() {
         errors.push("GUID is empty".to_owned());
     }
-    let (t0, t1, h) = (
-        M::DEFAULT_START_TIME,
-        M::DEFAULT_STOP_TIME,
-        M::DEFAULT_STEP_SIZE,
-    );
+    let (t0, t1, h) = (M::DEFAULT_START_TIME, M::DEFAULT_STOP_TIME, M::DEFAULT_STEP_SIZE);
     if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
-        errors.push(format!(
-            "DefaultExperiment: need finite start {t0} < stop {t1}"
-        ));
+        errors.push(format!("DefaultExperiment: need finite start {t0} < stop {t1}"));
     }
     if !(h.is_finite() && h > 0.0) {
-        errors.push(format!(
-            "DefaultExperiment: step size {h} must be finite and > 0"
-        ));
+        errors.push(format!("DefaultExperiment: step size {h} must be finite and > 0"));
     }
     if errors.is_empty() {
         Ok(())
@@ -62,10 +54,7 @@ pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
     for var in vars {
         let mut err = |msg: String| errors.push(format!("variable '{}': {msg}", var.name));
         if !is_structured_name(var.name) {
-            err(
-                "name is not a valid structured name (variableNamingConvention=\"structured\")"
-                    .into(),
-            );
+            err("name is not a valid structured name (variableNamingConvention=\"structured\")".into());
         }
         if !names.insert(var.name) {
             err("duplicate name".into());
@@ -85,10 +74,7 @@ pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
             err(if settable {
                 format!("causality {} needs a setter", causality_name(var.causality))
             } else {
-                format!(
-                    "causality {} must not have a setter",
-                    causality_name(var.causality)
-                )
+                format!("causality {} must not have a setter", causality_name(var.causality))
             });
         }
     }
@@ -101,14 +87,9 @@ pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
 
 /// Causality × variability legal, and `initial` one of the allowed values for it.
 fn check_combination<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
-    let (c, v) = (
-        causality_name(var.causality),
-        variability_name(var.variability),
-    );
+    let (c, v) = (causality_name(var.causality), variability_name(var.variability));
     match allowed_initials(var.causality, var.variability) {
-        None => err(format!(
-            "causality {c} with variability {v} is not allowed by FMI 2.0"
-        )),
+        None => err(format!("causality {c} with variability {v} is not allowed by FMI 2.0")),
         Some(allowed) => {
             if let Some(initial) = var.initial {
                 if !allowed.contains(&initial) {
@@ -148,10 +129,7 @@ fn check_start<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
             err(format!("start value {x} is not finite"));
         }
         if var.min.is_some_and(|m| x < m) || var.max.is_some_and(|m| x > m) {
-            err(format!(
-                "start value {x} is outside [{:?}, {:?}]",
-                var.min, var.max
-            ));
+            err(format!("start value {x} is outside [{:?}, {:?}]", var.min, var.max));
         }
     }
 }
@@ -177,9 +155,7 @@ fn check_real_attributes<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
 /// A C identifier: `[A-Za-z_][A-Za-z0-9_]*`.
 fn is_c_identifier(s: &str) -> bool {
     let mut chars = s.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 

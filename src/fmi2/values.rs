@@ -76,11 +76,7 @@ impl VarIndex {
 }
 
 /// Resolves `vr` as a `ty` variable, or explains why it is not one.
-pub fn resolve<M: CoSimModel>(
-    index: &VarIndex,
-    ty: VarType,
-    vr: u32,
-) -> Result<&'static Variable<M>, String> {
+pub fn resolve<M: CoSimModel>(index: &VarIndex, ty: VarType, vr: u32) -> Result<&'static Variable<M>, String> {
     let vars = M::variables();
     if let Some(i) = index.find(ty, vr) {
         return Ok(&vars[i]);
@@ -123,9 +119,7 @@ pub fn check_settable<M>(var: &Variable<M>, phase: Phase) -> Result<(), String> 
     }
     let ok = match phase {
         Phase::Instantiated | Phase::InitializationMode => true,
-        Phase::StepComplete => {
-            var.causality == Causality::Input || var.variability == Variability::Tunable
-        }
+        Phase::StepComplete => var.causality == Causality::Input || var.variability == Variability::Tunable,
         _ => false,
     };
     if ok {
@@ -141,10 +135,7 @@ pub fn check_settable<M>(var: &Variable<M>, phase: Phase) -> Result<(), String> 
 /// Checks a Real value against finiteness and the variable's bounds.
 pub fn check_real<M>(var: &Variable<M>, x: f64) -> Result<(), String> {
     if !x.is_finite() {
-        return Err(format!(
-            "'{}' = {x} rejected: value is not finite",
-            var.name
-        ));
+        return Err(format!("'{}' = {x} rejected: value is not finite", var.name));
     }
     if let Some(min) = var.min.filter(|m| x < *m) {
         return Err(format!("'{}' = {x} rejected: below min {min}", var.name));

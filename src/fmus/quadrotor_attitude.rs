@@ -56,51 +56,215 @@ type Q = QuadrotorAttitude;
 
 static VARIABLES: [Variable<Q>; 25] = [
     // Outputs: Θ and Ω of eq. (1).
-    output("phi", 0, RAD, "Roll angle phi, Theta_1 of eq. (1)", |m| m.outputs.attitude.x),
-    output("theta", 1, RAD, "Pitch angle theta, Theta_2 of eq. (1)", |m| m.outputs.attitude.y),
-    output("psi", 2, RAD, "Yaw angle psi, Theta_3 of eq. (1)", |m| m.outputs.attitude.z),
-    output("p", 3, RAD_S, "Body roll rate p, Omega_1 of eq. (1)", |m| m.outputs.omega.x),
-    output("q", 4, RAD_S, "Body pitch rate q, Omega_2 of eq. (1)", |m| m.outputs.omega.y),
-    output("r", 5, RAD_S, "Body yaw rate r, Omega_3 of eq. (1)", |m| m.outputs.omega.z),
+    output("phi", 0, RAD, "Roll angle phi, Theta_1 of eq. (1)", |m| {
+        m.outputs.attitude.x
+    }),
+    output("theta", 1, RAD, "Pitch angle theta, Theta_2 of eq. (1)", |m| {
+        m.outputs.attitude.y
+    }),
+    output("psi", 2, RAD, "Yaw angle psi, Theta_3 of eq. (1)", |m| {
+        m.outputs.attitude.z
+    }),
+    output("p", 3, RAD_S, "Body roll rate p, Omega_1 of eq. (1)", |m| {
+        m.outputs.omega.x
+    }),
+    output("q", 4, RAD_S, "Body pitch rate q, Omega_2 of eq. (1)", |m| {
+        m.outputs.omega.y
+    }),
+    output("r", 5, RAD_S, "Body yaw rate r, Omega_3 of eq. (1)", |m| {
+        m.outputs.omega.z
+    }),
     // Inputs: M and D of eq. (1), body frame.
-    input("M_x", 10, 0.0, NM, "Control torque M_1 about body x, eq. (1)", |m| m.m[0], |m, v| m.m[0] = v),
-    input("M_y", 11, 0.0, NM, "Control torque M_2 about body y, eq. (1)", |m| m.m[1], |m, v| m.m[1] = v),
-    input("M_z", 12, 0.0, NM, "Control torque M_3 about body z, eq. (1)", |m| m.m[2], |m, v| m.m[2] = v),
-    input("D_x", 13, 0.0, NM, "Disturbance torque D_1 about body x, eq. (1)", |m| m.d[0], |m, v| m.d[0] = v),
-    input("D_y", 14, 0.0, NM, "Disturbance torque D_2 about body y, eq. (1)", |m| m.d[1], |m, v| m.d[1] = v),
-    input("D_z", 15, 0.0, NM, "Disturbance torque D_3 about body z, eq. (1)", |m| m.d[2], |m, v| m.d[2] = v),
+    input(
+        "M_x",
+        10,
+        0.0,
+        NM,
+        "Control torque M_1 about body x, eq. (1)",
+        |m| m.m[0],
+        |m, v| m.m[0] = v,
+    ),
+    input(
+        "M_y",
+        11,
+        0.0,
+        NM,
+        "Control torque M_2 about body y, eq. (1)",
+        |m| m.m[1],
+        |m, v| m.m[1] = v,
+    ),
+    input(
+        "M_z",
+        12,
+        0.0,
+        NM,
+        "Control torque M_3 about body z, eq. (1)",
+        |m| m.m[2],
+        |m, v| m.m[2] = v,
+    ),
+    input(
+        "D_x",
+        13,
+        0.0,
+        NM,
+        "Disturbance torque D_1 about body x, eq. (1)",
+        |m| m.d[0],
+        |m, v| m.d[0] = v,
+    ),
+    input(
+        "D_y",
+        14,
+        0.0,
+        NM,
+        "Disturbance torque D_2 about body y, eq. (1)",
+        |m| m.d[1],
+        |m, v| m.d[1] = v,
+    ),
+    input(
+        "D_z",
+        15,
+        0.0,
+        NM,
+        "Disturbance torque D_3 about body z, eq. (1)",
+        |m| m.d[2],
+        |m, v| m.d[2] = v,
+    ),
     // Parameters: true inertia I = I* + Delta I (Section IV-A: I* = diag(0.23, 0.21, 0.39), Delta I =
     // diag(0.032, -0.032, 0.096)) and the initial state.
     bounded(
-        parameter("I_xx", 100, 0.262, KGM2, "True inertia I_xx = I*_x + Delta I_x (Section IV-A)", |m| m.inertia[0], |m, v| m.inertia[0] = v),
+        parameter(
+            "I_xx",
+            100,
+            0.262,
+            KGM2,
+            "True inertia I_xx = I*_x + Delta I_x (Section IV-A)",
+            |m| m.inertia[0],
+            |m, v| m.inertia[0] = v,
+        ),
         Some(0.0),
         None,
     ),
     bounded(
-        parameter("I_yy", 101, 0.178, KGM2, "True inertia I_yy = I*_y + Delta I_y (Section IV-A)", |m| m.inertia[1], |m, v| m.inertia[1] = v),
+        parameter(
+            "I_yy",
+            101,
+            0.178,
+            KGM2,
+            "True inertia I_yy = I*_y + Delta I_y (Section IV-A)",
+            |m| m.inertia[1],
+            |m, v| m.inertia[1] = v,
+        ),
         Some(0.0),
         None,
     ),
     bounded(
-        parameter("I_zz", 102, 0.486, KGM2, "True inertia I_zz = I*_z + Delta I_z (Section IV-A)", |m| m.inertia[2], |m, v| m.inertia[2] = v),
+        parameter(
+            "I_zz",
+            102,
+            0.486,
+            KGM2,
+            "True inertia I_zz = I*_z + Delta I_z (Section IV-A)",
+            |m| m.inertia[2],
+            |m, v| m.inertia[2] = v,
+        ),
         Some(0.0),
         None,
     ),
-    parameter("I_xy", 103, 0.0, KGM2, "Product of inertia I_xy of the true inertia I (0: principal axes)", |m| m.inertia[3], |m, v| m.inertia[3] = v),
-    parameter("I_xz", 104, 0.0, KGM2, "Product of inertia I_xz of the true inertia I (0: principal axes)", |m| m.inertia[4], |m, v| m.inertia[4] = v),
-    parameter("I_yz", 105, 0.0, KGM2, "Product of inertia I_yz of the true inertia I (0: principal axes)", |m| m.inertia[5], |m, v| m.inertia[5] = v),
-    parameter("phi_0", 110, 0.087_266_462_599_716_48, RAD, "Initial roll angle phi(0), Theta(0) of Section IV-A (5 deg)", |m| m.attitude_0[0], |m, v| m.attitude_0[0] = v),
+    parameter(
+        "I_xy",
+        103,
+        0.0,
+        KGM2,
+        "Product of inertia I_xy of the true inertia I (0: principal axes)",
+        |m| m.inertia[3],
+        |m, v| m.inertia[3] = v,
+    ),
+    parameter(
+        "I_xz",
+        104,
+        0.0,
+        KGM2,
+        "Product of inertia I_xz of the true inertia I (0: principal axes)",
+        |m| m.inertia[4],
+        |m, v| m.inertia[4] = v,
+    ),
+    parameter(
+        "I_yz",
+        105,
+        0.0,
+        KGM2,
+        "Product of inertia I_yz of the true inertia I (0: principal axes)",
+        |m| m.inertia[5],
+        |m, v| m.inertia[5] = v,
+    ),
+    parameter(
+        "phi_0",
+        110,
+        0.087_266_462_599_716_48,
+        RAD,
+        "Initial roll angle phi(0), Theta(0) of Section IV-A (5 deg)",
+        |m| m.attitude_0[0],
+        |m, v| m.attitude_0[0] = v,
+    ),
     bounded(
-        parameter("theta_0", 111, 0.087_266_462_599_716_48, RAD, "Initial pitch angle theta(0), Theta(0) of Section IV-A (5 deg); |theta| < 89 deg", |m| m.attitude_0[1], |m, v| m.attitude_0[1] = v),
+        parameter(
+            "theta_0",
+            111,
+            0.087_266_462_599_716_48,
+            RAD,
+            "Initial pitch angle theta(0), Theta(0) of Section IV-A (5 deg); |theta| < 89 deg",
+            |m| m.attitude_0[1],
+            |m, v| m.attitude_0[1] = v,
+        ),
         Some(-THETA_LIMIT),
         Some(THETA_LIMIT),
     ),
-    parameter("psi_0", 112, 0.610_865_238_198_015_3, RAD, "Initial yaw angle psi(0), Theta(0) of Section IV-A (35 deg)", |m| m.attitude_0[2], |m, v| m.attitude_0[2] = v),
-    parameter("p_0", 113, 0.0, RAD_S, "Initial body rate p(0), Omega(0) of Section IV-A", |m| m.omega_0[0], |m, v| m.omega_0[0] = v),
-    parameter("q_0", 114, 0.0, RAD_S, "Initial body rate q(0), Omega(0) of Section IV-A", |m| m.omega_0[1], |m, v| m.omega_0[1] = v),
-    parameter("r_0", 115, 0.0, RAD_S, "Initial body rate r(0), Omega(0) of Section IV-A", |m| m.omega_0[2], |m, v| m.omega_0[2] = v),
+    parameter(
+        "psi_0",
+        112,
+        0.610_865_238_198_015_3,
+        RAD,
+        "Initial yaw angle psi(0), Theta(0) of Section IV-A (35 deg)",
+        |m| m.attitude_0[2],
+        |m, v| m.attitude_0[2] = v,
+    ),
+    parameter(
+        "p_0",
+        113,
+        0.0,
+        RAD_S,
+        "Initial body rate p(0), Omega(0) of Section IV-A",
+        |m| m.omega_0[0],
+        |m, v| m.omega_0[0] = v,
+    ),
+    parameter(
+        "q_0",
+        114,
+        0.0,
+        RAD_S,
+        "Initial body rate q(0), Omega(0) of Section IV-A",
+        |m| m.omega_0[1],
+        |m, v| m.omega_0[1] = v,
+    ),
+    parameter(
+        "r_0",
+        115,
+        0.0,
+        RAD_S,
+        "Initial body rate r(0), Omega(0) of Section IV-A",
+        |m| m.omega_0[2],
+        |m, v| m.omega_0[2] = v,
+    ),
     bounded(
-        parameter("h_max", 120, 1e-3, Some(Unit::S), "Largest internal RK4 substep; a communication step h is split into ceil(h/h_max) equal substeps", |m| m.h_max, |m, v| m.h_max = v),
+        parameter(
+            "h_max",
+            120,
+            1e-3,
+            Some(Unit::S),
+            "Largest internal RK4 substep; a communication step h is split into ceil(h/h_max) equal substeps",
+            |m| m.h_max,
+            |m, v| m.h_max = v,
+        ),
         Some(0.0),
         None,
     ),
@@ -118,8 +282,8 @@ impl CoSimModel for QuadrotorAttitude {
     }
 
     fn exit_initialization(&mut self) -> Result<Warnings, ModelError> {
-        let plant = AttitudePlant::new(self.inertia_matrix(), self.initial_state(), self.h_max)
-            .map_err(|e| match e {
+        let plant =
+            AttitudePlant::new(self.inertia_matrix(), self.initial_state(), self.h_max).map_err(|e| match e {
                 PlantError::Param(p) => ModelError::Error(format!("invalid parameter: {p}")),
                 other => ModelError::Error(format!("invalid initial state: {other}")),
             })?;

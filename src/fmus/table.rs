@@ -24,10 +24,7 @@ pub const fn parameter<M>(
         unit,
         min: None,
         max: None,
-        access: Access::Real {
-            get,
-            set: Some(set),
-        },
+        access: Access::Real { get, set: Some(set) },
     }
 }
 
@@ -51,10 +48,7 @@ pub const fn integer_parameter<M>(
         unit: None,
         min: None,
         max: None,
-        access: Access::Integer {
-            get,
-            set: Some(set),
-        },
+        access: Access::Integer { get, set: Some(set) },
     }
 }
 
@@ -79,10 +73,7 @@ pub const fn input<M>(
         unit,
         min: None,
         max: None,
-        access: Access::Real {
-            get,
-            set: Some(set),
-        },
+        access: Access::Real { get, set: Some(set) },
     }
 }
 

@@ -191,9 +191,7 @@ impl CoSimModel for UsdeSmcController {
             ctrl.reset(&meas);
         }
         // On error the outputs are left as they were and the error is reported to the caller.
-        self.out = ctrl
-            .output(&meas, &cmd)
-            .map_err(|e| ModelError::Error(e.to_string()))?;
+        self.out = ctrl.output(&meas, &cmd).map_err(|e| ModelError::Error(e.to_string()))?;
         Ok(())
     }
 

@@ -26,17 +26,7 @@ pub fn w(phi: f64, theta: f64) -> Matrix3<f64> {
 pub fn w_inv(phi: f64, theta: f64) -> Matrix3<f64> {
     let (sphi, cphi) = phi.sin_cos();
     let (stheta, ctheta) = theta.sin_cos();
-    Matrix3::new(
-        1.0,
-        0.0,
-        -stheta,
-        0.0,
-        cphi,
-        sphi * ctheta,
-        0.0,
-        -sphi,
-        cphi * ctheta,
-    )
+    Matrix3::new(1.0, 0.0, -stheta, 0.0, cphi, sphi * ctheta, 0.0, -sphi, cphi * ctheta)
 }
 
 /// Ẇ = ∂W/∂φ·φ̇ + ∂W/∂θ·θ̇, needed for the true lumped disturbance G = Ẋ₂ − τ of eq. (2).
@@ -118,8 +108,7 @@ mod tests {
     fn w_dot_matches_finite_difference() {
         let (phi, theta, pd, td) = (0.4, -0.3, 0.7, -1.1);
         let dt = 1e-6;
-        let fd =
-            (w(phi + pd * dt, theta + td * dt) - w(phi - pd * dt, theta - td * dt)) / (2.0 * dt);
+        let fd = (w(phi + pd * dt, theta + td * dt) - w(phi - pd * dt, theta - td * dt)) / (2.0 * dt);
         assert_relative_eq!(w_dot(phi, theta, pd, td), fd, epsilon = 1e-8);
     }
 

@@ -133,23 +133,14 @@ mod tests {
         let n = 1000; // 10 s
         let t: Vec<f64> = (0..n).map(|i| i as f64 * h).collect();
         // e = 5° decaying linearly to 0 at t = 1 s then 0; crosses 2° at t = 0.6 s.
-        let e: Vec<f64> = t
-            .iter()
-            .map(|t| (5.0 * (1.0 - t).max(0.0)).to_radians())
-            .collect();
+        let e: Vec<f64> = t.iter().map(|t| (5.0 * (1.0 - t).max(0.0)).to_radians()).collect();
         // M alternates ±1 → IAU = 10, mean 0 → IADU = 10, TV = 2·(n − 1).
-        let m: Vec<f64> = (0..n)
-            .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
-            .collect();
+        let m: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
         let a = axis_metrics(&t, &e, &m, h);
         assert!((a.iau - 10.0).abs() < 1e-9);
         assert!((a.iadu - 10.0).abs() < 1e-9);
         assert!((a.tv - 2.0 * (n - 1) as f64).abs() < 1e-9);
-        assert!(
-            (a.conv_time.unwrap() - 0.61).abs() < 1e-9,
-            "{:?}",
-            a.conv_time
-        );
+        assert!((a.conv_time.unwrap() - 0.61).abs() < 1e-9, "{:?}", a.conv_time);
         assert_eq!(a.std_ss, 0.0);
         assert!(a.std_all > 0.5);
         // Constant M = 2 has IAU 2·10 and no deviation from its mean.

@@ -96,26 +96,16 @@ mod tests {
                 value: 0.0
             })
         );
-        assert!(matches!(
-            positive("mu_1", f64::NAN),
-            Err(ParamError::NotFinite { .. })
-        ));
+        assert!(matches!(positive("mu_1", f64::NAN), Err(ParamError::NotFinite { .. })));
         assert_eq!(non_negative("k1_2", 0.0), Ok(0.0));
-        assert!(matches!(
-            non_negative("k1_2", -1.0),
-            Err(ParamError::Negative { .. })
-        ));
+        assert!(matches!(non_negative("k1_2", -1.0), Err(ParamError::Negative { .. })));
         let msg = non_negative("k2_3", -2.0).unwrap_err().to_string();
         assert!(msg.contains("k2_3") && msg.contains("-2"), "{msg}");
     }
 
     #[test]
     fn inertia_must_be_positive_definite() {
-        assert!(inertia(
-            "I",
-            &Matrix3::from_diagonal(&nalgebra::Vector3::new(0.26, 0.18, 0.49))
-        )
-        .is_ok());
+        assert!(inertia("I", &Matrix3::from_diagonal(&nalgebra::Vector3::new(0.26, 0.18, 0.49))).is_ok());
         let neg = Matrix3::from_diagonal(&nalgebra::Vector3::new(0.26, -0.18, 0.49));
         assert!(matches!(
             inertia("I", &neg),

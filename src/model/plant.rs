@@ -46,11 +46,7 @@ pub struct AttitudePlant {
 
 impl AttitudePlant {
     /// A plant with true inertia `inertia`, starting at `state`, integrating with substeps ≤ `max_substep`.
-    pub fn new(
-        inertia: Matrix3<f64>,
-        state: AttitudeState,
-        max_substep: f64,
-    ) -> Result<Self, PlantError> {
+    pub fn new(inertia: Matrix3<f64>, state: AttitudeState, max_substep: f64) -> Result<Self, PlantError> {
         params::inertia("I", &inertia)?;
         params::positive("h_max", max_substep)?;
         let inertia_inv = inertia
@@ -75,11 +71,7 @@ impl AttitudePlant {
     }
 
     /// Right-hand side of eq. (1) for total torque `torque` = M + D.
-    fn derivative(
-        &self,
-        s: &AttitudeState,
-        torque: &Vector3<f64>,
-    ) -> Result<AttitudeState, PlantError> {
+    fn derivative(&self, s: &AttitudeState, torque: &Vector3<f64>) -> Result<AttitudeState, PlantError> {
         check_gimbal(s.attitude.y)?;
         Ok(AttitudeState {
             attitude: kinematics::euler_rates(&s.attitude, &s.omega),
@@ -95,9 +87,7 @@ impl AttitudePlant {
             return Err(PlantError::InvalidStep { h });
         }
         if m.iter().chain(d.iter()).any(|x| !x.is_finite()) {
-            return Err(PlantError::NotFinite {
-                name: "torque input",
-            });
+            return Err(PlantError::NotFinite { name: "torque input" });
         }
         let torque = m + d;
         let n = (h / self.max_substep).ceil().max(1.0) as usize;
@@ -111,12 +101,7 @@ impl AttitudePlant {
         Ok(())
     }
 
-    fn rk4(
-        &self,
-        s: &AttitudeState,
-        torque: &Vector3<f64>,
-        dt: f64,
-    ) -> Result<AttitudeState, PlantError> {
+    fn rk4(&self, s: &AttitudeState, torque: &Vector3<f64>, dt: f64) -> Result<AttitudeState, PlantError> {
         let add = |a: &AttitudeState, k: &AttitudeState, f: f64| AttitudeState {
             attitude: a.attitude + k.attitude * f,
             omega: a.omega + k.omega * f,
@@ -126,8 +111,7 @@ impl AttitudePlant {
         let k3 = self.derivative(&add(s, &k2, dt / 2.0), torque)?;
         let k4 = self.derivative(&add(s, &k3, dt), torque)?;
         Ok(AttitudeState {
-            attitude: s.attitude
-                + (k1.attitude + 2.0 * k2.attitude + 2.0 * k3.attitude + k4.attitude) * (dt / 6.0),
+            attitude: s.attitude + (k1.attitude + 2.0 * k2.attitude + 2.0 * k3.attitude + k4.attitude) * (dt / 6.0),
             omega: s.omega + (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega) * (dt / 6.0),
         })
     }
@@ -146,12 +130,9 @@ impl AttitudePlant {
         let rates = w * omega;
         let w_dot = kinematics::w_dot(attitude.x, attitude.y, rates.x, rates.y);
         let x2_dot = w_dot * omega + w * self.omega_dot(&omega, &(m + d));
-        let inv_nom =
-            inertia_nominal
-                .try_inverse()
-                .ok_or(ParamError::InertiaNotPositiveDefinite {
-                    name: "I_nom".into(),
-                })?;
+        let inv_nom = inertia_nominal
+            .try_inverse()
+            .ok_or(ParamError::InertiaNotPositiveDefinite { name: "I_nom".into() })?;
         Ok(x2_dot - w * inv_nom * m)
     }
 }
@@ -253,9 +234,7 @@ mod tests {
             omega: Vector3::new(0.0, 1.0, 0.0),
         };
         let mut plant = AttitudePlant::new(paper_inertia(), s0, 1e-3).unwrap();
-        let err = plant
-            .step(0.1, &Vector3::zeros(), &Vector3::zeros())
-            .unwrap_err();
+        let err = plant.step(0.1, &Vector3::zeros(), &Vector3::zeros()).unwrap_err();
         match &err {
             PlantError::GimbalLock { theta_deg, .. } => assert!(*theta_deg > 88.9, "{theta_deg}"),
             e => panic!("expected gimbal lock, got {e:?}"),
@@ -273,9 +252,7 @@ mod tests {
         let bad = Matrix3::from_diagonal(&Vector3::new(0.2, 0.0, 0.3));
         assert!(matches!(
             AttitudePlant::new(bad, s0, 1e-3),
-            Err(PlantError::Param(
-                ParamError::InertiaNotPositiveDefinite { .. }
-            ))
+            Err(PlantError::Param(ParamError::InertiaNotPositiveDefinite { .. }))
         ));
         let mut plant = AttitudePlant::new(paper_inertia(), s0, 1e-3).unwrap();
         assert!(matches!(
@@ -306,10 +283,6 @@ mod tests {
         fwd.step(h, &m, &d).unwrap();
         let x2_dot = (x2(&fwd) - x2(&plant)) / h;
         let tau = kinematics::w(s0.attitude.x, s0.attitude.y) * nominal.try_inverse().unwrap() * m;
-        assert!(
-            (g - (x2_dot - tau)).norm() < 1e-4,
-            "{g} vs {}",
-            x2_dot - tau
-        );
+        assert!((g - (x2_dot - tau)).norm() < 1e-4, "{g} vs {}", x2_dot - tau);
     }
 }

@@ -48,10 +48,7 @@ impl ReachingLaw {
         p: 2.0,
     };
     /// Section III-B's PRL (κ = 3, γ = 0.5).
-    pub const PAPER_PRL: ReachingLaw = ReachingLaw::Prl {
-        kappa: 3.0,
-        gamma: 0.5,
-    };
+    pub const PAPER_PRL: ReachingLaw = ReachingLaw::Prl { kappa: 3.0, gamma: 0.5 };
 
     /// The commanded rate ṡ for the current sliding variable s.
     pub fn s_dot(&self, s: f64) -> f64 {
@@ -100,10 +97,7 @@ mod tests {
     const N: usize = 5000;
 
     fn first_below(trace: &[f64], threshold: f64) -> Option<f64> {
-        trace
-            .iter()
-            .position(|s| s.abs() < threshold)
-            .map(|n| n as f64 * TS)
+        trace.iter().position(|s| s.abs() < threshold).map(|n| n as f64 * TS)
     }
 
     fn sign_changes(trace: &[f64]) -> usize {

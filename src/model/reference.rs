@@ -19,11 +19,7 @@ pub enum Signal {
         phase: f64,
     },
     /// `initial` before `time`, `final` from `time` on (derivatives zero; the jump is not differentiated).
-    Step {
-        time: f64,
-        initial: f64,
-        r#final: f64,
-    },
+    Step { time: f64, initial: f64, r#final: f64 },
 }
 
 impl Signal {
@@ -66,11 +62,7 @@ impl Signal {
                     -amplitude * omega * omega * s,
                 )
             }
-            Signal::Step {
-                time,
-                initial,
-                r#final,
-            } => (if t < time { initial } else { r#final }, 0.0, 0.0),
+            Signal::Step { time, initial, r#final } => (if t < time { initial } else { r#final }, 0.0, 0.0),
         }
     }
 
@@ -96,11 +88,7 @@ pub fn command_at(signals: &Signal3, t: f64) -> Command {
 
 /// The values of three signals at time t.
 pub fn value_at(signals: &Signal3, t: f64) -> Vector3<f64> {
-    Vector3::new(
-        signals[0].value(t),
-        signals[1].value(t),
-        signals[2].value(t),
-    )
+    Vector3::new(signals[0].value(t), signals[1].value(t), signals[2].value(t))
 }
 
 /// Section IV-A's command x₁ᵈ = [10·sin(0.3t), 10·cos(0.3t), 40] deg.

@@ -188,10 +188,7 @@ pub struct UsdeSmc {
 
 impl UsdeSmc {
     /// Validates `params` and initialises the USDE at the first measurement (x₂ᶠ(0) = x₂(0)).
-    pub fn new(
-        params: SmcParams,
-        initial: &AttitudeState,
-    ) -> Result<(Self, Vec<ParamWarning>), ParamError> {
+    pub fn new(params: SmcParams, initial: &AttitudeState) -> Result<(Self, Vec<ParamWarning>), ParamError> {
         let warnings = params.validate()?;
         let x2_0 = if kinematics::cos_theta_ok(initial.attitude.y) {
             kinematics::euler_rates(&initial.attitude, &initial.omega)
@@ -212,11 +209,7 @@ impl UsdeSmc {
 
     /// Evaluates eqs. (18), (9), (20) and M = I*·W⁻¹·τ for the measurement and command at this sample.
     /// Pure: the USDE states are not touched (call [`UsdeSmc::advance`] after the sample).
-    pub fn output(
-        &self,
-        meas: &AttitudeState,
-        cmd: &Command,
-    ) -> Result<ControlOutput, ControlError> {
+    pub fn output(&self, meas: &AttitudeState, cmd: &Command) -> Result<ControlOutput, ControlError> {
         check_finite("attitude", &meas.attitude)?;
         check_finite("body rates", &meas.omega)?;
         check_finite("command", &cmd.x_d)?;
@@ -239,8 +232,7 @@ impl UsdeSmc {
             let mu = self.params.mu[i];
             s[i] = e_dot[i] + mu * e[i];
             let s_c = c * s[i];
-            let tau_c = c * (cmd.x_d_ddot[i] - mu * e_dot[i] - g_hat[i])
-                + self.params.reaching[i].s_dot(s_c)
+            let tau_c = c * (cmd.x_d_ddot[i] - mu * e_dot[i] - g_hat[i]) + self.params.reaching[i].s_dot(s_c)
                 - self.params.k3[i] * s_c;
             tau[i] = tau_c / c;
         }
@@ -327,8 +319,7 @@ mod tests {
                 let s_c = sc * s;
                 let tau = c.x_d_ddot[i]
                     - 2.0 * ed
-                    - (k1[i] * (3.0 * s_c).tanh() + k2[i] * s_c * (0.1 * s_c).cosh() + k3[i] * s_c)
-                        / sc;
+                    - (k1[i] * (3.0 * s_c).tanh() + k2[i] * s_c * (0.1 * s_c).cosh() + k3[i] * s_c) / sc;
                 assert!((out.e[i] - e).abs() < 1e-15);
                 assert!((out.s[i] - s).abs() < 1e-14);
                 assert!(
@@ -339,12 +330,7 @@ mod tests {
             }
             // M = I*·W⁻¹·τ, and W·(I*)⁻¹·M recovers τ.
             let w = kinematics::w(m.attitude.x, m.attitude.y);
-            let back = w
-                * SmcParams::table1(units)
-                    .inertia_nominal
-                    .try_inverse()
-                    .unwrap()
-                * out.m;
+            let back = w * SmcParams::table1(units).inertia_nominal.try_inverse().unwrap() * out.m;
             assert!((back - out.tau).norm() < 1e-12);
         }
     }
@@ -356,16 +342,8 @@ mod tests {
         p.reaching = [ReachingLaw::Linear { kappa: 2.0 }; 3];
         let mut pd = p.clone();
         pd.units = GainUnits::Deg;
-        let a = UsdeSmc::new(p, &meas())
-            .unwrap()
-            .0
-            .output(&meas(), &cmd())
-            .unwrap();
-        let b = UsdeSmc::new(pd, &meas())
-            .unwrap()
-            .0
-            .output(&meas(), &cmd())
-            .unwrap();
+        let a = UsdeSmc::new(p, &meas()).unwrap().0.output(&meas(), &cmd()).unwrap();
+        let b = UsdeSmc::new(pd, &meas()).unwrap().0.output(&meas(), &cmd()).unwrap();
         assert!((a.tau - b.tau).norm() < 1e-12);
         // With the DHRL they differ.
         let a = UsdeSmc::new(SmcParams::table1(GainUnits::Rad), &meas())
@@ -431,10 +409,7 @@ mod tests {
         assert_eq!(
             warnings,
             vec![
-                ParamWarning::K3NotAboveHalf {
-                    axis: 1,
-                    value: 0.4
-                },
+                ParamWarning::K3NotAboveHalf { axis: 1, value: 0.4 },
                 ParamWarning::FilterConstantNotBelowOne { value: 1.5 }
             ]
         );
@@ -445,10 +420,7 @@ mod tests {
         let (ctrl, _) = UsdeSmc::new(SmcParams::table1(GainUnits::Rad), &meas()).unwrap();
         let mut m = meas();
         m.attitude.y = 89.5_f64.to_radians();
-        assert!(matches!(
-            ctrl.output(&m, &cmd()),
-            Err(ControlError::Singular { .. })
-        ));
+        assert!(matches!(ctrl.output(&m, &cmd()), Err(ControlError::Singular { .. })));
         let mut m = meas();
         m.omega.z = f64::NAN;
         assert!(matches!(

@@ -65,12 +65,7 @@ impl Usde {
     }
 
     /// Advances both filters of eq. (5) over one sample of length `ts`, with x₂ and τ held.
-    pub fn update(
-        &mut self,
-        x2: &Vector3<f64>,
-        tau: &Vector3<f64>,
-        ts: f64,
-    ) -> Result<(), ParamError> {
+    pub fn update(&mut self, x2: &Vector3<f64>, tau: &Vector3<f64>, ts: f64) -> Result<(), ParamError> {
         if !(ts.is_finite() && ts > 0.0) {
             return Err(ParamError::InvalidSampleTime { ts });
         }
@@ -161,11 +156,7 @@ mod tests {
         let mut x2 = Vector3::zeros();
         for n in 0..3000 {
             let tau = Vector3::new((n as f64 * 0.01).sin(), 2.0, -(n as f64 * 0.003).cos());
-            assert!(
-                usde.estimate(&x2).norm() < 1e-9,
-                "n={n}: {}",
-                usde.estimate(&x2)
-            );
+            assert!(usde.estimate(&x2).norm() < 1e-9, "n={n}: {}", usde.estimate(&x2));
             usde.update(&x2, &tau, TS).unwrap();
             x2 += tau * TS;
         }
@@ -176,14 +167,8 @@ mod tests {
         let x2_0 = Vector3::new(0.3, -0.2, 0.1);
         let usde = Usde::new(K, x2_0).unwrap();
         assert_eq!(usde.estimate(&x2_0), Vector3::zeros());
-        assert!(matches!(
-            Usde::new(0.0, x2_0),
-            Err(ParamError::NotPositive { .. })
-        ));
-        assert!(matches!(
-            Usde::new(-1.0, x2_0),
-            Err(ParamError::NotPositive { .. })
-        ));
+        assert!(matches!(Usde::new(0.0, x2_0), Err(ParamError::NotPositive { .. })));
+        assert!(matches!(Usde::new(-1.0, x2_0), Err(ParamError::NotPositive { .. })));
         let mut usde = usde;
         assert!(matches!(
             usde.update(&x2_0, &x2_0, 0.0),

@@ -4,9 +4,9 @@
 
 use fmi_sys::fmi2::{
     fmi2Boolean, fmi2Component, fmi2False, fmi2Integer, fmi2Real, fmi2Status, fmi2StatusKind,
-    fmi2StatusKind_fmi2DoStepStatus, fmi2StatusKind_fmi2LastSuccessfulTime,
-    fmi2StatusKind_fmi2PendingStatus, fmi2StatusKind_fmi2Terminated, fmi2Status_fmi2Discard,
-    fmi2Status_fmi2Error, fmi2Status_fmi2OK, fmi2String, fmi2ValueReference,
+    fmi2StatusKind_fmi2DoStepStatus, fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2PendingStatus,
+    fmi2StatusKind_fmi2Terminated, fmi2Status_fmi2Discard, fmi2Status_fmi2Error, fmi2Status_fmi2OK, fmi2String,
+    fmi2ValueReference,
 };
 
 use super::super::guard::{out, usage, with_instance, Failure};
@@ -51,9 +51,7 @@ pub unsafe fn do_step<M: CoSimModel>(
             },
             |inst| {
                 if !(h.is_finite() && h > 0.0) {
-                    return usage(format!(
-                        "communicationStepSize = {h} must be finite and > 0"
-                    ));
+                    return usage(format!("communicationStepSize = {h} must be finite and > 0"));
                 }
                 let now = inst.rt.time;
                 if !t.is_finite() || (t - now).abs() > tolerance(now) {
@@ -123,36 +121,23 @@ fn kind_name(s: fmi2StatusKind) -> String {
     [
         (fmi2StatusKind_fmi2DoStepStatus, "fmi2DoStepStatus"),
         (fmi2StatusKind_fmi2PendingStatus, "fmi2PendingStatus"),
-        (
-            fmi2StatusKind_fmi2LastSuccessfulTime,
-            "fmi2LastSuccessfulTime",
-        ),
+        (fmi2StatusKind_fmi2LastSuccessfulTime, "fmi2LastSuccessfulTime"),
         (fmi2StatusKind_fmi2Terminated, "fmi2Terminated"),
     ]
     .iter()
     .find(|(k, _)| *k == s)
-    .map_or_else(
-        || format!("unknown status kind {s}"),
-        |(_, n)| (*n).to_owned(),
-    )
+    .map_or_else(|| format!("unknown status kind {s}"), |(_, n)| (*n).to_owned())
 }
 
 fn unsupported_kind<T>(s: fmi2StatusKind, supported: &str) -> Result<T, Failure> {
-    usage(format!(
-        "{} is not provided here ({supported})",
-        kind_name(s)
-    ))
+    usage(format!("{} is not provided here ({supported})", kind_name(s)))
 }
 
 /// `fmi2GetStatus`: `fmi2DoStepStatus` → the status the last `fmi2DoStep` returned.
 ///
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn get_status<M: CoSimModel>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Status,
-) -> fmi2Status {
+pub unsafe fn get_status<M: CoSimModel>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
     // SAFETY: forwarded contract (for every `unsafe` below).
     unsafe {
         with_instance::<M>(
@@ -175,11 +160,7 @@ pub unsafe fn get_status<M: CoSimModel>(
 ///
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn get_real_status<M: CoSimModel>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
+pub unsafe fn get_real_status<M: CoSimModel>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     // SAFETY: forwarded contract (for every `unsafe` below).
     unsafe {
         with_instance::<M>(
@@ -266,10 +247,7 @@ pub unsafe fn get_string_status<M: CoSimModel>(
             || kind_name(s),
             |_| {
                 out(value, "value")?;
-                unsupported_kind(
-                    s,
-                    "no step is ever pending: asynchronous stepping is not supported",
-                )
+                unsupported_kind(s, "no step is ever pending: asynchronous stepping is not supported")
             },
         )
     }
@@ -317,7 +295,9 @@ pub unsafe fn set_real_input_derivatives<M: CoSimModel>(
             Func::SetRealInputDerivatives,
             || format!("nvr={nvr}"),
             |_| {
-                usage("not supported by this FMU (canInterpolateInputs=\"false\"): inputs are held constant over a step")
+                usage(
+                    "not supported by this FMU (canInterpolateInputs=\"false\"): inputs are held constant over a step",
+                )
             },
         )
     }

@@ -55,10 +55,7 @@ unsafe fn store<M: CoSimModel>(slot: &mut fmi2FMUstate, snap: Snapshot<M>) -> Re
 ///
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn get_fmu_state<M: CoSimModel>(
-    c: fmi2Component,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
+pub unsafe fn get_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: forwarded contract (for every `unsafe` below).
     unsafe {
         with_instance::<M>(
@@ -78,10 +75,7 @@ pub unsafe fn get_fmu_state<M: CoSimModel>(
 ///
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn set_fmu_state<M: CoSimModel>(
-    c: fmi2Component,
-    fmu_state: fmi2FMUstate,
-) -> fmi2Status {
+pub unsafe fn set_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: forwarded contract (for every `unsafe` below).
     unsafe {
         with_instance::<M>(
@@ -109,10 +103,7 @@ pub unsafe fn set_fmu_state<M: CoSimModel>(
 ///
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn free_fmu_state<M: CoSimModel>(
-    c: fmi2Component,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
+pub unsafe fn free_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: forwarded contract (for every `unsafe` below).
     unsafe {
         with_instance::<M>(
@@ -213,8 +204,8 @@ pub unsafe fn de_serialize_fmu_state<M: CoSimModel>(
             |_inst| {
                 let src = slice(serialized_state, size, "serializedState")?;
                 let bytes: Vec<u8> = src.iter().map(|b| *b as u8).collect();
-                let snap = Snapshot::<M>::decode(&bytes)
-                    .map_err(|e| Failure::Usage(format!("cannot deserialize: {e}")))?;
+                let snap =
+                    Snapshot::<M>::decode(&bytes).map_err(|e| Failure::Usage(format!("cannot deserialize: {e}")))?;
                 if snap.rt.phase == Phase::Fatal || !snap.rt.time.is_finite() {
                     return usage("cannot deserialize: the blob describes an unusable state");
                 }

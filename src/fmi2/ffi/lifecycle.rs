@@ -6,9 +6,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr::null_mut;
 
 use fmi_sys::fmi2::{
-    fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2Real, fmi2Status, fmi2Status_fmi2OK,
-    fmi2Status_fmi2Warning, fmi2String, fmi2Type, fmi2Type_fmi2CoSimulation,
-    fmi2Type_fmi2ModelExchange, fmi2TypesPlatform, fmi2Version,
+    fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2Real, fmi2Status, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
+    fmi2String, fmi2Type, fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange, fmi2TypesPlatform, fmi2Version,
 };
 
 use super::super::guard::{instance_ptr, panic_message, slice, usage, with_instance, Failure};
@@ -55,12 +54,7 @@ pub unsafe fn instantiate<M: CoSimModel>(
     // SAFETY: forwarded contract.
     let name = unsafe { c_str(instance_name, "instanceName") };
     let shown_name = name.as_ref().map_or("(invalid instanceName)", |s| s);
-    let logger = Logger::new(
-        f.logger,
-        f.componentEnvironment,
-        shown_name,
-        logging_on != 0,
-    );
+    let logger = Logger::new(f.logger, f.componentEnvironment, shown_name, logging_on != 0);
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: forwarded contract.
         unsafe {
@@ -145,9 +139,7 @@ unsafe fn try_instantiate<M: CoSimModel>(
         ));
     }
     let guid = guid.map_err(|e| match e {
-        Failure::Usage(m) | Failure::Model(m) => {
-            Failure::Usage(format!("{m} (expected GUID {})", M::GUID))
-        }
+        Failure::Usage(m) | Failure::Model(m) => Failure::Usage(format!("{m} (expected GUID {})", M::GUID)),
     })?;
     if guid != M::GUID {
         return usage(format!(
@@ -156,10 +148,7 @@ unsafe fn try_instantiate<M: CoSimModel>(
         ));
     }
     if let Err(errors) = validate_model::<M>() {
-        return usage(format!(
-            "the FMU's variable table is invalid: {}",
-            errors.join("; ")
-        ));
+        return usage(format!("the FMU's variable table is invalid: {}", errors.join("; ")));
     }
     let instance = Box::new(Instance::<M>::new(logger.clone(), resources, visible != 0));
     Ok(Box::into_raw(instance).cast())
@@ -213,8 +202,7 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
                     match parse_category(name) {
                         Some(cats) => selected.extend(cats),
                         None => {
-                            let known: Vec<&str> =
-                                declared_categories().iter().map(|(n, _)| *n).collect();
+                            let known: Vec<&str> = declared_categories().iter().map(|(n, _)| *n).collect();
                             return usage(format!(
                                 "unknown log category {name:?} (declared: {}); nothing changed",
                                 known.join(", ")
@@ -301,24 +289,16 @@ pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2S
         with_instance::<M>(c, Func::ExitInitializationMode, String::new, |inst| {
             let warnings = match inst.model.exit_initialization() {
                 Ok(w) => w,
-                Err(ModelError::Error(m)) => {
-                    return Err(Failure::Model(format!("initialization failed: {m}")))
-                }
-                Err(ModelError::Discard(m)) => {
-                    return Err(Failure::Model(format!(
-                        "initialization failed (the model discarded it, which has no meaning during initialization): {m}"
-                    )))
-                }
+                Err(ModelError::Error(m)) => return Err(Failure::Model(format!("initialization failed: {m}"))),
+                Err(ModelError::Discard(m)) => return Err(Failure::Model(format!(
+                    "initialization failed (the model discarded it, which has no meaning during initialization): {m}"
+                ))),
             };
-            inst.recompute_and_check_outputs().map_err(|e| {
-                Failure::Model(format!(
-                    "computing the outputs after initialization failed: {e}"
-                ))
-            })?;
+            inst.recompute_and_check_outputs()
+                .map_err(|e| Failure::Model(format!("computing the outputs after initialization failed: {e}")))?;
             inst.rt.phase = Phase::StepComplete;
             for w in &warnings {
-                inst.logger
-                    .warning(&format!("fmi2ExitInitializationMode: {w}"));
+                inst.logger.warning(&format!("fmi2ExitInitializationMode: {w}"));
             }
             Ok(if warnings.is_empty() {
                 fmi2Status_fmi2OK

@@ -12,20 +12,18 @@ mod values;
 
 pub use cosim::{
     cancel_step, do_step, get_boolean_status, get_directional_derivative, get_integer_status,
-    get_real_output_derivatives, get_real_status, get_status, get_string_status,
-    set_real_input_derivatives, COMM_POINT_REL_TOLERANCE,
+    get_real_output_derivatives, get_real_status, get_status, get_string_status, set_real_input_derivatives,
+    COMM_POINT_REL_TOLERANCE,
 };
 pub use fmu_state::{
-    de_serialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
-    serialized_fmu_state_size, set_fmu_state,
+    de_serialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state, serialized_fmu_state_size,
+    set_fmu_state,
 };
 pub use lifecycle::{
-    enter_initialization_mode, exit_initialization_mode, free_instance, get_types_platform,
-    get_version, instantiate, reset, set_debug_logging, setup_experiment, terminate,
+    enter_initialization_mode, exit_initialization_mode, free_instance, get_types_platform, get_version, instantiate,
+    reset, set_debug_logging, setup_experiment, terminate,
 };
-pub use values::{
-    get_boolean, get_integer, get_real, get_string, set_boolean, set_integer, set_real, set_string,
-};
+pub use values::{get_boolean, get_integer, get_real, get_string, set_boolean, set_integer, set_real, set_string};
 
 /// The raw FMI 2.0 C types (`fmi2Component`, `fmi2Status`, the `fmi2…TYPE` function typedefs, …),
 /// re-exported so that FMU crates and the export macro need no direct `fmi-sys` dependency.
@@ -49,10 +47,7 @@ pub(crate) unsafe fn c_str<'a>(p: fmi2String, what: &str) -> Result<&'a str, Fai
     let s = unsafe { CStr::from_ptr(p) };
     match s.to_str() {
         Ok(s) => Ok(s),
-        Err(e) => usage(format!(
-            "{what} is not valid UTF-8 ({e}): {:?}",
-            s.to_string_lossy()
-        )),
+        Err(e) => usage(format!("{what} is not valid UTF-8 ({e}): {:?}", s.to_string_lossy())),
     }
 }
 

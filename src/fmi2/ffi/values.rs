@@ -4,8 +4,8 @@
 //! the outputs stale. Booleans: any non-zero `fmi2Boolean` is true; gets write `fmi2True`/`fmi2False`.
 
 use fmi_sys::fmi2::{
-    fmi2Boolean, fmi2Component, fmi2False, fmi2Integer, fmi2Real, fmi2Status, fmi2Status_fmi2OK,
-    fmi2String, fmi2True, fmi2ValueReference,
+    fmi2Boolean, fmi2Component, fmi2False, fmi2Integer, fmi2Real, fmi2Status, fmi2Status_fmi2OK, fmi2String, fmi2True,
+    fmi2ValueReference,
 };
 
 use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
@@ -71,13 +71,7 @@ unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug, S>(
         with_instance::<M>(
             c,
             func,
-            || {
-                format!(
-                    "nvr={nvr}, vr={}, value={}",
-                    show(vr, nvr),
-                    show(value, nvr)
-                )
-            },
+            || format!("nvr={nvr}, vr={}, value={}", show(vr, nvr), show(value, nvr)),
             |inst| {
                 let vrs = slice(vr, nvr, "vr")?;
                 let values = slice(value, nvr, "value")?;
@@ -85,8 +79,7 @@ unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug, S>(
                     return Ok(fmi2Status_fmi2OK);
                 }
                 let phase = inst.rt.phase;
-                set_all(&mut inst.model, &inst.index, phase, ty, vrs, values, setter)
-                    .map_err(Failure::Usage)?;
+                set_all(&mut inst.model, &inst.index, phase, ty, vrs, values, setter).map_err(Failure::Usage)?;
                 inst.rt.outputs_stale = true;
                 Ok(fmi2Status_fmi2OK)
             },
@@ -108,18 +101,10 @@ pub unsafe fn get_real<M: CoSimModel>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        get_typed::<M, fmi2Real>(
-            c,
-            Func::GetReal,
-            VarType::Real,
-            vr,
-            nvr,
-            value,
-            |v, m| match v.access {
-                Access::Real { get, .. } => Some(get(m)),
-                _ => None,
-            },
-        )
+        get_typed::<M, fmi2Real>(c, Func::GetReal, VarType::Real, vr, nvr, value, |v, m| match v.access {
+            Access::Real { get, .. } => Some(get(m)),
+            _ => None,
+        })
     }
 }
 
@@ -135,18 +120,12 @@ pub unsafe fn get_integer<M: CoSimModel>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        get_typed::<M, fmi2Integer>(
-            c,
-            Func::GetInteger,
-            VarType::Integer,
-            vr,
-            nvr,
-            value,
-            |v, m| match v.access {
+        get_typed::<M, fmi2Integer>(c, Func::GetInteger, VarType::Integer, vr, nvr, value, |v, m| {
+            match v.access {
                 Access::Integer { get, .. } => Some(get(m)),
                 _ => None,
-            },
-        )
+            }
+        })
     }
 }
 
@@ -162,22 +141,16 @@ pub unsafe fn get_boolean<M: CoSimModel>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        get_typed::<M, fmi2Boolean>(
-            c,
-            Func::GetBoolean,
-            VarType::Boolean,
-            vr,
-            nvr,
-            value,
-            |v, m| match v.access {
+        get_typed::<M, fmi2Boolean>(c, Func::GetBoolean, VarType::Boolean, vr, nvr, value, |v, m| {
+            match v.access {
                 Access::Boolean { get, .. } => Some(if get(m) {
                     fmi2True as fmi2Boolean
                 } else {
                     fmi2False as fmi2Boolean
                 }),
                 _ => None,
-            },
-        )
+            }
+        })
     }
 }
 
@@ -227,14 +200,12 @@ pub unsafe fn set_real<M: CoSimModel>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        set_typed::<M, fmi2Real, f64>(c, Func::SetReal, VarType::Real, vr, nvr, value, |v, x| {
-            match v.access {
-                Access::Real { set: Some(set), .. } => {
-                    check_real(v, x)?;
-                    Ok((set, x))
-                }
-                _ => Err(TYPE_MISMATCH.to_owned()),
+        set_typed::<M, fmi2Real, f64>(c, Func::SetReal, VarType::Real, vr, nvr, value, |v, x| match v.access {
+            Access::Real { set: Some(set), .. } => {
+                check_real(v, x)?;
+                Ok((set, x))
             }
+            _ => Err(TYPE_MISMATCH.to_owned()),
         })
     }
 }
@@ -251,18 +222,12 @@ pub unsafe fn set_integer<M: CoSimModel>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        set_typed::<M, fmi2Integer, i32>(
-            c,
-            Func::SetInteger,
-            VarType::Integer,
-            vr,
-            nvr,
-            value,
-            |v, x| match v.access {
+        set_typed::<M, fmi2Integer, i32>(c, Func::SetInteger, VarType::Integer, vr, nvr, value, |v, x| {
+            match v.access {
                 Access::Integer { set: Some(set), .. } => Ok((set, x)),
                 _ => Err(TYPE_MISMATCH.to_owned()),
-            },
-        )
+            }
+        })
     }
 }
 
@@ -278,18 +243,12 @@ pub unsafe fn set_boolean<M: CoSimModel>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        set_typed::<M, fmi2Boolean, bool>(
-            c,
-            Func::SetBoolean,
-            VarType::Boolean,
-            vr,
-            nvr,
-            value,
-            |v, x| match v.access {
+        set_typed::<M, fmi2Boolean, bool>(c, Func::SetBoolean, VarType::Boolean, vr, nvr, value, |v, x| {
+            match v.access {
                 Access::Boolean { set: Some(set), .. } => Ok((set, x != 0)),
                 _ => Err(TYPE_MISMATCH.to_owned()),
-            },
-        )
+            }
+        })
     }
 }
 
@@ -315,9 +274,7 @@ pub unsafe fn set_string<M: CoSimModel>(
                 let values = slice(value, nvr, "value")?;
                 let mut errors = Vec::new();
                 for (k, (vr, p)) in vrs.iter().zip(values).enumerate() {
-                    if let Err(Failure::Usage(e) | Failure::Model(e)) =
-                        c_str(*p, &format!("value[{k}]"))
-                    {
+                    if let Err(Failure::Usage(e) | Failure::Model(e)) = c_str(*p, &format!("value[{k}]")) {
                         errors.push(e);
                     }
                     if let Err(e) = resolve::<M>(&inst.index, VarType::String, *vr) {

@@ -1,0 +1,34 @@
+//! Validates a packaged FMU by importing it the way a master would: the `fmi` crate's strict
+//! FMI 2.0 schema parser reads modelDescription.xml, the shared library is loaded and one
+//! Co-Simulation instance is created and freed.
+
+use std::path::Path;
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::traits::FmiImport;
+use quadrotor_fmu::fmi2::model::CoSimModel;
+
+pub fn validate<M: CoSimModel>(fmu: &Path) -> Result<(), String> {
+    let what = |e: fmi::Error| format!("{}: {e}", fmu.display());
+    let import: Fmi2Import = fmi::import::from_path(fmu).map_err(what)?;
+    let md = import.model_description();
+    if md.model_name != M::MODEL_IDENTIFIER || md.guid != M::GUID {
+        return Err(format!(
+            "{}: model name or GUID do not match the adapter",
+            fmu.display()
+        ));
+    }
+    let n_vars = md.model_variables.variables.len();
+    if n_vars != M::variables().len() {
+        return Err(format!(
+            "{}: {n_vars} variables parsed, {} in the table",
+            fmu.display(),
+            M::variables().len()
+        ));
+    }
+    let instance = import
+        .instantiate_cs("build-fmu-validate", false, false)
+        .map_err(what)?;
+    drop(instance);
+    Ok(())
+}

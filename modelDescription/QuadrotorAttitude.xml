@@ -1,0 +1,152 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorAttitude" guid="{2ec3cc6b-7e1a-49b5-ba1f-d5b15649cbc5}" description="Quadrotor rigid-body attitude dynamics, eq. (1) of &apos;USDE-based Continuous Sliding Mode Control for Quadrotor Attitude Regulation&apos;" generationTool="quadrotor-fmu 0.1.0 (Rust FMI 2.0 export runtime)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="QuadrotorAttitude" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Log messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Log messages with status fmi2Discard"/>
+    <Category name="logStatusError" description="Log messages with status fmi2Error (always on)"/>
+    <Category name="logStatusFatal" description="Log messages with status fmi2Fatal (always on)"/>
+    <Category name="logCalls" description="Trace every FMI function call with its arguments"/>
+    <Category name="logAll" description="All of the above"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="phi" valueReference="0" description="Roll angle phi, Theta_1 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="theta" valueReference="1" description="Pitch angle theta, Theta_2 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="psi" valueReference="2" description="Yaw angle psi, Theta_3 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="p" valueReference="3" description="Body roll rate p, Omega_1 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="q" valueReference="4" description="Body pitch rate q, Omega_2 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="r" valueReference="5" description="Body yaw rate r, Omega_3 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="M_x" valueReference="10" description="Control torque M_1 about body x, eq. (1)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="M_y" valueReference="11" description="Control torque M_2 about body y, eq. (1)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="M_z" valueReference="12" description="Control torque M_3 about body z, eq. (1)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="D_x" valueReference="13" description="Disturbance torque D_1 about body x, eq. (1)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="D_y" valueReference="14" description="Disturbance torque D_2 about body y, eq. (1)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="D_z" valueReference="15" description="Disturbance torque D_3 about body z, eq. (1)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="I_xx" valueReference="100" description="True inertia I_xx = I*_x + Delta I_x (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0.0" start="0.262"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="I_yy" valueReference="101" description="True inertia I_yy = I*_y + Delta I_y (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0.0" start="0.178"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="I_zz" valueReference="102" description="True inertia I_zz = I*_z + Delta I_z (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0.0" start="0.486"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="I_xy" valueReference="103" description="Product of inertia I_xy of the true inertia I (0: principal axes)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="I_xz" valueReference="104" description="Product of inertia I_xz of the true inertia I (0: principal axes)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="I_yz" valueReference="105" description="Product of inertia I_yz of the true inertia I (0: principal axes)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="phi_0" valueReference="110" description="Initial roll angle phi(0), Theta(0) of Section IV-A (5 deg)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.08726646259971647"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="theta_0" valueReference="111" description="Initial pitch angle theta(0), Theta(0) of Section IV-A (5 deg); |theta| &lt; 89 deg" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-1.5533430342749535" max="1.5533430342749535" start="0.08726646259971647"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="psi_0" valueReference="112" description="Initial yaw angle psi(0), Theta(0) of Section IV-A (35 deg)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.6108652381980153"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="p_0" valueReference="113" description="Initial body rate p(0), Omega(0) of Section IV-A" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="q_0" valueReference="114" description="Initial body rate q(0), Omega(0) of Section IV-A" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="r_0" valueReference="115" description="Initial body rate r(0), Omega(0) of Section IV-A" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="h_max" valueReference="120" description="Largest internal RK4 substep; a communication step h is split into ceil(h/h_max) equal substeps" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" start="0.001"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="1" dependencies=""/>
+      <Unknown index="2" dependencies=""/>
+      <Unknown index="3" dependencies=""/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="1"/>
+      <Unknown index="2"/>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

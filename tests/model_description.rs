@@ -1,0 +1,79 @@
+//! The committed `modelDescription/<Name>.xml` must be exactly what the variable tables generate
+//! (regenerate with `cargo build-fmu`), and must parse with the `fmi` crate's strict FMI 2.0 schema.
+
+use std::path::Path;
+
+use quadrotor_fmu::fmi2::model::CoSimModel;
+use quadrotor_fmu::fmi2::model_description;
+use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
+
+fn check<M: CoSimModel>() {
+    let generated = model_description::<M>();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("modelDescription")
+        .join(format!("{}.xml", M::MODEL_IDENTIFIER));
+    let committed = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(
+        committed == generated,
+        "{} is stale: run `cargo build-fmu` and commit it",
+        path.display()
+    );
+    let parsed: fmi::schema::fmi2::Fmi2ModelDescription =
+        fmi::schema::deserialize(&committed).expect("strict fmi2 schema parses it");
+    assert_eq!(parsed.guid, M::GUID);
+    assert_eq!(parsed.model_variables.variables.len(), M::variables().len());
+    for (xml, table) in parsed.model_variables.variables.iter().zip(M::variables()) {
+        assert_eq!(
+            (xml.name.as_str(), xml.value_reference),
+            (table.name, table.value_reference)
+        );
+        assert!(!table.description.is_empty(), "{} has no description", table.name);
+    }
+}
+
+#[test]
+fn quadrotor_attitude_description_is_current() {
+    check::<QuadrotorAttitude>();
+}
+
+#[test]
+fn usde_smc_controller_description_is_current() {
+    check::<UsdeSmcController>();
+}
+
+#[test]
+fn contract_variables_exist_with_si_units() {
+    let plant = model_description::<QuadrotorAttitude>();
+    for v in [
+        "M_x", "M_y", "M_z", "D_x", "D_y", "D_z", "phi", "theta", "psi", "p", "q", "r", "I_xx", "I_yy", "I_zz",
+        "phi_0", "theta_0", "psi_0", "p_0", "q_0", "r_0",
+    ] {
+        assert!(plant.contains(&format!("name=\"{v}\"")), "QuadrotorAttitude lacks {v}");
+    }
+    let ctrl = model_description::<UsdeSmcController>();
+    for v in [
+        "phi_ref",
+        "theta_ref_dot",
+        "psi_ref_ddot",
+        "M_z",
+        "G_hat_1",
+        "s_2",
+        "e_3",
+        "tau_1",
+        "a",
+        "b",
+        "k1_1",
+        "k2_3",
+        "k3_2",
+        "mu_1",
+        "k",
+        "I_xx_nom",
+        "I_zz_nom",
+    ] {
+        assert!(ctrl.contains(&format!("name=\"{v}\"")), "UsdeSmcController lacks {v}");
+    }
+    for unit in ["\"rad\"", "\"rad/s\"", "\"N.m\""] {
+        assert!(ctrl.contains(unit) && plant.contains(unit), "unit {unit} missing");
+    }
+    assert!(plant.contains("\"kg.m2\"") && ctrl.contains("\"rad/s2\"") && plant.contains("displayUnit=\"deg\""));
+}
