@@ -1,0 +1,162 @@
+"""The two FMUs as an FMI tool sees them: fmpy's validator and the interface contract (design.md section 3)."""
+
+import math
+
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+from conftest import CONTROLLER, FMU_NAMES, PLANT
+
+DEG = math.pi / 180.0
+
+# name: (causality, type, unit, displayUnit, start or None); start None = no start check.
+PLANT_VARS = {
+    **{n: ("output", "Real", "rad", "deg", None) for n in ("phi", "theta", "psi")},
+    **{n: ("output", "Real", "rad/s", None, None) for n in ("p", "q", "r")},
+    **{n: ("input", "Real", "N.m", None, 0.0) for n in ("M_x", "M_y", "M_z", "D_x", "D_y", "D_z")},
+    "I_xx": ("parameter", "Real", "kg.m2", None, 0.262),
+    "I_yy": ("parameter", "Real", "kg.m2", None, 0.178),
+    "I_zz": ("parameter", "Real", "kg.m2", None, 0.486),
+    "phi_0": ("parameter", "Real", "rad", "deg", 5 * DEG),
+    "theta_0": ("parameter", "Real", "rad", "deg", 5 * DEG),
+    "psi_0": ("parameter", "Real", "rad", "deg", 35 * DEG),
+    **{n: ("parameter", "Real", "rad/s", None, 0.0) for n in ("p_0", "q_0", "r_0")},
+}
+
+CONTROLLER_VARS = {
+    **{n: ("input", "Real", "rad", "deg", 0.0) for n in ("phi", "theta", "psi", "phi_ref", "theta_ref", "psi_ref")},
+    **{n: ("input", "Real", "rad/s", None, 0.0) for n in ("p", "q", "r")},
+    **{f"{a}_ref_dot": ("input", "Real", "rad/s", None, 0.0) for a in ("phi", "theta", "psi")},
+    **{f"{a}_ref_ddot": ("input", "Real", "rad/s2", None, 0.0) for a in ("phi", "theta", "psi")},
+    **{n: ("output", "Real", "N.m", None, None) for n in ("M_x", "M_y", "M_z")},
+    **{f"G_hat_{i}": ("output", "Real", "rad/s2", None, None) for i in (1, 2, 3)},
+    **{f"s_{i}": ("output", "Real", "rad/s", None, None) for i in (1, 2, 3)},
+    **{f"e_{i}": ("output", "Real", "rad", "deg", None) for i in (1, 2, 3)},
+    **{f"tau_{i}": ("output", "Real", "rad/s2", None, None) for i in (1, 2, 3)},
+    # Table 1 of the paper.
+    "a": ("parameter", "Real", None, None, 3.0),
+    "b": ("parameter", "Real", None, None, 0.1),
+    "k1_1": ("parameter", "Real", None, None, 2.5),
+    "k1_2": ("parameter", "Real", None, None, 2.5),
+    "k1_3": ("parameter", "Real", None, None, 4.0),
+    "k2_1": ("parameter", "Real", None, None, 2.0),
+    "k2_2": ("parameter", "Real", None, None, 2.0),
+    "k2_3": ("parameter", "Real", None, None, 3.0),
+    "k3_1": ("parameter", "Real", None, None, 1.0),
+    "k3_2": ("parameter", "Real", None, None, 1.0),
+    "k3_3": ("parameter", "Real", None, None, 1.5),
+    "mu_1": ("parameter", "Real", "1/s", None, 2.0),
+    "mu_2": ("parameter", "Real", "1/s", None, 2.0),
+    "mu_3": ("parameter", "Real", "1/s", None, 2.0),
+    "k": ("parameter", "Real", "s", None, 0.05),
+    "I_xx_nom": ("parameter", "Real", "kg.m2", None, 0.23),
+    "I_yy_nom": ("parameter", "Real", "kg.m2", None, 0.21),
+    "I_zz_nom": ("parameter", "Real", "kg.m2", None, 0.39),
+    "gain_units": ("parameter", "Integer", None, None, 0),
+}
+
+EXPECTED = {PLANT: PLANT_VARS, CONTROLLER: CONTROLLER_VARS}
+
+# SI base-unit exponents of the declared units.
+BASE_UNITS = {
+    "rad": {"rad": 1},
+    "rad/s": {"rad": 1, "s": -1},
+    "rad/s2": {"rad": 1, "s": -2},
+    "N.m": {"kg": 1, "m": 2, "s": -2},
+    "kg.m2": {"kg": 1, "m": 2},
+    "s": {"s": 1},
+    "1/s": {"s": -1},
+}
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_fmpy_validation_reports_no_problems(fmu_paths, name):
+    problems = validate_fmu(str(fmu_paths[name]))
+    assert problems == [], f"{name}: " + "\n".join(problems)
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_cosimulation_capabilities_and_default_experiment(fmu_paths, name):
+    md = read_model_description(str(fmu_paths[name]), validate=True)
+    assert md.fmiVersion == "2.0"
+    assert md.modelExchange is None
+    cs = md.coSimulation
+    assert cs is not None and cs.modelIdentifier == name
+    assert cs.canHandleVariableCommunicationStepSize is True
+    assert cs.canGetAndSetFMUstate is True
+    assert cs.canSerializeFMUstate is True
+    assert cs.needsExecutionTool is False
+    de = md.defaultExperiment
+    assert de is not None
+    assert float(de.startTime) == 0.0
+    assert float(de.stopTime) == 60.0
+    assert float(de.stepSize) == 0.001
+    assert md.guid and md.guid.startswith("{")
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_contract_variables(fmu_paths, name):
+    md = read_model_description(str(fmu_paths[name]))
+    vars_ = {v.name: v for v in md.modelVariables}
+    problems = []
+    for vname, (causality, vtype, unit, display, start) in EXPECTED[name].items():
+        v = vars_.get(vname)
+        if v is None:
+            problems.append(f"{vname}: missing")
+            continue
+        got = (v.causality, v.type, v.unit)
+        if got != (causality, vtype, unit):
+            problems.append(f"{vname}: (causality, type, unit) = {got}, expected {(causality, vtype, unit)}")
+        if display is not None and v.displayUnit != display:
+            problems.append(f"{vname}: displayUnit = {v.displayUnit!r}, expected {display!r}")
+        if causality in ("input", "parameter"):
+            if v.start is None:
+                problems.append(f"{vname}: no start value")
+            elif start is not None and abs(float(v.start) - start) > 1e-15 * max(1.0, abs(start)):
+                problems.append(f"{vname}: start = {v.start}, expected {start!r}")
+        if causality == "parameter" and v.variability not in ("fixed", "tunable"):
+            problems.append(f"{vname}: parameter with variability {v.variability}")
+        if causality in ("input", "output") and vtype == "Real" and v.variability != "continuous":
+            problems.append(f"{vname}: {causality} with variability {v.variability}")
+    # Value references are unique per type.
+    seen = {}
+    for v in md.modelVariables:
+        key = (v.type, v.valueReference)
+        if key in seen:
+            problems.append(f"{v.name}: value reference {v.valueReference} also used by {seen[key]}")
+        seen[key] = v.name
+    assert not problems, f"{name}:\n  " + "\n  ".join(problems)
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_unit_definitions(fmu_paths, name):
+    md = read_model_description(str(fmu_paths[name]))
+    units = {u.name: u for u in md.unitDefinitions}
+    used = {v.unit for v in md.modelVariables if v.unit}
+    assert used <= set(units), f"undefined units {used - set(units)}"
+    for uname in used:
+        bu = units[uname].baseUnit
+        assert bu is not None, f"{uname} has no BaseUnit"
+        exps = {k: getattr(bu, k) for k in ("kg", "m", "s", "A", "K", "mol", "cd", "rad") if getattr(bu, k)}
+        assert exps == BASE_UNITS[uname], f"{uname}: base units {exps}"
+        assert bu.factor == 1.0 and bu.offset == 0.0
+    deg = {d.name: d for d in units["rad"].displayUnits}
+    assert "deg" in deg
+    assert deg["deg"].factor == pytest.approx(180.0 / math.pi, rel=1e-15)
+    assert deg["deg"].offset == 0.0
+
+
+def test_direct_feedthrough_declared_only_by_the_controller(fmu_paths):
+    plant = read_model_description(str(fmu_paths[PLANT]), validate_model_structure=True)
+    ctrl = read_model_description(str(fmu_paths[CONTROLLER]), validate_model_structure=True)
+    p_out = {u.variable.name: u for u in plant.outputs}
+    assert set(p_out) == {"phi", "theta", "psi", "p", "q", "r"}
+    for n, u in p_out.items():
+        assert u.dependencies == [], f"plant output {n} depends on {[d.name for d in u.dependencies]}"
+    c_out = {u.variable.name: u for u in ctrl.outputs}
+    assert {"M_x", "M_y", "M_z"} <= set(c_out)
+    measured = {"phi", "theta", "psi", "p", "q", "r", "phi_ref", "psi_ref_ddot"}
+    for n in ("M_x", "M_y", "M_z"):
+        deps = {d.name for d in (c_out[n].dependencies or [])}
+        assert measured <= deps, f"controller {n} depends on {sorted(deps)} only"
