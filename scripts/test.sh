@@ -17,6 +17,12 @@ if ! ldconfig -p 2>/dev/null | grep -q 'libclang\(-[0-9.]*\)\?\.so'; then
     fi
 fi
 
+# The plots' text is rendered with a TrueType font (DejaVu Sans).
+if [ ! -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] && [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null; then
+    step "installing fonts-dejavu-core (plot labels)"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq fonts-dejavu-core >/dev/null
+fi
+
 step "Python venv with fmpy and pytest (.venv)"
 if [ ! -x .venv/bin/python ]; then
     python3 -m venv .venv

@@ -260,8 +260,16 @@ fn main_inner(cli: Cli) -> Result<(), String> {
         .zip(results.iter().map(|r| r.metrics))
         .collect();
     println!("\n{}: {}\n{}", scn.name, scn.description, format_table2(&runs));
+    let plots = !cli.no_plots
+        && match quadrotor_fmu::cosim::output::ensure_font() {
+            Ok(()) => true,
+            Err(e) => {
+                eprintln!("warning: plots skipped: {e}");
+                false
+            }
+        };
     for r in &results {
-        write_outputs(&dir, &scn, r, !cli.no_plots)?;
+        write_outputs(&dir, &scn, r, plots)?;
     }
     Ok(())
 }

@@ -148,3 +148,26 @@ fn bad_scenario_files_name_file_line_and_field() {
     .to_string();
     assert!(err.contains("sinus") && err.contains("line"), "{err}");
 }
+
+#[test]
+fn plots_are_written_as_png() {
+    use quadrotor_fmu::cosim::output::{plot, Panel, Series};
+    let dir = std::env::temp_dir().join(format!("quadrotor-fmu-plot-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let t: Vec<f64> = (0..500).map(|i| i as f64 * 0.01).collect();
+    let y: Vec<f64> = t.iter().map(|t| t.sin()).collect();
+    let path = dir.join("p.png");
+    let panel = Panel {
+        y_label: "y",
+        series: vec![Series {
+            label: "sin",
+            color: plotters::style::RGBColor(0, 0, 255),
+            y: &y,
+        }],
+    };
+    plot(&path, "test", &t, &[panel]).expect("plot written");
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(bytes.len() > 5_000, "suspiciously small PNG: {} bytes", bytes.len());
+    std::fs::remove_dir_all(&dir).ok();
+}
