@@ -36,7 +36,7 @@ step "library closed-loop reference for the Python tests"
 cargo run --quiet --release --example reference_trace -- target/reference
 
 step "Rust tests (cargo test --workspace)"
-cargo test --workspace --release
+cargo test --workspace
 
 step "Python tests (pytest tests/python)"
 .venv/bin/python -m pytest tests/python -q
