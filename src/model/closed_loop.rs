@@ -8,12 +8,13 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use super::controller::{Controller, ControllerKind};
 use super::disturbance;
 use super::metrics::{axis_metrics, AxisMetrics};
 use super::params::{ParamError, ParamWarning};
 use super::plant::{AttitudePlant, AttitudeState, PlantError};
 use super::reference::{self, command_at, value_at, Signal3};
-use super::smc::{Command, ControlError, ControlOutput, GainUnits, SmcParams, UsdeSmc};
+use super::smc::{Command, ControlError, ControlOutput, GainUnits, SmcParams};
 
 /// Everything needed to run one closed loop.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -28,8 +29,14 @@ pub struct Scenario {
     pub command: Signal3,
     /// Disturbance torque per axis [N·m].
     pub disturbance: Signal3,
-    /// Controller parameters.
+    /// Which controller runs (the paper's scheme by default).
+    #[serde(default)]
+    pub controller_kind: ControllerKind,
+    /// Controller parameters: Table 1 and I* (the baselines take I*, the unit convention and k from here).
     pub controller: SmcParams,
+    /// Additive Gaussian measurement noise (seeded), if any.
+    #[serde(default)]
+    pub noise: Option<MeasurementNoise>,
     /// Sample (communication) step h [s].
     pub step: f64,
     /// Run length [s].
@@ -52,7 +59,9 @@ impl Scenario {
             },
             command: reference::paper_simulation_command(),
             disturbance: disturbance::paper_simulation(),
+            controller_kind: ControllerKind::UsdeSmc,
             controller,
+            noise: None,
             step: 1e-3,
             duration: 60.0,
         }
@@ -64,12 +73,59 @@ impl Scenario {
     }
 }
 
+/// Seeded white Gaussian noise added to the measurement the controller sees (the plant is unaffected).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MeasurementNoise {
+    pub seed: u64,
+    /// Standard deviation on Θ [rad] and on Ω [rad/s], per sample.
+    pub attitude_std: f64,
+    pub rate_std: f64,
+}
+
+/// A small, fast, seeded generator of standard normal samples (xorshift64* + Box–Muller), so the
+/// library needs no RNG dependency and runs are reproducible across platforms.
+#[derive(Debug, Clone)]
+struct Gaussian {
+    state: u64,
+    spare: Option<f64>,
+}
+
+impl Gaussian {
+    fn new(seed: u64) -> Self {
+        Self {
+            state: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
+            spare: None,
+        }
+    }
+
+    fn uniform(&mut self) -> f64 {
+        self.state ^= self.state >> 12;
+        self.state ^= self.state << 25;
+        self.state ^= self.state >> 27;
+        let x = self.state.wrapping_mul(0x2545_F491_4F6C_DD1D);
+        ((x >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+
+    fn sample(&mut self) -> f64 {
+        if let Some(z) = self.spare.take() {
+            return z;
+        }
+        let (u1, u2) = (self.uniform(), self.uniform());
+        let r = (-2.0 * u1.ln()).sqrt();
+        let (s, c) = (2.0 * std::f64::consts::PI * u2).sin_cos();
+        self.spare = Some(r * s);
+        r * c
+    }
+}
+
 /// One sample of the closed loop, all SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
     pub t: f64,
-    /// Plant state at t (the measurement).
+    /// Plant state at t.
     pub state: AttitudeState,
+    /// What the controller measured at t (the state plus noise, if any).
+    pub measured: AttitudeState,
     pub command: Command,
     /// Controller outputs at t (held over [t, t + h)).
     pub control: ControlOutput,
@@ -114,15 +170,58 @@ impl Trace {
 pub fn run(scn: &Scenario) -> Result<Trace, LoopError> {
     let mut plant = AttitudePlant::new(scn.plant_inertia, scn.initial, scn.plant_max_substep)
         .map_err(|source| LoopError::Plant { t: 0.0, source })?;
-    let (mut ctrl, warnings) = UsdeSmc::new(scn.controller.clone(), &scn.initial)?;
+    let mut noise = scn.noise.map(|n| (n, Gaussian::new(n.seed)));
+    let mut measure = |state: &AttitudeState| match noise.as_mut() {
+        None => *state,
+        Some((n, g)) => AttitudeState {
+            attitude: state.attitude + Vector3::from_fn(|_, _| n.attitude_std * g.sample()),
+            omega: state.omega + Vector3::from_fn(|_, _| n.rate_std * g.sample()),
+        },
+    };
+    let first = measure(&scn.initial);
+    let (ctrl, warnings) = Controller::new(scn.controller_kind, scn.controller.clone(), &first)?;
+    run_loop(scn, plant, ctrl, warnings, first, measure)
+}
+
+/// Runs the scenario's closed loop with a controller built by the caller (e.g. with non-default
+/// gains); `scn.controller_kind` is ignored, `scn.controller.inertia_nominal` is used for G.
+pub fn run_with(scn: &Scenario, ctrl: Controller) -> Result<Trace, LoopError> {
+    let plant = AttitudePlant::new(scn.plant_inertia, scn.initial, scn.plant_max_substep)
+        .map_err(|source| LoopError::Plant { t: 0.0, source })?;
+    let mut noise = scn.noise.map(|n| (n, Gaussian::new(n.seed)));
+    let mut measure = |state: &AttitudeState| match noise.as_mut() {
+        None => *state,
+        Some((n, g)) => AttitudeState {
+            attitude: state.attitude + Vector3::from_fn(|_, _| n.attitude_std * g.sample()),
+            omega: state.omega + Vector3::from_fn(|_, _| n.rate_std * g.sample()),
+        },
+    };
+    let first = measure(&scn.initial);
+    let mut ctrl = ctrl;
+    ctrl.reset(&first);
+    run_loop(scn, plant, ctrl, Vec::new(), first, measure)
+}
+
+fn run_loop(
+    scn: &Scenario,
+    mut plant: AttitudePlant,
+    mut ctrl: Controller,
+    warnings: Vec<ParamWarning>,
+    first: AttitudeState,
+    mut measure: impl FnMut(&AttitudeState) -> AttitudeState,
+) -> Result<Trace, LoopError> {
     let n = scn.n_steps();
     let mut samples = Vec::with_capacity(n);
+    let mut measured = first;
     for i in 0..n {
         let t = i as f64 * scn.step;
         let state = plant.state;
+        if i > 0 {
+            measured = measure(&state);
+        }
         let command = command_at(&scn.command, t);
         let control = ctrl
-            .output(&state, &command)
+            .output(&measured, &command)
             .map_err(|source| LoopError::Control { t, source })?;
         let d = value_at(&scn.disturbance, t);
         let g = plant
@@ -131,6 +230,7 @@ pub fn run(scn: &Scenario) -> Result<Trace, LoopError> {
         samples.push(Sample {
             t,
             state,
+            measured,
             command,
             control,
             d,
@@ -139,11 +239,28 @@ pub fn run(scn: &Scenario) -> Result<Trace, LoopError> {
         plant
             .step(scn.step, &control.m, &d)
             .map_err(|source| LoopError::Plant { t, source })?;
-        ctrl.advance(&control, scn.step)?;
+        ctrl.advance(&measured, &control, scn.step)?;
     }
     Ok(Trace {
         samples,
         step: scn.step,
         warnings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gaussian_samples_have_unit_variance_and_are_seeded() {
+        let mut g = Gaussian::new(7);
+        let x: Vec<f64> = (0..200_000).map(|_| g.sample()).collect();
+        let mean = x.iter().sum::<f64>() / x.len() as f64;
+        let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / x.len() as f64;
+        assert!(mean.abs() < 0.01 && (var - 1.0).abs() < 0.01, "mean {mean}, var {var}");
+        let mut again = Gaussian::new(7);
+        assert_eq!(again.sample(), x[0]);
+        assert_ne!(Gaussian::new(8).sample(), x[0]);
+    }
 }

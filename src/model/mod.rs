@@ -9,15 +9,23 @@
 //! - [`params`]: parameter validation errors and Theorem 3 warnings.
 //! - [`reference`], [`disturbance`]: attitude commands and disturbance torques of Section IV.
 //! - [`metrics`]: the indices of Table 2.
+//! - baselines: [`cntsmc`] (CNTSMC with SMO / super-twisting observers), [`rbf_nn`] (RBF-NN estimator),
+//!   [`cascade_pid`] (PX4-style cascade), [`indi`]; [`controller`] puts every scheme behind one interface.
 //! - [`closed_loop`]: plant + controller + disturbance in a sampled-data loop (the reference the FMU path
 //!   is checked against).
 
+pub mod attitude_error;
+pub mod cascade_pid;
 pub mod closed_loop;
+pub mod cntsmc;
+pub mod controller;
 pub mod disturbance;
+pub mod indi;
 pub mod kinematics;
 pub mod metrics;
 pub mod params;
 pub mod plant;
+pub mod rbf_nn;
 pub mod reaching_law;
 pub mod reference;
 pub mod smc;

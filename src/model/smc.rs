@@ -115,6 +115,29 @@ impl SmcParams {
     }
 }
 
+impl SmcParams {
+    /// The surface (18) and the control law (20) for the estimate `g_hat`: returns (s, τ), SI.
+    pub fn law(&self, cmd: &Command, tr: &Tracking, g_hat: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let c = self.units.scale();
+        let mut s = Vector3::zeros();
+        let mut tau = Vector3::zeros();
+        for i in 0..3 {
+            let mu = self.mu[i];
+            s[i] = tr.e_dot[i] + mu * tr.e[i];
+            let s_c = c * s[i];
+            let tau_c =
+                c * (cmd.x_d_ddot[i] - mu * tr.e_dot[i] - g_hat[i]) + self.reaching[i].s_dot(s_c) - self.k3[i] * s_c;
+            tau[i] = tau_c / c;
+        }
+        (s, tau)
+    }
+
+    /// M = I*·W⁻¹(φ, θ)·τ.
+    pub fn torque(&self, attitude: &Vector3<f64>, tau: &Vector3<f64>) -> Vector3<f64> {
+        self.inertia_nominal * kinematics::w_inv(attitude.x, attitude.y) * tau
+    }
+}
+
 fn validate_law(law: &ReachingLaw, axis: usize) -> Result<(), ParamError> {
     match *law {
         ReachingLaw::Dhrl { a, b, k1, k2 } => {
@@ -210,33 +233,10 @@ impl UsdeSmc {
     /// Evaluates eqs. (18), (9), (20) and M = I*·W⁻¹·τ for the measurement and command at this sample.
     /// Pure: the USDE states are not touched (call [`UsdeSmc::advance`] after the sample).
     pub fn output(&self, meas: &AttitudeState, cmd: &Command) -> Result<ControlOutput, ControlError> {
-        check_finite("attitude", &meas.attitude)?;
-        check_finite("body rates", &meas.omega)?;
-        check_finite("command", &cmd.x_d)?;
-        check_finite("command rate", &cmd.x_d_dot)?;
-        check_finite("command acceleration", &cmd.x_d_ddot)?;
-        let (phi, theta) = (meas.attitude.x, meas.attitude.y);
-        if !kinematics::cos_theta_ok(theta) {
-            return Err(ControlError::Singular {
-                theta_deg: theta.to_degrees(),
-            });
-        }
-        let x2 = kinematics::euler_rates(&meas.attitude, &meas.omega);
-        let e = meas.attitude - cmd.x_d;
-        let e_dot = x2 - cmd.x_d_dot;
+        let Tracking { x2, e, e_dot } = tracking(meas, cmd)?;
         let g_hat = self.usde.estimate(&x2);
-        let c = self.params.units.scale();
-        let mut s = Vector3::zeros();
-        let mut tau = Vector3::zeros();
-        for i in 0..3 {
-            let mu = self.params.mu[i];
-            s[i] = e_dot[i] + mu * e[i];
-            let s_c = c * s[i];
-            let tau_c = c * (cmd.x_d_ddot[i] - mu * e_dot[i] - g_hat[i]) + self.params.reaching[i].s_dot(s_c)
-                - self.params.k3[i] * s_c;
-            tau[i] = tau_c / c;
-        }
-        let m = self.params.inertia_nominal * kinematics::w_inv(phi, theta) * tau;
+        let (s, tau) = self.params.law(cmd, &Tracking { x2, e, e_dot }, &g_hat);
+        let m = self.params.torque(&meas.attitude, &tau);
         Ok(ControlOutput {
             m,
             tau,
@@ -261,6 +261,38 @@ impl UsdeSmc {
         };
         self.usde.reset(x2);
     }
+}
+
+/// Euler rates and tracking errors of one sample, shared by every controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tracking {
+    /// x₂ = Θ̇ = W(φ, θ)·Ω [rad/s].
+    pub x2: Vector3<f64>,
+    /// e = x₁ − x₁ᵈ [rad].
+    pub e: Vector3<f64>,
+    /// ė = x₂ − ẋ₁ᵈ [rad/s].
+    pub e_dot: Vector3<f64>,
+}
+
+/// Checks the measurement and command (finite, |θ| below the gimbal limit: Assumption 1) and
+/// computes x₂, e and ė.
+pub fn tracking(meas: &AttitudeState, cmd: &Command) -> Result<Tracking, ControlError> {
+    check_finite("attitude", &meas.attitude)?;
+    check_finite("body rates", &meas.omega)?;
+    check_finite("command", &cmd.x_d)?;
+    check_finite("command rate", &cmd.x_d_dot)?;
+    check_finite("command acceleration", &cmd.x_d_ddot)?;
+    if !kinematics::cos_theta_ok(meas.attitude.y) {
+        return Err(ControlError::Singular {
+            theta_deg: meas.attitude.y.to_degrees(),
+        });
+    }
+    let x2 = kinematics::euler_rates(&meas.attitude, &meas.omega);
+    Ok(Tracking {
+        x2,
+        e: meas.attitude - cmd.x_d,
+        e_dot: x2 - cmd.x_d_dot,
+    })
 }
 
 fn check_finite(name: &'static str, v: &Vector3<f64>) -> Result<(), ControlError> {

@@ -1,0 +1,155 @@
+//! Attitude controllers behind one interface, so the closed loop, the FMU and the reports can swap the
+//! paper's scheme for its baselines.
+//!
+//! Every controller follows the sampled-data pattern of the paper's scheme: `output` evaluates the law at
+//! a sample from the measurement and the command (pure), `advance` then updates the internal states
+//! (observers, filters, integrators, weights) over the sample of length h with what `output` computed.
+
+use serde::{Deserialize, Serialize};
+
+use super::cascade_pid::{CascadePid, CascadePidParams};
+use super::cntsmc::{Cntsmc, CntsmcParams, Observer};
+use super::indi::{Indi, IndiParams};
+use super::params::{ParamError, ParamWarning};
+use super::plant::AttitudeState;
+use super::rbf_nn::{NnSmc, RbfParams};
+use super::smc::{Command, ControlError, ControlOutput, SmcParams, UsdeSmc};
+
+/// Which controller runs (the `controller` structural parameter of the `UsdeSmcController` FMU).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerKind {
+    /// The paper's USDE-based SMC with the DHRL (default).
+    #[default]
+    UsdeSmc,
+    /// Continuous nonsingular terminal SMC with a first-order sliding-mode observer whose switching
+    /// injection feeds the control.
+    CntsmcSmo,
+    /// Continuous nonsingular terminal SMC with a super-twisting observer.
+    CntsmcSto,
+    /// The paper's SMC with an RBF neural network in place of the USDE (Section IV-B, Table 3).
+    NnSmc,
+    /// PX4-style cascade: quaternion attitude P → body-rate PID, scaled by I*.
+    CascadePid,
+    /// Incremental nonlinear dynamic inversion with filtered angular-acceleration feedback.
+    Indi,
+}
+
+impl ControllerKind {
+    pub const ALL: [ControllerKind; 6] = [
+        ControllerKind::UsdeSmc,
+        ControllerKind::CntsmcSmo,
+        ControllerKind::CntsmcSto,
+        ControllerKind::NnSmc,
+        ControllerKind::CascadePid,
+        ControllerKind::Indi,
+    ];
+
+    /// The integer code of the FMU's `controller` parameter.
+    pub fn code(self) -> i32 {
+        Self::ALL.iter().position(|k| *k == self).expect("listed") as i32
+    }
+
+    pub fn from_code(code: i32) -> Option<Self> {
+        usize::try_from(code).ok().and_then(|i| Self::ALL.get(i).copied())
+    }
+
+    /// Short name used in reports and results.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::UsdeSmc => "usde-smc",
+            ControllerKind::CntsmcSmo => "cntsmc-smo",
+            ControllerKind::CntsmcSto => "cntsmc-sto",
+            ControllerKind::NnSmc => "nn-smc",
+            ControllerKind::CascadePid => "cascade-pid",
+            ControllerKind::Indi => "indi",
+        }
+    }
+}
+
+/// One of the controllers, with its states.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Controller {
+    UsdeSmc(UsdeSmc),
+    Cntsmc(Cntsmc),
+    NnSmc(NnSmc),
+    CascadePid(CascadePid),
+    Indi(Indi),
+}
+
+impl Controller {
+    /// Builds controller `kind` with its default (tuned) gains; `smc` supplies I*, the unit convention
+    /// and, for the paper's scheme and the NN variant, Table 1's gains. `initial` is the first measurement.
+    pub fn new(
+        kind: ControllerKind,
+        smc: SmcParams,
+        initial: &AttitudeState,
+    ) -> Result<(Self, Vec<ParamWarning>), ParamError> {
+        let nominal = smc.inertia_nominal;
+        Ok(match kind {
+            ControllerKind::UsdeSmc => {
+                let (c, w) = UsdeSmc::new(smc, initial)?;
+                (Controller::UsdeSmc(c), w)
+            }
+            ControllerKind::CntsmcSmo => (
+                Controller::Cntsmc(Cntsmc::new(
+                    CntsmcParams::tuned(nominal, Observer::sliding_mode()),
+                    initial,
+                )?),
+                vec![],
+            ),
+            ControllerKind::CntsmcSto => (
+                Controller::Cntsmc(Cntsmc::new(
+                    CntsmcParams::tuned(nominal, Observer::super_twisting()),
+                    initial,
+                )?),
+                vec![],
+            ),
+            ControllerKind::NnSmc => {
+                let warnings = smc.validate()?;
+                (Controller::NnSmc(NnSmc::new(smc, RbfParams::paper_like())?), warnings)
+            }
+            ControllerKind::CascadePid => (
+                Controller::CascadePid(CascadePid::new(CascadePidParams::tuned(nominal))?),
+                vec![],
+            ),
+            ControllerKind::Indi => (
+                Controller::Indi(Indi::new(IndiParams::tuned(nominal, smc.k), initial)?),
+                vec![],
+            ),
+        })
+    }
+
+    /// Evaluates the control law at this sample (pure).
+    pub fn output(&self, meas: &AttitudeState, cmd: &Command) -> Result<ControlOutput, ControlError> {
+        match self {
+            Controller::UsdeSmc(c) => c.output(meas, cmd),
+            Controller::Cntsmc(c) => c.output(meas, cmd),
+            Controller::NnSmc(c) => c.output(meas, cmd),
+            Controller::CascadePid(c) => c.output(meas, cmd),
+            Controller::Indi(c) => c.output(meas, cmd),
+        }
+    }
+
+    /// Advances the internal states over one sample of length `h` with what `output` returned.
+    pub fn advance(&mut self, meas: &AttitudeState, out: &ControlOutput, h: f64) -> Result<(), ParamError> {
+        match self {
+            Controller::UsdeSmc(c) => c.advance(out, h),
+            Controller::Cntsmc(c) => c.advance(out, h),
+            Controller::NnSmc(c) => c.advance(out, h),
+            Controller::CascadePid(c) => c.advance(meas, out, h),
+            Controller::Indi(c) => c.advance(meas, out, h),
+        }
+    }
+
+    /// Re-initialises the internal states at a measurement (first communication point).
+    pub fn reset(&mut self, meas: &AttitudeState) {
+        match self {
+            Controller::UsdeSmc(c) => c.reset(meas),
+            Controller::Cntsmc(c) => c.reset(meas),
+            Controller::NnSmc(c) => c.reset(),
+            Controller::CascadePid(c) => c.reset(),
+            Controller::Indi(c) => c.reset(meas),
+        }
+    }
+}
