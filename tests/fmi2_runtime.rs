@@ -737,7 +737,7 @@ fn unknown_reference_wrong_type_and_outputs_are_rejected() {
     assert_eq!(fmu.set_real(99, 1.0), ERROR);
     fmu.last_error(&["unknown Real value reference 99"]);
     assert_eq!(fmu.set_int(VR_U, 1), ERROR);
-    fmu.last_error(&["value reference 3 is not a Integer variable", "Real variable 'u'"]);
+    fmu.last_error(&["value reference 3 is not an Integer variable", "Real variable 'u'"]);
     assert_eq!(fmu.set_real(VR_Y, 1.0), ERROR);
     fmu.last_error(&["'y'", "causality output", "cannot be set"]);
     let t = fmi2True as fmi2Boolean;

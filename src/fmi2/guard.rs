@@ -7,6 +7,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use fmi_sys::fmi2::{fmi2Component, fmi2Status, fmi2Status_fmi2Error, fmi2Status_fmi2Fatal};
 
 use super::instance::Instance;
+use super::live;
 use super::model::CoSimModel;
 use super::state::{Func, Phase};
 
@@ -27,17 +28,22 @@ pub fn usage<T>(message: impl Into<String>) -> Result<T, Failure> {
     Err(Failure::Usage(message.into()))
 }
 
-/// The instance behind `c`, if `c` is non-null and carries the tag of a live `Instance<M>`.
+/// The instance behind `c`, if `c` is a live `Instance<M>` handed out by `fmi2Instantiate`.
+///
+/// NULL, foreign, freed and double-freed pointers are rejected through the registry of live
+/// pointers *without* being dereferenced; the tag in the instance is a second check.
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by `fmi2Instantiate` of this FMU and not yet freed
-/// (the tag check is a best-effort defence, not a guarantee).
+/// Calls on one instance must not be concurrent (FMI 2.0 section 2.1.5).
 pub unsafe fn instance_ptr<M: CoSimModel>(c: fmi2Component) -> Option<*mut Instance<M>> {
     if c.is_null() {
         return None;
     }
     let p = c.cast::<Instance<M>>();
-    // SAFETY: per the contract above, `p` points to a live instance; `tag_ok` reads its first word.
+    if !live::is_live(p, Instance::<M>::TAG) {
+        return None;
+    }
+    // SAFETY: `p` is registered as a live instance of `M`; `tag_ok` reads its first word.
     if unsafe { (*p).tag_ok() } {
         Some(p)
     } else {

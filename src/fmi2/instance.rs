@@ -112,30 +112,33 @@ impl<M: CoSimModel> Instance<M> {
         self.rt = RuntimeState::new();
     }
 
-    /// Recomputes the outputs if an input or parameter was set since the last recomputation. On
-    /// error the outputs stay stale, so the next read or step retries (and reports) it.
+    /// Recomputes the outputs if an input or parameter was set since the last recomputation, and
+    /// checks that every Real output is finite (a non-finite output is a `ModelError::Error` naming
+    /// the variables, so no NaN or infinity is ever handed to a master). On error the outputs stay
+    /// stale and the model exactly as it was (the update runs on a copy, which replaces the model
+    /// only on success), so a failed `fmi2Get*` has no side effect and the next read or step retries
+    /// (and reports) it.
     pub fn refresh_outputs(&mut self) -> Result<(), ModelError> {
         if self.rt.outputs_stale {
-            self.model.update_outputs()?;
+            let mut next = self.model.clone();
+            next.update_outputs()?;
+            let bad = non_finite_outputs(&next);
+            if !bad.is_empty() {
+                return Err(ModelError::Error(format!(
+                    "the model produced non-finite outputs: {}",
+                    bad.join(", ")
+                )));
+            }
+            self.model = next;
             self.rt.outputs_stale = false;
         }
         Ok(())
     }
 
-    /// Recomputes the outputs unconditionally (after initialisation and steps) and checks that every
-    /// Real output is finite; a non-finite output is a `ModelError::Error` naming the variables.
+    /// Recomputes and checks the outputs unconditionally (after initialisation and steps).
     pub fn recompute_and_check_outputs(&mut self) -> Result<(), ModelError> {
         self.rt.outputs_stale = true;
-        self.refresh_outputs()?;
-        let bad = non_finite_outputs(&self.model);
-        if bad.is_empty() {
-            Ok(())
-        } else {
-            Err(ModelError::Error(format!(
-                "the model produced non-finite outputs: {}",
-                bad.join(", ")
-            )))
-        }
+        self.refresh_outputs()
     }
 }
 

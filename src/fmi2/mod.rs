@@ -11,6 +11,7 @@
 //! | `export` | the `export_fmi2!` macro emitting the `extern "C"` symbols |
 //! | `guard` | null/tag check, state check, panic containment, failure → status + log |
 //! | [`instance`] | one instance: model, logger, runtime state |
+//! | `live` | registry of the live instance and FMU-state pointers (stale/foreign pointers are rejected unread) |
 //! | [`state`] | the FMI 2.0 CS state machine (which call is allowed when) |
 //! | [`logger`] | logging through the master's callback, log categories |
 //! | [`values`] | value reference lookup, get/set rules (atomic, validated writes) |
@@ -31,6 +32,7 @@ pub mod ffi;
 pub mod fmu_state;
 mod guard;
 pub mod instance;
+mod live;
 pub mod logger;
 pub mod rules;
 pub mod state;

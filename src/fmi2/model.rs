@@ -155,4 +155,11 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
 
     /// Advance over `[t, t + h)`, `h > 0`, with the inputs as currently set.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError>;
+
+    /// Advice about the step `[t, t + h)` before it is taken (e.g. a step size the model handles
+    /// only with reduced accuracy). Each warning is logged and the step, if it succeeds, returns
+    /// `fmi2Warning`. Keep it rare (say, once per run): masters log every one. Default: none.
+    fn step_warnings(&self, _t: f64, _h: f64) -> Warnings {
+        Vec::new()
+    }
 }

@@ -94,7 +94,8 @@ pub fn resolve<M: CoSimModel>(index: &VarIndex, ty: VarType, vr: u32) -> Result<
         format!("unknown {} value reference {vr}{none}", ty.name())
     } else {
         format!(
-            "value reference {vr} is not a {} variable: it is the {}{none}",
+            "value reference {vr} is not {} {} variable: it is the {}{none}",
+            if ty == VarType::Integer { "an" } else { "a" },
             ty.name(),
             others.join(" and the ")
         )

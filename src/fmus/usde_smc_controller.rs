@@ -195,6 +195,25 @@ impl CoSimModel for UsdeSmcController {
         Ok(())
     }
 
+    /// A communication step longer than the USDE filter constant k is warned about (once, at the
+    /// first step). The exact discretisation e^(-h/k) of eq. (5) is stable for every h, so this is
+    /// advice, not an error: the estimate G_hat then moves most of the way to the disturbance within
+    /// one sample and acts as a one-step-delayed difference quotient rather than the low-pass filter
+    /// of eq. (5) (the paper's Euler form would even need h < 2k). The design range, k = 0.05 s with
+    /// h in [0.1 ms, 10 ms], gives h/k <= 0.2.
+    fn step_warnings(&self, _t: f64, h: f64) -> Warnings {
+        if !self.primed && h > self.k {
+            vec![format!(
+                "communication step h = {h} s is longer than the USDE filter constant k = {} s: the disturbance \
+                 estimate G_hat degrades to a one-step-delayed difference quotient (stable, but less robust; \
+                 use h <= k/5; reported once, at the first step)",
+                self.k
+            )]
+        } else {
+            Vec::new()
+        }
+    }
+
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), ModelError> {
         self.update_outputs()?;
         let ctrl = self

@@ -5,8 +5,8 @@
 use fmi_sys::fmi2::{
     fmi2Boolean, fmi2Component, fmi2False, fmi2Integer, fmi2Real, fmi2Status, fmi2StatusKind,
     fmi2StatusKind_fmi2DoStepStatus, fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2PendingStatus,
-    fmi2StatusKind_fmi2Terminated, fmi2Status_fmi2Discard, fmi2Status_fmi2Error, fmi2Status_fmi2OK, fmi2String,
-    fmi2ValueReference,
+    fmi2StatusKind_fmi2Terminated, fmi2Status_fmi2Discard, fmi2Status_fmi2Error, fmi2Status_fmi2OK,
+    fmi2Status_fmi2Warning, fmi2String, fmi2ValueReference,
 };
 
 use super::super::guard::{out, usage, with_instance, Failure};
@@ -29,6 +29,7 @@ fn tolerance(t: f64) -> f64 {
 ///
 /// - `h` must be finite and > 0, `t` must equal the FMU's time (see [`COMM_POINT_REL_TOLERANCE`]),
 ///   and `t + h` must not pass a defined `stopTime` (usage errors, instance unchanged).
+/// - warnings of `CoSimModel::step_warnings` are logged and a successful step returns `fmi2Warning`.
 /// - `ModelError::Discard` → `fmi2Discard`, state `StepFailed`, time not advanced.
 /// - `ModelError::Error`, a panic, or a non-finite Real output afterwards → `fmi2Error`, state `Error`.
 ///
@@ -69,6 +70,7 @@ pub unsafe fn do_step<M: CoSimModel>(
                         ));
                     }
                 }
+                let warnings = inst.model.step_warnings(t, h);
                 // Outputs stale since the last set are computed first: the step uses them (e.g. a
                 // controller's torque) and their failure is reported here.
                 let result = inst
@@ -82,8 +84,17 @@ pub unsafe fn do_step<M: CoSimModel>(
                 match result {
                     Ok(()) => {
                         inst.rt.time = t + h;
-                        inst.rt.last_step_status = fmi2Status_fmi2OK;
-                        Ok(fmi2Status_fmi2OK)
+                        for w in &warnings {
+                            inst.logger
+                                .warning(&format!("fmi2DoStep: step from {t} with h = {h}: {w}"));
+                        }
+                        let status = if warnings.is_empty() {
+                            fmi2Status_fmi2OK
+                        } else {
+                            fmi2Status_fmi2Warning
+                        };
+                        inst.rt.last_step_status = status;
+                        Ok(status)
                     }
                     Err((what, ModelError::Discard(m))) => {
                         inst.rt.phase = Phase::StepFailed;

@@ -2,7 +2,9 @@
 //! `fmi2SerializeFMUstate`, `fmi2DeSerializeFMUstate`.
 //!
 //! An FMU state is a separate `Box<Snapshot<M>>` (model clone + runtime state, including the
-//! state-machine state), owned by the master until `fmi2FreeFMUstate`. Restoring a state restores
+//! state-machine state), owned by the master until `fmi2FreeFMUstate` (or, if the master forgets,
+//! until `fmi2FreeInstance` of the instance that made it). Every state pointer is checked against
+//! the registry of live pointers before use, so stale and foreign pointers are rejected unread. Restoring a state restores
 //! its state-machine state too: a state saved in `StepComplete` brings an instance back from
 //! `StepFailed` (or `Error`) to `StepComplete`.
 
@@ -12,43 +14,75 @@ use fmi_sys::fmi2::{fmi2Byte, fmi2Component, fmi2FMUstate, fmi2Status, fmi2Statu
 
 use super::super::fmu_state::Snapshot;
 use super::super::guard::{out, slice, slice_mut, usage, with_instance, Failure};
+use super::super::instance::Instance;
+use super::super::live;
 use super::super::model::CoSimModel;
 use super::super::state::{Func, Phase};
 
-/// The snapshot behind `state`, rejecting NULL and pointers without the snapshot tag.
+/// The snapshot behind `state`, rejecting NULL, foreign, freed and double-freed pointers through
+/// the registry of live pointers, without dereferencing them (the tag is a second check).
 ///
 /// # Safety
-/// `state` must be NULL or a pointer produced by this FMU's `fmi2GetFMUstate` /
-/// `fmi2DeSerializeFMUstate` and not yet freed (the tag check is best effort).
+/// No other call may be using the same FMU state concurrently.
 unsafe fn snapshot<'a, M: CoSimModel>(state: fmi2FMUstate) -> Result<&'a mut Snapshot<M>, Failure> {
     if state.is_null() {
         return usage("FMUstate is NULL");
     }
     let p = state.cast::<Snapshot<M>>();
-    // SAFETY: forwarded contract.
-    let s = unsafe { &mut *p };
-    if s.tag_ok() {
-        Ok(s)
-    } else {
+    let not_ours = || {
         usage(format!(
             "FMUstate {state:?} is not an FMU state of '{}' (or was already freed)",
             M::MODEL_IDENTIFIER
         ))
+    };
+    if !live::is_live(p, Snapshot::<M>::TAG) {
+        return not_ours();
+    }
+    // SAFETY: `p` is registered as a live snapshot of `M`.
+    let s = unsafe { &mut *p };
+    if s.tag_ok() {
+        Ok(s)
+    } else {
+        not_ours()
     }
 }
 
-/// Stores `snap` into `*slot`: a new box if `*slot` is NULL, else overwriting the state there.
+/// The registry owner id of an instance.
+fn owner_of<M: CoSimModel>(inst: &Instance<M>) -> usize {
+    inst as *const Instance<M> as usize
+}
+
+/// Stores `snap` into `*slot`: a new box (owned by `owner`) if `*slot` is NULL, else overwriting
+/// the state there.
 ///
 /// # Safety
-/// `*slot` must be NULL or a live FMU state of this FMU.
-unsafe fn store<M: CoSimModel>(slot: &mut fmi2FMUstate, snap: Snapshot<M>) -> Result<(), Failure> {
+/// As for [`snapshot`].
+unsafe fn store<M: CoSimModel>(slot: &mut fmi2FMUstate, snap: Snapshot<M>, owner: usize) -> Result<(), Failure> {
     if slot.is_null() {
-        *slot = Box::into_raw(Box::new(snap)).cast();
+        let p = Box::into_raw(Box::new(snap));
+        live::insert(p, Snapshot::<M>::TAG, owner);
+        *slot = p.cast();
     } else {
         // SAFETY: forwarded contract.
         *unsafe { snapshot::<M>(*slot) }? = snap;
+        live::set_owner(slot.cast::<Snapshot<M>>(), Snapshot::<M>::TAG, owner);
     }
     Ok(())
+}
+
+/// Frees every FMU state made by the instance `owner` that the master has not freed
+/// (called by `fmi2FreeInstance`).
+///
+/// # Safety
+/// No call may be using those states concurrently.
+pub(crate) unsafe fn free_states_of<M: CoSimModel>(owner: usize) {
+    for p in live::remove_owned_by(owner, Snapshot::<M>::TAG) {
+        // SAFETY: registered snapshots come from `Box::into_raw` in `store` and were just removed
+        // from the registry, so each is freed exactly once.
+        let mut snap = unsafe { Box::from_raw(p as *mut Snapshot<M>) };
+        snap.invalidate();
+        drop(snap);
+    }
 }
 
 /// `fmi2GetFMUstate`: saves model and runtime state; reuses `*FMUstate` if it is not NULL.
@@ -64,7 +98,7 @@ pub unsafe fn get_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: *mut fmi
             || format!("FMUstate={fmu_state:?}"),
             |inst| {
                 let slot = out(fmu_state, "FMUstate")?;
-                store(slot, Snapshot::new(inst.rt.clone(), inst.model.clone()))?;
+                store(slot, Snapshot::new(inst.rt.clone(), inst.model.clone()), owner_of(inst))?;
                 Ok(fmi2Status_fmi2OK)
             },
         )
@@ -117,7 +151,9 @@ pub unsafe fn free_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: *mut fm
                 }
                 let snap = snapshot::<M>(*slot)?;
                 snap.invalidate();
-                drop(Box::from_raw((*slot).cast::<Snapshot<M>>()));
+                let p = (*slot).cast::<Snapshot<M>>();
+                live::remove(p, Snapshot::<M>::TAG);
+                drop(Box::from_raw(p));
                 *slot = null_mut();
                 Ok(fmi2Status_fmi2OK)
             },
@@ -201,7 +237,7 @@ pub unsafe fn de_serialize_fmu_state<M: CoSimModel>(
             c,
             Func::DeSerializeFMUstate,
             || format!("size={size}, FMUstate={fmu_state:?}"),
-            |_inst| {
+            |inst| {
                 let src = slice(serialized_state, size, "serializedState")?;
                 let bytes: Vec<u8> = src.iter().map(|b| *b as u8).collect();
                 let snap =
@@ -210,7 +246,7 @@ pub unsafe fn de_serialize_fmu_state<M: CoSimModel>(
                     return usage("cannot deserialize: the blob describes an unusable state");
                 }
                 let slot = out(fmu_state, "FMUstate")?;
-                store(slot, snap)?;
+                store(slot, snap, owner_of(inst))?;
                 Ok(fmi2Status_fmi2OK)
             },
         )

@@ -12,6 +12,7 @@ use fmi_sys::fmi2::{
 
 use super::super::guard::{instance_ptr, panic_message, slice, usage, with_instance, Failure};
 use super::super::instance::Instance;
+use super::super::live;
 use super::super::logger::{declared_categories, parse_category, Category, Logger};
 use super::super::model::{CoSimModel, ModelError};
 use super::super::state::{Func, Phase};
@@ -150,24 +151,31 @@ unsafe fn try_instantiate<M: CoSimModel>(
     if let Err(errors) = validate_model::<M>() {
         return usage(format!("the FMU's variable table is invalid: {}", errors.join("; ")));
     }
-    let instance = Box::new(Instance::<M>::new(logger.clone(), resources, visible != 0));
-    Ok(Box::into_raw(instance).cast())
+    let instance = Box::into_raw(Box::new(Instance::<M>::new(logger.clone(), resources, visible != 0)));
+    live::insert(instance, Instance::<M>::TAG, 0);
+    Ok(instance.cast())
 }
 
-/// `fmi2FreeInstance`: frees the instance (FMU states are separate and freed by
-/// `fmi2FreeFMUstate`). NULL or foreign pointers are ignored.
+/// `fmi2FreeInstance`: frees the instance and every FMU state it made that the master has not
+/// freed with `fmi2FreeFMUstate` (spec: "frees all the allocated memory"). NULL, foreign and
+/// already freed pointers are ignored.
 ///
 /// # Safety
-/// `c` must be NULL or an instance of this FMU not yet freed.
+/// No other call on `c` may be running.
 pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
     // SAFETY: forwarded contract.
     let Some(ptr) = (unsafe { instance_ptr::<M>(c) }) else {
         return;
     };
+    if !live::remove(ptr, Instance::<M>::TAG) {
+        return;
+    }
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: `ptr` came from `Box::into_raw` in `instantiate` and is freed exactly once here.
+        // SAFETY: `ptr` came from `Box::into_raw` in `instantiate`; it was just removed from the
+        // registry, so it is freed exactly once here.
         unsafe {
             (*ptr).logger.call(|| "fmi2FreeInstance()".to_owned());
+            super::fmu_state::free_states_of::<M>(ptr as usize);
             (*ptr).invalidate();
             drop(Box::from_raw(ptr));
         }
@@ -290,9 +298,11 @@ pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2S
             let warnings = match inst.model.exit_initialization() {
                 Ok(w) => w,
                 Err(ModelError::Error(m)) => return Err(Failure::Model(format!("initialization failed: {m}"))),
-                Err(ModelError::Discard(m)) => return Err(Failure::Model(format!(
+                Err(ModelError::Discard(m)) => {
+                    return Err(Failure::Model(format!(
                     "initialization failed (the model discarded it, which has no meaning during initialization): {m}"
-                ))),
+                )))
+                }
             };
             inst.recompute_and_check_outputs()
                 .map_err(|e| Failure::Model(format!("computing the outputs after initialization failed: {e}")))?;

@@ -39,6 +39,20 @@ unsafe fn get_typed<M: CoSimModel, T: Copy + std::fmt::Debug>(
                 if nvr == 0 {
                     return Ok(fmi2Status_fmi2OK);
                 }
+                // Bad value references are reported before anything is computed, so that a failed
+                // call has no side effect at all.
+                let unknown: Vec<String> = vrs
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(k, vr)| {
+                        resolve::<M>(&inst.index, ty, *vr)
+                            .err()
+                            .map(|e| format!("vr[{k}] = {vr}: {e}"))
+                    })
+                    .collect();
+                if !unknown.is_empty() {
+                    return usage(unknown.join("; "));
+                }
                 inst.refresh_outputs().map_err(|e| {
                     Failure::Usage(format!(
                         "cannot compute the outputs from the current inputs and parameters: {e} (outputs stay stale; set valid inputs and retry)"

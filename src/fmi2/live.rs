@@ -1,0 +1,117 @@
+//! The registry of live pointers this FMU has handed to the master: instances (`fmi2Component`)
+//! and FMU states (`fmi2FMUstate`).
+//!
+//! Every entry point looks a pointer up here before dereferencing it, so a NULL, foreign, freed
+//! (stale) or double-freed pointer is rejected with `fmi2Error` instead of being read — masters in
+//! the wild do pass such pointers, and the FMU must not take the host process down. (The tags in
+//! the objects themselves remain as a second check.) FMU states also record the instance that made
+//! them, so that `fmi2FreeInstance` frees the states the master did not free (spec 2.1.6: it frees
+//! "all the allocated memory" of the instance).
+//!
+//! One registry per shared library (it is a `static` of this crate); a mutex makes it safe for
+//! masters that drive different instances from different threads (libcosim). Nothing here is
+//! thread-local.
+
+use std::collections::HashMap;
+use std::sync::{Mutex, MutexGuard};
+
+/// What a live pointer is: the type tag of the object, and (for FMU states) the owning instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Entry {
+    tag: u64,
+    owner: usize,
+}
+
+static LIVE: Mutex<Option<HashMap<usize, Entry>>> = Mutex::new(None);
+
+fn registry() -> MutexGuard<'static, Option<HashMap<usize, Entry>>> {
+    // A panic while holding the lock cannot leave the map inconsistent (single insert/remove calls).
+    LIVE.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Records `p` as a live object with `tag`, owned by `owner` (0 for instances).
+pub fn insert<T>(p: *const T, tag: u64, owner: usize) {
+    registry()
+        .get_or_insert_with(HashMap::new)
+        .insert(p as usize, Entry { tag, owner });
+}
+
+/// Whether `p` is a live object with `tag`.
+pub fn is_live<T>(p: *const T, tag: u64) -> bool {
+    registry()
+        .as_ref()
+        .and_then(|m| m.get(&(p as usize)))
+        .is_some_and(|e| e.tag == tag)
+}
+
+/// Forgets `p` if it is a live object with `tag`; returns whether it was.
+pub fn remove<T>(p: *const T, tag: u64) -> bool {
+    let mut reg = registry();
+    let Some(m) = reg.as_mut() else { return false };
+    match m.get(&(p as usize)) {
+        Some(e) if e.tag == tag => {
+            m.remove(&(p as usize));
+            true
+        }
+        _ => false,
+    }
+}
+
+/// Forgets and returns every live object with `tag` owned by `owner`.
+pub fn remove_owned_by(owner: usize, tag: u64) -> Vec<usize> {
+    let mut reg = registry();
+    let Some(m) = reg.as_mut() else { return Vec::new() };
+    let owned: Vec<usize> = m
+        .iter()
+        .filter(|(_, e)| e.owner == owner && e.tag == tag)
+        .map(|(p, _)| *p)
+        .collect();
+    for p in &owned {
+        m.remove(p);
+    }
+    owned
+}
+
+/// Re-assigns the FMU state `p` to `owner` (a state reused by another instance's `fmi2GetFMUstate`).
+pub fn set_owner<T>(p: *const T, tag: u64, owner: usize) {
+    if let Some(e) = registry().as_mut().and_then(|m| m.get_mut(&(p as usize))) {
+        if e.tag == tag {
+            e.owner = owner;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn insert_lookup_remove() {
+        let a = Box::into_raw(Box::new(1u8));
+        insert(a, 7, 0);
+        assert!(is_live(a, 7));
+        assert!(!is_live(a, 8));
+        assert!(!remove(a, 8));
+        assert!(remove(a, 7));
+        assert!(!is_live(a, 7));
+        assert!(!remove(a, 7));
+        // SAFETY: `a` came from Box::into_raw above.
+        drop(unsafe { Box::from_raw(a) });
+    }
+
+    #[test]
+    fn owned_objects_are_collected() {
+        let owner = 0x1234usize;
+        let (a, b) = (Box::into_raw(Box::new(1u8)), Box::into_raw(Box::new(2u8)));
+        insert(a, 9, owner);
+        insert(b, 9, owner + 1);
+        assert_eq!(remove_owned_by(owner, 9), vec![a as usize]);
+        assert!(!is_live(a, 9));
+        assert!(remove(b, 9));
+        // SAFETY: both came from Box::into_raw above.
+        unsafe {
+            drop(Box::from_raw(a));
+            drop(Box::from_raw(b));
+        }
+    }
+}

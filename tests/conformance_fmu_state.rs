@@ -1,0 +1,241 @@
+//! FMU state conformance (issue #7, item 4) against the REAL built shared libraries: get/set/free,
+//! serialize/deserialize with the versioned, checksummed format; restoring a state and rerunning
+//! reproduces the original run bit for bit (in the same instance, in another instance, through a
+//! serialized blob); after an fmi2Error restoring an earlier state lets the simulation continue.
+
+mod common;
+
+use std::ptr::null_mut;
+
+use common::*;
+use fmi_sys::fmi2::*;
+
+/// n steps of h from the instance's current time, with a time-varying input; the outputs' bits.
+fn run_from(i: &Fmu, n: usize, h: f64) -> Vec<u64> {
+    let input = if i.api.name == PLANT { "M_y" } else { "theta_ref" };
+    let (_, mut t) = i.time();
+    let mut out = Vec::new();
+    for _ in 0..n {
+        assert_eq!(i.set_real(input, 0.05 * (3.0 * t).sin()), OK);
+        out.extend(bits(&i.outputs()));
+        assert_eq!(i.step(t, h), OK, "{:?}", i.errors());
+        t += h;
+    }
+    out.extend(bits(&i.outputs()));
+    out
+}
+
+#[test]
+fn restore_and_rerun_is_bit_identical() {
+    for fmu in FMUS {
+        let i = Fmu::new(fmu);
+        i.init();
+        run_from(&i, 100, 1e-3);
+        let s = i.state();
+        let first = run_from(&i, 300, 1e-3);
+        // Same instance.
+        assert_eq!(i.set_state(s), OK);
+        assert_eq!(run_from(&i, 300, 1e-3), first, "{fmu}: rerun in the same instance");
+        // Restore twice from the same state (the state is not consumed).
+        assert_eq!(i.set_state(s), OK);
+        assert_eq!(run_from(&i, 300, 1e-3), first, "{fmu}: second rerun");
+        // Another instance, even one in another state (here: just instantiated).
+        let j = Fmu::new(fmu);
+        assert_eq!(j.set_state(s), OK);
+        assert_eq!(run_from(&j, 300, 1e-3), first, "{fmu}: rerun in another instance");
+        // Through a serialized blob, deserialized in a third instance.
+        let blob = i.serialize(s);
+        let k = Fmu::new(fmu);
+        let (st, back) = k.deserialize(&blob);
+        assert_eq!(st, OK, "{:?}", k.errors());
+        assert_eq!(k.serialize(back), blob, "{fmu}: deserialize/serialize round trip");
+        assert_eq!(k.set_state(back), OK);
+        assert_eq!(run_from(&k, 300, 1e-3), first, "{fmu}: rerun from a deserialized state");
+        k.free_state(back);
+        i.free_state(s);
+    }
+}
+
+#[test]
+fn get_fmu_state_reuses_the_given_state() {
+    for fmu in FMUS {
+        let i = Fmu::new(fmu);
+        i.init();
+        let mut s = i.state();
+        run_from(&i, 10, 1e-3);
+        let p = s;
+        // SAFETY: live instance, a slot holding a live state: it is overwritten in place.
+        assert_eq!(unsafe { (i.api.get_fmu_state)(i.c, &mut s) }, OK);
+        assert_eq!(s, p, "{fmu}: the state was not reused");
+        let later = run_from(&i, 10, 1e-3);
+        assert_eq!(i.set_state(s), OK);
+        assert_eq!(run_from(&i, 10, 1e-3), later);
+        i.free_state(s);
+    }
+}
+
+#[test]
+fn state_restores_the_state_machine_state_and_time() {
+    let i = Fmu::new(PLANT);
+    i.init();
+    run_from(&i, 5, 1e-3);
+    let s = i.state();
+    assert_eq!(i.terminate(), OK);
+    assert_eq!(i.step(0.005, 1e-3), ERROR);
+    assert_eq!(i.set_state(s), OK);
+    assert_eq!(i.time(), (OK, 0.005));
+    assert_eq!(i.step(0.005, 1e-3), OK);
+    // A state saved in Instantiated brings the instance back to Instantiated.
+    let j = Fmu::new(PLANT);
+    let s0 = j.state();
+    assert_eq!(i.set_state(s0), OK);
+    assert_eq!(i.try_real("phi").0, ERROR);
+    i.assert_error(&["not allowed in state Instantiated"]);
+    i.init();
+    j.free_state(s0);
+    i.free_state(s);
+}
+
+#[test]
+fn after_an_error_restoring_an_earlier_state_continues_the_simulation() {
+    for fmu in FMUS {
+        let reference = {
+            let r = Fmu::new(fmu);
+            r.init();
+            run_from(&r, 50, 1e-3);
+            run_from(&r, 50, 1e-3)
+        };
+        let i = Fmu::new(fmu);
+        i.init();
+        run_from(&i, 50, 1e-3);
+        let s = i.state();
+        let (input, bad) = if fmu == PLANT {
+            ("M_x", 1e308)
+        } else {
+            ("theta", 90f64.to_radians())
+        };
+        assert_eq!(i.set_real(input, bad), OK);
+        let (_, t) = i.time();
+        assert_eq!(i.step(t, 1e-2), ERROR);
+        i.assert_error(&["fmi2DoStep", "-> Error"]);
+        assert_eq!(i.step(t, 1e-3), ERROR); // in Error now
+                                            // Serialized states work too: serialize the good state while in Error, restore from bytes.
+        let blob = i.serialize(s);
+        let (st, back) = i.deserialize(&blob);
+        assert_eq!(st, OK);
+        assert_eq!(i.set_state(back), OK);
+        assert_eq!(i.set_real(input, 0.0), OK);
+        assert_eq!(run_from(&i, 50, 1e-3), reference, "{fmu}: continuing after the error");
+        i.free_state(back);
+        i.free_state(s);
+    }
+}
+
+#[test]
+fn discarded_step_then_restore_and_smaller_steps() {
+    let i = Fmu::new(PLANT);
+    assert_eq!(i.set_real("phi_0", 0.0), OK);
+    assert_eq!(i.set_real("theta_0", 88.0f64.to_radians()), OK);
+    assert_eq!(i.set_real("q_0", 1.0), OK);
+    i.init();
+    let s = i.state();
+    assert_eq!(i.step(0.0, 0.05), DISCARD);
+    assert_eq!(i.set_state(s), OK);
+    // Smaller steps get closer to the limit, then are discarded too: the master learns where.
+    let mut t = 0.0;
+    let mut discarded = false;
+    for _ in 0..100 {
+        match i.step(t, 1e-3) {
+            OK => t += 1e-3,
+            DISCARD => {
+                discarded = true;
+                break;
+            }
+            other => panic!("{}: {:?}", status_name(other), i.errors()),
+        }
+    }
+    assert!(discarded && t > 0.0, "t = {t}");
+    assert!(i.outputs().iter().all(|x| x.is_finite()));
+    i.free_state(s);
+}
+
+#[test]
+fn blobs_truncated_corrupted_or_foreign_are_rejected() {
+    for fmu in FMUS {
+        let i = Fmu::new(fmu);
+        i.init();
+        run_from(&i, 10, 1e-3);
+        let s = i.state();
+        let blob = i.serialize(s);
+        i.free_state(s);
+        // Every truncation.
+        for n in 0..blob.len() {
+            let (st, p) = i.deserialize(&blob[..n]);
+            assert_eq!(st, ERROR, "{fmu}: truncated to {n} bytes accepted");
+            assert!(p.is_null());
+        }
+        i.assert_error(&["cannot deserialize"]);
+        // Every single-bit flip in every byte.
+        for k in 0..blob.len() {
+            for bit in 0..8 {
+                let mut b = blob.clone();
+                b[k] ^= 1 << bit;
+                let (st, p) = i.deserialize(&b);
+                assert_eq!(st, ERROR, "{fmu}: bit {bit} of byte {k} flipped, accepted");
+                assert!(p.is_null());
+            }
+        }
+        // Padded.
+        let mut b = blob.clone();
+        b.push(0);
+        assert_eq!(i.deserialize(&b).0, ERROR);
+        i.assert_error(&["truncated or padded"]);
+        // Another format version (with a valid checksum): rejected by version.
+        let mut b = blob.clone();
+        b[8] = 2;
+        let n = b.len();
+        let crc = crc32(&b[..n - 4]);
+        b[n - 4..].copy_from_slice(&crc.to_le_bytes().map(|x| x as fmi2Byte));
+        assert_eq!(i.deserialize(&b).0, ERROR);
+        i.assert_error(&["format version 2 is not supported"]);
+        // The instance is still fine.
+        assert_eq!(i.step(i.time().1, 1e-3), OK);
+    }
+}
+
+/// CRC-32 (IEEE), to forge a blob with a valid checksum.
+fn crc32(bytes: &[fmi2Byte]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= b as u8 as u32;
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
+#[test]
+fn free_instance_frees_states_the_master_forgot() {
+    // A master that frees the instance but not its FMU states: no leak (checked by valgrind in
+    // scripts/valgrind.sh), and the stale state pointer is then rejected, not read.
+    for fmu in FMUS {
+        let i = Fmu::new(fmu);
+        i.init();
+        let forgotten = i.state();
+        drop(i);
+        let j = Fmu::new(fmu);
+        assert_eq!(j.set_state(forgotten), ERROR);
+        j.assert_error(&["already freed"]);
+        let mut p = forgotten;
+        // SAFETY: the stale pointer must be detected without being dereferenced.
+        assert_eq!(unsafe { (j.api.free_fmu_state)(j.c, &mut p) }, ERROR);
+        let mut null_state: fmi2FMUstate = null_mut();
+        // SAFETY: NULL state: a no-op.
+        assert_eq!(unsafe { (j.api.free_fmu_state)(j.c, &mut null_state) }, OK);
+    }
+}

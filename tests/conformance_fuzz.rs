@@ -1,0 +1,122 @@
+//! Property-based fuzzing of the C ABI of the built FMU shared libraries (issue #7, item 7):
+//! random call sequences with random arguments, through `libloading`, on both FMUs. Every call must
+//! return a valid status, nothing may crash, and the invariants of [`common::run_ops`] must hold
+//! (illegal calls → fmi2Error with a message and no change, no non-finite Real read with fmi2OK,
+//! FMU-state round trips byte-identical, corrupted blobs rejected).
+//!
+//! Budget: `PROPTEST_CASES` cases per FMU (default 64, a few seconds in CI); e.g.
+//! `PROPTEST_CASES=20000 cargo test --release --test conformance_fuzz` for a long run. The
+//! coverage-guided fuzzer over the same driver is `fuzz/` (see fuzz/README.md).
+
+mod common;
+
+use common::{decode_ops, run_ops, Op, CONTROLLER, PLANT};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+
+/// A step size: mostly plausible, sometimes zero, negative, huge or non-finite.
+fn step_size() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        8 => 1e-4..1e-2f64,
+        1 => Just(0.0),
+        1 => -1.0..0.0f64,
+        1 => 0.05..2.0f64,
+        1 => prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(-f64::INFINITY)],
+    ]
+}
+
+fn op() -> impl Strategy<Value = Op> {
+    prop_oneof![
+        2 => (-1.0..1.0f64, proptest::option::of(-1.0..20.0f64)).prop_map(|(t0, stop)| Op::Setup { t0, stop }),
+        3 => Just(Op::EnterInit),
+        3 => Just(Op::ExitInit),
+        6 => (any::<u16>(), any::<u8>(), -2.0..2.0f64).prop_map(|(var, class, x)| Op::SetReal { var, class, x }),
+        1 => (any::<u16>(), -3..4i32).prop_map(|(var, x)| Op::SetInteger { var, x }),
+        1 => (any::<u16>(), any::<i32>()).prop_map(|(var, x)| Op::SetBoolean { var, x }),
+        3 => any::<u16>().prop_map(|var| Op::GetReal { var }),
+        3 => Just(Op::GetOutputs),
+        1 => any::<u16>().prop_map(|var| Op::GetInteger { var }),
+        1 => any::<u16>().prop_map(|var| Op::GetBoolean { var }),
+        1 => any::<u16>().prop_map(|var| Op::GetString { var }),
+        1 => (any::<u16>(), any::<bool>()).prop_map(|(var, utf8)| Op::SetString { var, utf8 }),
+        12 => (step_size(), prop_oneof![9 => Just(0.0), 1 => -0.5..0.5f64], any::<bool>())
+            .prop_map(|(h, dt, no_set_prior)| Op::DoStep { h, dt, no_set_prior }),
+        1 => Just(Op::Terminate),
+        1 => Just(Op::Reset),
+        2 => Just(Op::GetState),
+        2 => any::<u8>().prop_map(|slot| Op::SetState { slot }),
+        1 => any::<u8>().prop_map(|slot| Op::FreeState { slot }),
+        2 => (any::<u8>(), proptest::option::of(any::<u16>())).prop_map(|(slot, corrupt)| Op::Serialize { slot, corrupt }),
+        1 => (any::<bool>(), any::<u8>()).prop_map(|(on, which)| Op::DebugLogging { on, which }),
+        1 => any::<u8>().prop_map(|kind| Op::Status { kind }),
+        1 => any::<u8>().prop_map(|which| Op::NullArrays { which }),
+        1 => any::<u8>().prop_map(|which| Op::Unsupported { which }),
+    ]
+}
+
+/// A sequence that usually gets through initialisation, so that stepping is exercised.
+fn sequence() -> impl Strategy<Value = Vec<Op>> {
+    (any::<bool>(), proptest::collection::vec(op(), 1..60)).prop_map(|(prefix, mut ops)| {
+        if prefix {
+            let mut v = vec![Op::Setup { t0: 0.0, stop: None }, Op::EnterInit, Op::ExitInit];
+            v.append(&mut ops);
+            v
+        } else {
+            ops
+        }
+    })
+}
+
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(64)
+}
+
+fn fuzz(fmu: &str) {
+    let mut runner = TestRunner::new(Config {
+        cases: cases(),
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let started = std::time::Instant::now();
+    let result = runner.run(&sequence(), |ops| {
+        run_ops(fmu, &ops).map_err(TestCaseError::fail)?;
+        Ok(())
+    });
+    eprintln!("{fmu}: {} random call sequences in {:.2?}", cases(), started.elapsed());
+    if let Err(e) = result {
+        panic!("{fmu}: {e}");
+    }
+}
+
+#[test]
+fn random_call_sequences_plant() {
+    fuzz(PLANT);
+}
+
+#[test]
+fn random_call_sequences_controller() {
+    fuzz(CONTROLLER);
+}
+
+/// The fuzz target's byte decoder accepts anything, and its sequences keep the invariants too.
+#[test]
+fn random_bytes_as_call_sequences() {
+    let mut runner = TestRunner::new(Config {
+        cases: cases() / 2,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let result = runner.run(&proptest::collection::vec(any::<u8>(), 0..400), |bytes| {
+        let ops = decode_ops(&bytes);
+        for fmu in [PLANT, CONTROLLER] {
+            run_ops(fmu, &ops).map_err(TestCaseError::fail)?;
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+}
