@@ -168,16 +168,7 @@ impl Trace {
 
 /// Runs the scenario's closed loop.
 pub fn run(scn: &Scenario) -> Result<Trace, LoopError> {
-    let mut plant = AttitudePlant::new(scn.plant_inertia, scn.initial, scn.plant_max_substep)
-        .map_err(|source| LoopError::Plant { t: 0.0, source })?;
-    let mut noise = scn.noise.map(|n| (n, Gaussian::new(n.seed)));
-    let mut measure = |state: &AttitudeState| match noise.as_mut() {
-        None => *state,
-        Some((n, g)) => AttitudeState {
-            attitude: state.attitude + Vector3::from_fn(|_, _| n.attitude_std * g.sample()),
-            omega: state.omega + Vector3::from_fn(|_, _| n.rate_std * g.sample()),
-        },
-    };
+    let (plant, mut measure) = setup(scn)?;
     let first = measure(&scn.initial);
     let (ctrl, warnings) = Controller::new(scn.controller_kind, scn.controller.clone(), &first)?;
     run_loop(scn, plant, ctrl, warnings, first, measure)
@@ -185,21 +176,26 @@ pub fn run(scn: &Scenario) -> Result<Trace, LoopError> {
 
 /// Runs the scenario's closed loop with a controller built by the caller (e.g. with non-default
 /// gains); `scn.controller_kind` is ignored, `scn.controller.inertia_nominal` is used for G.
-pub fn run_with(scn: &Scenario, ctrl: Controller) -> Result<Trace, LoopError> {
+pub fn run_with(scn: &Scenario, mut ctrl: Controller) -> Result<Trace, LoopError> {
+    let (plant, mut measure) = setup(scn)?;
+    let first = measure(&scn.initial);
+    ctrl.reset(&first);
+    run_loop(scn, plant, ctrl, Vec::new(), first, measure)
+}
+
+/// The plant and the measurement function (state plus seeded noise, if any).
+fn setup(scn: &Scenario) -> Result<(AttitudePlant, impl FnMut(&AttitudeState) -> AttitudeState), LoopError> {
     let plant = AttitudePlant::new(scn.plant_inertia, scn.initial, scn.plant_max_substep)
         .map_err(|source| LoopError::Plant { t: 0.0, source })?;
     let mut noise = scn.noise.map(|n| (n, Gaussian::new(n.seed)));
-    let mut measure = |state: &AttitudeState| match noise.as_mut() {
+    let measure = move |state: &AttitudeState| match noise.as_mut() {
         None => *state,
         Some((n, g)) => AttitudeState {
             attitude: state.attitude + Vector3::from_fn(|_, _| n.attitude_std * g.sample()),
             omega: state.omega + Vector3::from_fn(|_, _| n.rate_std * g.sample()),
         },
     };
-    let first = measure(&scn.initial);
-    let mut ctrl = ctrl;
-    ctrl.reset(&first);
-    run_loop(scn, plant, ctrl, Vec::new(), first, measure)
+    Ok((plant, measure))
 }
 
 fn run_loop(
