@@ -35,6 +35,8 @@ cargo build-fmu
 step "library closed-loop reference for the Python tests"
 cargo run --quiet --release --example reference_trace -- target/reference
 
+step "valgrind memcheck (1,000 FMU lifecycles per FMU)"; bash scripts/valgrind.sh
+
 step "Rust tests (cargo test --workspace)"
 cargo test --workspace
 

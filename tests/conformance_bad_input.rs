@@ -8,7 +8,6 @@
 
 mod common;
 
-use std::ffi::c_char;
 use std::ptr::{null, null_mut};
 
 use common::*;
@@ -282,7 +281,7 @@ fn arguments(c: &mut Catalogue) {
             true,
             |i| {
                 let vr = 0u32;
-                let s = b"\xff\xfe\0".as_ptr().cast::<c_char>();
+                let s = c"\xff\xfe".as_ptr();
                 // SAFETY: a NUL-terminated (non-UTF-8) string.
                 unsafe { (i.api.set_string)(i.c, &vr, 1, &s) }
             },
@@ -692,6 +691,16 @@ fn null_and_foreign_components(c: &mut Catalogue, fmu: &'static str) {
     );
 }
 
+/// (what, instanceName bytes (`ok` = a unique name), fmuType, GUID, callbacks, expected message).
+type InstantiateCase<'a> = (
+    &'a str,
+    Option<&'a [u8]>,
+    fmi2Type,
+    Option<String>,
+    &'a fmi2CallbackFunctions,
+    &'a str,
+);
+
 fn instantiate_arguments(c: &mut Catalogue, fmu: &'static str) {
     let api = api(fmu);
     capture();
@@ -702,14 +711,7 @@ fn instantiate_arguments(c: &mut Catalogue, fmu: &'static str) {
     no_alloc.allocateMemory = None;
     let guid = cstr(&api.guid);
     let res = cstr("file:///tmp");
-    let cases: Vec<(
-        &str,
-        Option<&[u8]>,
-        fmi2Type,
-        Option<String>,
-        &fmi2CallbackFunctions,
-        &str,
-    )> = vec![
+    let cases: Vec<InstantiateCase> = vec![
         (
             "wrong GUID",
             Some(b"ok"),

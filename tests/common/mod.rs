@@ -193,9 +193,12 @@ pub fn api(name: &str) -> &'static Api {
         .iter()
         .find(|n| **n == name)
         .unwrap_or_else(|| panic!("unknown FMU {name}"));
-    *apis
-        .entry(name.to_owned())
-        .or_insert_with(|| Box::leak(Box::new(Api::open(name))))
+    if let Some(a) = apis.get(name).copied() {
+        return a;
+    }
+    let a: &'static Api = Box::leak(Box::new(Api::open(name)));
+    apis.insert(name.to_owned(), a);
+    a
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -773,7 +776,7 @@ pub fn decode_ops(data: &[u8]) -> Vec<Op> {
                 var: r.u16(),
                 utf8: r.bool(),
             },
-            12 | 13 | 14 => Op::DoStep {
+            12..=14 => Op::DoStep {
                 h: real_value(r.u8() | 4, r.small_f64() * 1e-2),
                 dt: if r.u8() < 16 { r.small_f64() } else { 0.0 },
                 no_set_prior: r.bool(),

@@ -1,0 +1,71 @@
+//! The memcheck driver of `scripts/valgrind.sh` (issue #7, item 8): loads the REAL built FMU shared
+//! libraries with `libloading` and runs, for each FMU, N cycles of
+//! instantiate → initialise → 100 steps → FMU state get / serialize / deserialize / set / free →
+//! terminate → free, plus the error paths (bad arguments, a state the master forgets to free,
+//! stale pointers) every 10th cycle. Run it under `valgrind --leak-check=full`.
+//!
+//! Usage: `valgrind_cycles [CYCLES]` (default 1000). The shared libraries are looked up like the
+//! conformance tests do (`FMU_LIB_DIR`, `$CARGO_TARGET_DIR/release`, `target/release`).
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::*;
+
+fn cycle(fmu: &str, k: usize) {
+    let i = Fmu::new(fmu);
+    let input = if fmu == PLANT { "M_x" } else { "theta_ref" };
+    assert_eq!(i.setup(0.0, Some(1.0)), OK);
+    assert_eq!(i.enter_init(), OK);
+    assert_eq!(i.exit_init(), OK);
+    let h = 1e-3;
+    let mut t = 0.0;
+    for n in 0..100 {
+        assert_eq!(i.set_real(input, 0.01 * (n as f64 * 0.1).sin()), OK);
+        let out = i.outputs();
+        assert!(out.iter().all(|x| x.is_finite()));
+        assert_eq!(i.step(t, h), OK);
+        t += h;
+    }
+    let s = i.state();
+    let blob = i.serialize(s);
+    let (st, back) = i.deserialize(&blob);
+    assert_eq!(st, OK);
+    assert_eq!(i.set_state(back), OK);
+    i.free_state(back);
+    i.free_state(s);
+    if k.is_multiple_of(10) {
+        // Error paths allocate messages: they must not leak either.
+        assert_eq!(i.set_real(input, f64::NAN), ERROR);
+        assert_eq!(i.step(0.0, h), ERROR);
+        assert_eq!(i.deserialize(&blob[..blob.len() / 2]).0, ERROR);
+        let forgotten = i.state(); // freed by fmi2FreeInstance
+        let _ = forgotten;
+        let gone = i.state();
+        i.free_state(gone);
+        assert_eq!(i.set_state(gone), ERROR); // stale: rejected unread
+    }
+    assert_eq!(i.terminate(), OK);
+    if k % 10 == 5 {
+        assert_eq!(i.reset(), OK);
+    }
+    drop(i); // fmi2FreeInstance
+}
+
+fn main() {
+    let cycles: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
+    for fmu in FMUS {
+        eprintln!("{fmu}: {} ({cycles} cycles)", library_path(fmu).display());
+        for k in 0..cycles {
+            cycle(fmu, k);
+        }
+    }
+    // A stale instance pointer is rejected unread.
+    let api = api(PLANT);
+    let i = Fmu::new(PLANT);
+    let c = i.c;
+    drop(i);
+    // SAFETY: the FMU must detect the freed instance without dereferencing it.
+    assert_eq!(unsafe { (api.do_step)(c, 0.0, 1e-3, 0) }, ERROR);
+    eprintln!("valgrind_cycles: {cycles} cycles of each FMU done");
+}
