@@ -171,3 +171,28 @@ fn plots_are_written_as_png() {
     assert!(bytes.len() > 5_000, "suspiciously small PNG: {} bytes", bytes.len());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The `controller` structural parameter selects a baseline inside the FMU; each equals its library run.
+#[test]
+fn baselines_selected_in_the_fmu_equal_the_library() {
+    use quadrotor_fmu::model::controller::ControllerKind;
+    for kind in [ControllerKind::CntsmcSto, ControllerKind::NnSmc, ControllerKind::CascadePid, ControllerKind::Indi] {
+        let mut scn = scenario("paper-simulation.toml");
+        scn.set_duration(5.0);
+        scn.controller.insert("controller".into(), kind.code() as f64);
+        let fmu = run(&scn, &fmu_dir(), GainUnitsSpec::Rad, |_| {}).expect("FMU run");
+        let mut lib_scn = LibScenario::paper_simulation(GainUnits::Rad);
+        lib_scn.duration = 5.0;
+        lib_scn.controller_kind = kind;
+        let lib = closed_loop::run(&lib_scn).expect("library run");
+        let m_y = fmu.recording.column("M_y").unwrap();
+        let theta = fmu.recording.column("theta").unwrap();
+        let worst = lib
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(n, s)| (m_y[n] - s.control.m.y).abs().max((theta[n] - s.state.attitude.y).abs()))
+            .fold(0.0, f64::max);
+        assert!(worst <= 1e-12, "{}: FMU vs library differ by {worst:e}", kind.name());
+    }
+}

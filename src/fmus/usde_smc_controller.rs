@@ -13,7 +13,8 @@ use super::table::{bounded, input, integer_parameter, output, parameter};
 use crate::fmi2::model::{CoSimModel, ModelError, Unit, Variable, Warnings};
 use crate::model::plant::AttitudeState;
 use crate::model::reaching_law::ReachingLaw;
-use crate::model::smc::{Command, ControlOutput, GainUnits, SmcParams, UsdeSmc};
+use crate::model::controller::{Controller, ControllerKind};
+use crate::model::smc::{Command, ControlOutput, GainUnits, SmcParams};
 
 /// Parameters, inputs, outputs and the controller state of the `UsdeSmcController` FMU.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -28,6 +29,8 @@ pub struct UsdeSmcController {
     k: f64,
     inertia_nominal: [f64; 3],
     gain_units: i32,
+    /// Structural parameter: which controller runs ([`ControllerKind::code`]).
+    controller: i32,
     // Inputs.
     attitude: [f64; 3],
     omega: [f64; 3],
@@ -37,7 +40,7 @@ pub struct UsdeSmcController {
     // Outputs of the last evaluation.
     out: ControlOutput,
     // The controller, built at the end of initialisation.
-    ctrl: Option<UsdeSmc>,
+    ctrl: Option<Controller>,
     /// False until the first `fmi2DoStep`: until then the USDE is re-initialised at the current measurement.
     primed: bool,
 }
@@ -94,7 +97,7 @@ const PER_S: Option<Unit> = Some(Unit::PerS);
 
 type C = UsdeSmcController;
 
-static VARIABLES: [Variable<C>; 49] = [
+static VARIABLES: [Variable<C>; 50] = [
     // Inputs: measurement (x_1 = Theta, Omega) and command x_1^d with its derivatives.
     input("phi", 0, 0.0, RAD, "Measured roll angle phi, x_11", |m| m.attitude[0], |m, v| m.attitude[0] = v),
     input("theta", 1, 0.0, RAD, "Measured pitch angle theta, x_12 (|theta| < 89 deg, Assumption 1)", |m| m.attitude[1], |m, v| m.attitude[1] = v),
@@ -158,11 +161,21 @@ static VARIABLES: [Variable<C>; 49] = [
         |m| m.gain_units,
         |m, v| m.gain_units = v,
     ),
+    integer_parameter(
+        "controller",
+        219,
+        0,
+        "Structural parameter, which controller runs: 0 = the paper's USDE-based SMC with the DHRL; baselines with their \
+         tuned gains (src/model): 1 = CNTSMC with a sliding-mode observer, 2 = CNTSMC with a super-twisting observer, \
+         3 = the SMC with an RBF-NN estimator, 4 = PX4-style cascade PID, 5 = INDI (uses k and I_nom)",
+        |m| m.controller,
+        |m, v| m.controller = v,
+    ),
 ];
 
 impl CoSimModel for UsdeSmcController {
     const MODEL_IDENTIFIER: &'static str = "UsdeSmcController";
-    const GUID: &'static str = "{1a592170-2630-41a2-a3bd-16722f713ac0}";
+    const GUID: &'static str = "{daf74bdb-d029-4d8d-ae8e-e74a76d4ebc4}";
     const DESCRIPTION: &'static str =
         "USDE-based continuous sliding mode attitude controller with a double hyperbolic reaching law (eqs. 5, 9, 13, 18, 20)";
     const DIRECT_FEEDTHROUGH: bool = true;
@@ -173,7 +186,14 @@ impl CoSimModel for UsdeSmcController {
 
     fn exit_initialization(&mut self) -> Result<Warnings, ModelError> {
         let params = self.params()?;
-        let (ctrl, warnings) = UsdeSmc::new(params, &self.measurement())
+        let kind = ControllerKind::from_code(self.controller).ok_or_else(|| {
+            ModelError::Error(format!(
+                "invalid parameter: controller = {} must be one of {}",
+                self.controller,
+                ControllerKind::ALL.map(|k| format!("{} ({})", k.code(), k.name())).join(", ")
+            ))
+        })?;
+        let (ctrl, warnings) = Controller::new(kind, params, &self.measurement())
             .map_err(|e| ModelError::Error(format!("invalid parameter: {e}")))?;
         self.ctrl = Some(ctrl);
         self.primed = false;
@@ -216,11 +236,12 @@ impl CoSimModel for UsdeSmcController {
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), ModelError> {
         self.update_outputs()?;
+        let meas = self.measurement();
         let ctrl = self
             .ctrl
             .as_mut()
             .ok_or_else(|| ModelError::Error("controller not initialised".into()))?;
-        ctrl.advance(&self.out, h)
+        ctrl.advance(&meas, &self.out, h)
             .map_err(|e| ModelError::Error(e.to_string()))?;
         self.primed = true;
         Ok(())

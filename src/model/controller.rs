@@ -16,7 +16,7 @@ use super::rbf_nn::{NnSmc, RbfParams};
 use super::smc::{Command, ControlError, ControlOutput, SmcParams, UsdeSmc};
 
 /// Which controller runs (the `controller` structural parameter of the `UsdeSmcController` FMU).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerKind {
     /// The paper's USDE-based SMC with the DHRL (default).
