@@ -1,6 +1,8 @@
 //! `documentation/index.html` of an FMU, generated from its adapter's variable table.
 
-use quadrotor_fmu::fmi2::model::{Access, Causality, CoSimModel, Start, Unit};
+use quadrotor_fmu::fmi2::description::unit_label;
+use quadrotor_fmu::fmi2::model::{CoSimModel, Start};
+use quadrotor_fmu::fmi2::rules::{causality_name, type_name};
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -9,43 +11,12 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn unit_name(u: Option<Unit>) -> &'static str {
-    match u {
-        None => "1",
-        Some(Unit::S) => "s",
-        Some(Unit::Rad) => "rad (display: deg)",
-        Some(Unit::RadPerS) => "rad/s (display: deg/s)",
-        Some(Unit::RadPerS2) => "rad/s2 (display: deg/s2)",
-        Some(Unit::NewtonMetre) => "N.m",
-        Some(Unit::KgM2) => "kg.m2",
-        Some(Unit::PerS) => "1/s",
-    }
-}
-
-fn causality_name(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
 fn start_text(s: Option<Start>) -> String {
     match s {
         None => String::new(),
         Some(Start::Real(v)) => format!("{v}"),
         Some(Start::Integer(v)) => format!("{v}"),
         Some(Start::Boolean(v)) => format!("{v}"),
-    }
-}
-
-fn type_name<M>(a: &Access<M>) -> &'static str {
-    match a {
-        Access::Real { .. } => "Real",
-        Access::Integer { .. } => "Integer",
-        Access::Boolean { .. } => "Boolean",
     }
 }
 
@@ -71,7 +42,7 @@ pub fn index_html<M: CoSimModel>() -> String {
             v.value_reference,
             causality_name(v.causality),
             type_name(&v.access),
-            unit_name(v.unit),
+            v.unit.map_or_else(|| "1".to_owned(), unit_label),
             escape(&start_text(v.start)),
             escape(v.description)
         ));

@@ -77,6 +77,15 @@ fn unit_info(u: Unit) -> UnitInfo {
     }
 }
 
+/// A human-readable label of a unit, e.g. "rad (display unit deg)", for generated documentation.
+pub fn unit_label(u: Unit) -> String {
+    let info = unit_info(u);
+    match info.display {
+        Some(d) => format!("{} (display unit {})", info.name, d.name),
+        None => info.name.to_owned(),
+    }
+}
+
 /// A double in XML Schema lexical form that round-trips exactly (`{:?}` is Rust's shortest
 /// round-trip representation; only finite values reach here, table validation guarantees it).
 fn real(x: f64) -> String {
