@@ -176,7 +176,12 @@ fn plots_are_written_as_png() {
 #[test]
 fn baselines_selected_in_the_fmu_equal_the_library() {
     use quadrotor_fmu::model::controller::ControllerKind;
-    for kind in [ControllerKind::CntsmcSto, ControllerKind::NnSmc, ControllerKind::CascadePid, ControllerKind::Indi] {
+    for kind in [
+        ControllerKind::CntsmcSto,
+        ControllerKind::NnSmc,
+        ControllerKind::CascadePid,
+        ControllerKind::Indi,
+    ] {
         let mut scn = scenario("paper-simulation.toml");
         scn.set_duration(5.0);
         scn.controller.insert("controller".into(), kind.code() as f64);
@@ -191,7 +196,11 @@ fn baselines_selected_in_the_fmu_equal_the_library() {
             .samples
             .iter()
             .enumerate()
-            .map(|(n, s)| (m_y[n] - s.control.m.y).abs().max((theta[n] - s.state.attitude.y).abs()))
+            .map(|(n, s)| {
+                (m_y[n] - s.control.m.y)
+                    .abs()
+                    .max((theta[n] - s.state.attitude.y).abs())
+            })
             .fold(0.0, f64::max);
         assert!(worst <= 1e-12, "{}: FMU vs library differ by {worst:e}", kind.name());
     }

@@ -11,9 +11,9 @@ use serde::{Deserialize, Serialize};
 
 use super::table::{bounded, input, integer_parameter, output, parameter};
 use crate::fmi2::model::{CoSimModel, ModelError, Unit, Variable, Warnings};
+use crate::model::controller::{Controller, ControllerKind};
 use crate::model::plant::AttitudeState;
 use crate::model::reaching_law::ReachingLaw;
-use crate::model::controller::{Controller, ControllerKind};
 use crate::model::smc::{Command, ControlOutput, GainUnits, SmcParams};
 
 /// Parameters, inputs, outputs and the controller state of the `UsdeSmcController` FMU.
@@ -190,7 +190,9 @@ impl CoSimModel for UsdeSmcController {
             ModelError::Error(format!(
                 "invalid parameter: controller = {} must be one of {}",
                 self.controller,
-                ControllerKind::ALL.map(|k| format!("{} ({})", k.code(), k.name())).join(", ")
+                ControllerKind::ALL
+                    .map(|k| format!("{} ({})", k.code(), k.name()))
+                    .join(", ")
             ))
         })?;
         let (ctrl, warnings) = Controller::new(kind, params, &self.measurement())
