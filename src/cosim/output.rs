@@ -115,7 +115,8 @@ pub fn plot(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result<(),
             chart
                 .draw_series(LineSeries::new(
                     t.iter().copied().zip(s.y.iter().copied()),
-                    color.stroke_width(2),
+                    // 1 px: thick polylines get miter spikes where a chattering signal zigzags.
+                    color.stroke_width(1),
                 ))
                 .map_err(|e| e.to_string())?
                 .label(s.label)
