@@ -189,7 +189,8 @@ impl Master {
         for s in &mut self.slaves {
             s.exit_initialization(t0)?;
         }
-        let plan = Plan::new(self);
+        // Everything a step needs is allocated here, once: the loop below allocates nothing.
+        let mut plan = Plan::new(self);
         let mut ext = vec![0.0; self.externals.len()];
         let mut cache = vec![0.0; self.reads.len()];
         let width = self.columns.len() + 1;
@@ -199,22 +200,22 @@ impl Master {
                 .collect(),
             data: Vec::with_capacity(width * n_steps),
         };
-        let mut values = Vec::new();
+        let mut values = Vec::with_capacity(self.links.len());
         let noise = Normal::new(0.0, 1.0).expect("unit normal");
         for n in 0..n_steps {
             let t = t0 + n as f64 * h;
             externals(t, &mut ext);
-            for (i, sp) in plan.slaves.iter().enumerate() {
-                self.apply(&sp.early, &ext, &cache, &mut values, &noise, t)?;
-                let s = &mut self.slaves[i];
-                let mut got = vec![0.0; sp.read_vrs.len()];
-                s.get_real(&sp.read_vrs, &mut got, t)?;
-                for (slot, v) in sp.read_slots.iter().zip(got) {
-                    cache[*slot] = v;
+            for (i, sp) in plan.slaves.iter_mut().enumerate() {
+                self.apply(&sp.early, &sp.early_vrs, &ext, &cache, &mut values, &noise, t)?;
+                if !sp.read_vrs.is_empty() {
+                    self.slaves[i].get_real(&sp.read_vrs, &mut sp.got, t)?;
+                }
+                for (slot, v) in sp.read_slots.iter().zip(&sp.got) {
+                    cache[*slot] = *v;
                 }
             }
             for sp in &plan.slaves {
-                self.apply(&sp.late, &ext, &cache, &mut values, &noise, t)?;
+                self.apply(&sp.late, &sp.late_vrs, &ext, &cache, &mut values, &noise, t)?;
             }
             rec.data.push(t);
             rec.data.extend(self.columns.iter().map(|(_, slot)| cache[*slot]));
@@ -229,10 +230,13 @@ impl Master {
         Ok(rec)
     }
 
-    /// Sets the inputs of `links` (all of one slave) from the cache and the externals.
+    /// Sets the inputs of `links` (all of one slave, value references `vrs`) from the cache and the
+    /// externals.
+    #[allow(clippy::too_many_arguments)]
     fn apply(
         &mut self,
         links: &[usize],
+        vrs: &[u32],
         ext: &[f64],
         cache: &[f64],
         values: &mut Vec<f64>,
@@ -244,7 +248,6 @@ impl Master {
         };
         let slave = self.links[first].slave;
         values.clear();
-        let mut vrs = Vec::with_capacity(links.len());
         for &k in links {
             let l = self.links[k];
             let mut v = match l.source {
@@ -256,9 +259,8 @@ impl Master {
                 v += l.noise_std * noise.sample(rng);
             }
             values.push(v);
-            vrs.push(l.vr);
         }
-        self.slaves[slave].set_real(&vrs, values, t)
+        self.slaves[slave].set_real(vrs, values, t)
     }
 }
 
@@ -268,8 +270,13 @@ struct SlavePlan {
     early: Vec<usize>,
     /// Links set after all slaves are read (same or later source).
     late: Vec<usize>,
+    /// Value references of `early` and `late`, in the same order.
+    early_vrs: Vec<u32>,
+    late_vrs: Vec<u32>,
     read_vrs: Vec<u32>,
     read_slots: Vec<usize>,
+    /// Buffer for the values of `read_vrs`.
+    got: Vec<f64>,
 }
 
 struct Plan {
@@ -281,14 +288,14 @@ impl Plan {
         let slaves = (0..m.slaves.len())
             .map(|i| {
                 let mine = |k: &usize| m.links[*k].slave == i;
-                let early = (0..m.links.len())
+                let early: Vec<usize> = (0..m.links.len())
                     .filter(mine)
                     .filter(|k| match m.links[*k].source {
                         Source::External(_) => true,
                         Source::Output { slave, .. } => slave < i,
                     })
                     .collect();
-                let late = (0..m.links.len())
+                let late: Vec<usize> = (0..m.links.len())
                     .filter(mine)
                     .filter(|k| matches!(m.links[*k].source, Source::Output { slave, .. } if slave >= i))
                     .collect();
@@ -299,11 +306,15 @@ impl Plan {
                     .filter(|(_, r)| r.0 == i)
                     .map(|(k, r)| (k, r.1))
                     .collect();
+                let vrs = |links: &[usize]| links.iter().map(|k| m.links[*k].vr).collect();
                 SlavePlan {
+                    early_vrs: vrs(&early),
+                    late_vrs: vrs(&late),
                     early,
                     late,
                     read_vrs: reads.iter().map(|r| r.1).collect(),
                     read_slots: reads.iter().map(|r| r.0).collect(),
+                    got: vec![0.0; reads.len()],
                 }
             })
             .collect();

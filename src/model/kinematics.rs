@@ -6,8 +6,12 @@ use nalgebra::{Matrix3, Vector3};
 ///
 /// Singular at θ = ±90° (det W = 1/cos θ); callers check [`cos_theta_ok`] first.
 pub fn w(phi: f64, theta: f64) -> Matrix3<f64> {
-    let (sphi, cphi) = phi.sin_cos();
-    let (stheta, ctheta) = theta.sin_cos();
+    w_from(phi.sin_cos(), theta.sin_cos())
+}
+
+/// [`w`] from precomputed (sin φ, cos φ) and (sin θ, cos θ), for callers that also need [`w_inv`]
+/// (one pair of `sin_cos` instead of two; the matrix is bit-identical).
+pub fn w_from((sphi, cphi): (f64, f64), (stheta, ctheta): (f64, f64)) -> Matrix3<f64> {
     let ttheta = stheta / ctheta;
     Matrix3::new(
         1.0,
@@ -24,8 +28,11 @@ pub fn w(phi: f64, theta: f64) -> Matrix3<f64> {
 
 /// W⁻¹ = [[1, 0, −sθ], [0, cφ, sφcθ], [0, −sφ, cφcθ]]: Euler rates to body rates. Defined everywhere.
 pub fn w_inv(phi: f64, theta: f64) -> Matrix3<f64> {
-    let (sphi, cphi) = phi.sin_cos();
-    let (stheta, ctheta) = theta.sin_cos();
+    w_inv_from(phi.sin_cos(), theta.sin_cos())
+}
+
+/// [`w_inv`] from precomputed (sin φ, cos φ) and (sin θ, cos θ).
+pub fn w_inv_from((sphi, cphi): (f64, f64), (stheta, ctheta): (f64, f64)) -> Matrix3<f64> {
     Matrix3::new(1.0, 0.0, -stheta, 0.0, cphi, sphi * ctheta, 0.0, -sphi, cphi * ctheta)
 }
 

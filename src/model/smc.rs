@@ -136,6 +136,11 @@ impl SmcParams {
     pub fn torque(&self, attitude: &Vector3<f64>, tau: &Vector3<f64>) -> Vector3<f64> {
         self.inertia_nominal * kinematics::w_inv(attitude.x, attitude.y) * tau
     }
+
+    /// [`SmcParams::torque`] from the sines and cosines of [`tracking_trig`].
+    pub fn torque_trig(&self, trig: Trig, tau: &Vector3<f64>) -> Vector3<f64> {
+        self.inertia_nominal * kinematics::w_inv_from(trig.0, trig.1) * tau
+    }
 }
 
 fn validate_law(law: &ReachingLaw, axis: usize) -> Result<(), ParamError> {
@@ -233,10 +238,10 @@ impl UsdeSmc {
     /// Evaluates eqs. (18), (9), (20) and M = I*·W⁻¹·τ for the measurement and command at this sample.
     /// Pure: the USDE states are not touched (call [`UsdeSmc::advance`] after the sample).
     pub fn output(&self, meas: &AttitudeState, cmd: &Command) -> Result<ControlOutput, ControlError> {
-        let Tracking { x2, e, e_dot } = tracking(meas, cmd)?;
+        let (Tracking { x2, e, e_dot }, trig) = tracking_trig(meas, cmd)?;
         let g_hat = self.usde.estimate(&x2);
         let (s, tau) = self.params.law(cmd, &Tracking { x2, e, e_dot }, &g_hat);
-        let m = self.params.torque(&meas.attitude, &tau);
+        let m = self.params.torque_trig(trig, &tau);
         Ok(ControlOutput {
             m,
             tau,
@@ -277,6 +282,15 @@ pub struct Tracking {
 /// Checks the measurement and command (finite, |θ| below the gimbal limit: Assumption 1) and
 /// computes x₂, e and ė.
 pub fn tracking(meas: &AttitudeState, cmd: &Command) -> Result<Tracking, ControlError> {
+    tracking_trig(meas, cmd).map(|(tr, _)| tr)
+}
+
+/// (sin φ, cos φ) and (sin θ, cos θ) of a measurement, shared by W (for x₂) and W⁻¹ (for M).
+pub type Trig = ((f64, f64), (f64, f64));
+
+/// [`tracking`] that also returns the sines and cosines it used, so that [`SmcParams::torque_trig`]
+/// need not recompute them (bit-identical to `tracking` + `torque`, two `sin_cos` fewer per sample).
+pub fn tracking_trig(meas: &AttitudeState, cmd: &Command) -> Result<(Tracking, Trig), ControlError> {
     check_finite("attitude", &meas.attitude)?;
     check_finite("body rates", &meas.omega)?;
     check_finite("command", &cmd.x_d)?;
@@ -287,12 +301,16 @@ pub fn tracking(meas: &AttitudeState, cmd: &Command) -> Result<Tracking, Control
             theta_deg: meas.attitude.y.to_degrees(),
         });
     }
-    let x2 = kinematics::euler_rates(&meas.attitude, &meas.omega);
-    Ok(Tracking {
-        x2,
-        e: meas.attitude - cmd.x_d,
-        e_dot: x2 - cmd.x_d_dot,
-    })
+    let trig = (meas.attitude.x.sin_cos(), meas.attitude.y.sin_cos());
+    let x2 = kinematics::w_from(trig.0, trig.1) * meas.omega;
+    Ok((
+        Tracking {
+            x2,
+            e: meas.attitude - cmd.x_d,
+            e_dot: x2 - cmd.x_d_dot,
+        },
+        trig,
+    ))
 }
 
 fn check_finite(name: &'static str, v: &Vector3<f64>) -> Result<(), ControlError> {

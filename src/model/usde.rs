@@ -33,6 +33,34 @@ pub struct Usde {
     pub tau_f: Vector3<f64>,
     /// Discrete-equivalent filter constant k_d = Ts/(1 − e^(−Ts/k)) of the last update (k before any).
     k_d: f64,
+    /// α and 1 − α of the last Ts (a fixed-step run computes `exp` and `exp_m1` once, not per sample).
+    #[serde(skip)]
+    discretisation: Discretisation,
+}
+
+/// Memo of (Ts, α = e^(−Ts/k), 1 − α). Not part of the filter's value: it never affects equality or
+/// the serialized state, and is recomputed whenever Ts differs (NaN before the first update).
+#[derive(Debug, Clone, Copy)]
+struct Discretisation {
+    ts: f64,
+    alpha: f64,
+    one_minus_alpha: f64,
+}
+
+impl Default for Discretisation {
+    fn default() -> Self {
+        Self {
+            ts: f64::NAN,
+            alpha: f64::NAN,
+            one_minus_alpha: f64::NAN,
+        }
+    }
+}
+
+impl PartialEq for Discretisation {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Usde {
@@ -44,6 +72,7 @@ impl Usde {
             x2f: x2_0,
             tau_f: Vector3::zeros(),
             k_d: k,
+            discretisation: Discretisation::default(),
         })
     }
 
@@ -69,8 +98,16 @@ impl Usde {
         if !(ts.is_finite() && ts > 0.0) {
             return Err(ParamError::InvalidSampleTime { ts });
         }
-        let alpha = (-ts / self.k).exp();
-        let one_minus_alpha = -(-ts / self.k).exp_m1();
+        if self.discretisation.ts != ts {
+            self.discretisation = Discretisation {
+                ts,
+                alpha: (-ts / self.k).exp(),
+                one_minus_alpha: -(-ts / self.k).exp_m1(),
+            };
+        }
+        let Discretisation {
+            alpha, one_minus_alpha, ..
+        } = self.discretisation;
         self.x2f = self.x2f * alpha + x2 * one_minus_alpha;
         self.tau_f = self.tau_f * alpha + tau * one_minus_alpha;
         self.k_d = ts / one_minus_alpha;
