@@ -4,10 +4,12 @@
 //! - [`master`]: slaves wired output → input by name, external signals, the canonical fixed-step loop.
 //! - [`scenario`]: scenario files (TOML) and how they become a master for our two FMUs.
 //! - [`output`]: CSV time series and PNG plots of a run.
+//! - [`batch`]: parameter sweeps and seeded Monte Carlo runs in parallel (rayon), one metrics row per run.
 //!
 //! It is the engine of the main command and of the Rust system tests, not a second copy of the model:
 //! everything it simulates comes from the `.fmu` files.
 
+pub mod batch;
 pub mod master;
 pub mod output;
 pub mod run;

@@ -1,0 +1,190 @@
+//! `batch`: many closed loops of one scenario through the FMUs, in parallel across cores.
+//!
+//! ```text
+//! cargo run --release --bin batch -- monte-carlo -n 1000 --seed 1 --inertia-spread 0.2 --disturbance 0.5:1.5
+//! cargo run --release --bin batch -- sweep --inertia 0.8:1.2:5 --disturbance 0.5:1.5:5
+//! ```
+//!
+//! Each run varies the plant inertia and the disturbance amplitude of the scenario (default
+//! `scenarios/paper-simulation.toml`) and becomes one CSV row of Table 2 metrics (`--out`, default
+//! `out/batch.csv`). At the end the command prints the runs per second.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use quadrotor_fmu::cosim::batch::{run_batch, write_rows, Design, Grid};
+use quadrotor_fmu::cosim::scenario::{GainUnitsSpec, Scenario};
+
+#[derive(Parser)]
+#[command(about = "Parameter sweeps and seeded Monte Carlo runs of a scenario through the FMUs, in parallel")]
+struct Cli {
+    #[command(subcommand)]
+    design: DesignArg,
+    /// Scenario file (its first gain-unit convention is used unless --gain-units is given).
+    #[arg(long, global = true, default_value = "scenarios/paper-simulation.toml")]
+    scenario: PathBuf,
+    /// Directory holding QuadrotorAttitude.fmu and UsdeSmcController.fmu (default: $QUADROTOR_FMU_DIR or dist).
+    #[arg(long, global = true)]
+    fmu_dir: Option<PathBuf>,
+    /// Gain units: rad or deg.
+    #[arg(long, global = true)]
+    gain_units: Option<String>,
+    /// Run length [s] (default: the scenario's).
+    #[arg(long, global = true)]
+    duration: Option<f64>,
+    /// Output CSV, one row per run.
+    #[arg(long, global = true, default_value = "out/batch.csv")]
+    out: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long, global = true)]
+    quiet: bool,
+}
+
+#[derive(Subcommand)]
+enum DesignArg {
+    /// Full factorial grid: inertia scale (all axes) × disturbance scale, each LO:HI:N.
+    Sweep {
+        #[arg(long, default_value = "0.8:1.2:5", value_parser = grid)]
+        inertia: Grid,
+        #[arg(long, default_value = "0.5:1.5:5", value_parser = grid)]
+        disturbance: Grid,
+    },
+    /// N seeded random runs: I_ii × (1 + U(−spread, spread)), D × U(LO, HI).
+    MonteCarlo {
+        #[arg(short, long, default_value_t = 1000)]
+        n: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long, default_value_t = 0.2)]
+        inertia_spread: f64,
+        #[arg(long, default_value = "0.5:1.5", value_parser = range)]
+        disturbance: (f64, f64),
+    },
+}
+
+fn numbers(s: &str) -> Result<Vec<f64>, String> {
+    s.split(':')
+        .map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x:?}: {e}")))
+        .collect()
+}
+
+fn grid(s: &str) -> Result<Grid, String> {
+    match numbers(s)?[..] {
+        [lo, hi, n] if n >= 1.0 && n.fract() == 0.0 => Ok(Grid { lo, hi, n: n as usize }),
+        _ => Err(format!("{s:?} is not LO:HI:N with N a whole number ≥ 1")),
+    }
+}
+
+fn range(s: &str) -> Result<(f64, f64), String> {
+    match numbers(s)?[..] {
+        [lo, hi] if lo <= hi => Ok((lo, hi)),
+        _ => Err(format!("{s:?} is not LO:HI with LO ≤ HI")),
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    let mut scn = Scenario::load(&cli.scenario).map_err(|e| e.to_string())?;
+    if let Some(d) = cli.duration {
+        scn.set_duration(d);
+    }
+    let units = match cli.gain_units.as_deref() {
+        None => scn.gain_units.first().copied().unwrap_or(GainUnitsSpec::Rad),
+        Some("rad") => GainUnitsSpec::Rad,
+        Some("deg") => GainUnitsSpec::Deg,
+        Some(other) => return Err(format!("--gain-units {other:?}: expected rad or deg")),
+    };
+    if let Some(t) = cli.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()
+            .map_err(|e| e.to_string())?;
+    }
+    let fmu_dir = cli
+        .fmu_dir
+        .or_else(|| std::env::var_os("QUADROTOR_FMU_DIR").map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from("dist"));
+    for f in ["QuadrotorAttitude.fmu", "UsdeSmcController.fmu"] {
+        if !fmu_dir.join(f).is_file() {
+            return Err(format!(
+                "{} is missing: run `cargo build-fmu` or pass --fmu-dir",
+                fmu_dir.join(f).display()
+            ));
+        }
+    }
+    let design = match cli.design {
+        DesignArg::Sweep { inertia, disturbance } => Design::Sweep {
+            inertia_scale: inertia,
+            disturbance_scale: disturbance,
+        },
+        DesignArg::MonteCarlo {
+            n,
+            seed,
+            inertia_spread,
+            disturbance,
+        } => Design::MonteCarlo {
+            n,
+            seed,
+            inertia_spread,
+            disturbance_scale: disturbance,
+        },
+    };
+    let specs = design.runs();
+    let bar = if cli.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(specs.len() as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs ({elapsed}, {per_sec}, eta {eta})")
+            .map_err(|e| e.to_string())?
+            .progress_chars("=> "),
+    );
+    bar.set_message(format!(
+        "{} ({} s, gains in {})",
+        scn.name,
+        scn.duration(),
+        units.label()
+    ));
+    let start = Instant::now();
+    let rows = run_batch(&scn, &fmu_dir, units, &specs, || bar.inc(1));
+    let wall = start.elapsed().as_secs_f64();
+    bar.finish();
+    if let Some(dir) = cli.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    write_rows(&cli.out, &rows).map_err(|e| e.to_string())?;
+    let failed = rows.iter().filter(|r| r.metrics.is_err()).count();
+    let mut per_run: Vec<f64> = rows.iter().map(|r| r.wall).collect();
+    per_run.sort_by(f64::total_cmp);
+    let median = per_run.get(per_run.len() / 2).copied().unwrap_or(f64::NAN);
+    println!(
+        "{} runs ({} failed) of {} s in {:.2} s on {} threads: {:.1} runs/s ({:.0}x real time); median run {:.1} ms; wrote {}",
+        rows.len(),
+        failed,
+        scn.duration(),
+        wall,
+        rayon::current_num_threads(),
+        rows.len() as f64 / wall,
+        rows.len() as f64 * scn.duration() / wall,
+        median * 1e3,
+        cli.out.display()
+    );
+    Ok(())
+}
