@@ -13,7 +13,32 @@
 //! thread-local.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::{Mutex, MutexGuard};
+
+/// A multiplicative hash for pointer keys: every entry point looks its component up, and SipHash
+/// (the std default, built against adversarial keys) was a measurable share of a `fmi2GetReal`.
+#[derive(Default)]
+struct PtrHasher(u64);
+
+impl Hasher for PtrHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = (self.0.rotate_left(5) ^ u64::from(*b)).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+        }
+    }
+
+    fn write_usize(&mut self, n: usize) {
+        // Allocations are at least 8-byte aligned: drop the always-zero bits, then spread.
+        self.0 = ((n as u64) >> 3).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+}
+
+type PtrMap = HashMap<usize, Entry, BuildHasherDefault<PtrHasher>>;
 
 /// What a live pointer is: the type tag of the object, and (for FMU states) the owning instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,9 +47,9 @@ struct Entry {
     owner: usize,
 }
 
-static LIVE: Mutex<Option<HashMap<usize, Entry>>> = Mutex::new(None);
+static LIVE: Mutex<Option<PtrMap>> = Mutex::new(None);
 
-fn registry() -> MutexGuard<'static, Option<HashMap<usize, Entry>>> {
+fn registry() -> MutexGuard<'static, Option<PtrMap>> {
     // A panic while holding the lock cannot leave the map inconsistent (single insert/remove calls).
     LIVE.lock().unwrap_or_else(|e| e.into_inner())
 }
@@ -32,7 +57,7 @@ fn registry() -> MutexGuard<'static, Option<HashMap<usize, Entry>>> {
 /// Records `p` as a live object with `tag`, owned by `owner` (0 for instances).
 pub fn insert<T>(p: *const T, tag: u64, owner: usize) {
     registry()
-        .get_or_insert_with(HashMap::new)
+        .get_or_insert_with(PtrMap::default)
         .insert(p as usize, Entry { tag, owner });
 }
 

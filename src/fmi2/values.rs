@@ -37,10 +37,18 @@ impl VarType {
     }
 }
 
-/// Sorted (type, value reference) → row index lookup, built once per instance.
+/// (type, value reference) → row index lookup, built once per instance.
+///
+/// Value references below [`DENSE_LIMIT`] are found by direct indexing (the hot path: every
+/// `fmi2Get*`/`fmi2Set*` resolves each of its value references); larger ones by binary search.
 pub struct VarIndex {
     entries: Vec<(VarType, u32, usize)>,
+    /// `dense[type][vr]` = row + 1 (0: no such variable).
+    dense: [Vec<u32>; 4],
 }
+
+/// Value references up to this bound get a direct-indexed slot.
+pub const DENSE_LIMIT: u32 = 4096;
 
 fn type_order(t: VarType) -> u8 {
     t as u8
@@ -55,11 +63,27 @@ impl VarIndex {
             .map(|(i, v)| (VarType::of(&v.access), v.value_reference, i))
             .collect();
         entries.sort_by_key(|(t, vr, _)| (type_order(*t), *vr));
-        VarIndex { entries }
+        let mut dense: [Vec<u32>; 4] = Default::default();
+        for &(t, vr, i) in &entries {
+            if vr < DENSE_LIMIT {
+                let slots = &mut dense[type_order(t) as usize];
+                if slots.len() <= vr as usize {
+                    slots.resize(vr as usize + 1, 0);
+                }
+                slots[vr as usize] = i as u32 + 1;
+            }
+        }
+        VarIndex { entries, dense }
     }
 
     /// The row of the `ty` variable with value reference `vr`.
     pub fn find(&self, ty: VarType, vr: u32) -> Option<usize> {
+        if vr < DENSE_LIMIT {
+            return match self.dense[type_order(ty) as usize].get(vr as usize) {
+                Some(&slot) if slot > 0 => Some(slot as usize - 1),
+                _ => None,
+            };
+        }
         self.entries
             .binary_search_by_key(&(type_order(ty), vr), |(t, v, _)| (type_order(*t), *v))
             .ok()
@@ -227,4 +251,42 @@ pub fn non_finite_outputs<M: CoSimModel>(model: &M) -> Vec<String> {
             _ => None,
         })
         .collect()
+}
+
+#[cfg(test)]
+mod index_tests {
+    use super::*;
+    use crate::fmi2::model::{Initial, Start};
+
+    fn real(name: &'static str, vr: u32) -> Variable<f64> {
+        Variable {
+            name,
+            value_reference: vr,
+            description: "",
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            start: None::<Start>,
+            unit: None,
+            min: None,
+            max: None,
+            access: Access::Real { get: |m| *m, set: None },
+        }
+    }
+
+    #[test]
+    fn dense_and_sparse_value_references_resolve_to_their_rows() {
+        let mut int = real("n", 3);
+        int.access = Access::Integer { get: |_| 0, set: None };
+        let vars = [real("a", 0), real("b", 7), real("far", DENSE_LIMIT + 5), int];
+        let index = VarIndex::build(&vars);
+        assert_eq!(index.find(VarType::Real, 0), Some(0));
+        assert_eq!(index.find(VarType::Real, 7), Some(1));
+        assert_eq!(index.find(VarType::Real, DENSE_LIMIT + 5), Some(2));
+        assert_eq!(index.find(VarType::Integer, 3), Some(3));
+        assert_eq!(index.find(VarType::Real, 3), None, "same vr, other type");
+        assert_eq!(index.find(VarType::Real, 1), None);
+        assert_eq!(index.find(VarType::Real, 9999), None);
+        assert_eq!(index.find(VarType::Boolean, 0), None);
+    }
 }
