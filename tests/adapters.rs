@@ -1,7 +1,8 @@
 //! The FMU adapters driven through the `CoSimModel` trait (no FFI): start values from the tables,
 //! the canonical master step of design.md §3, and bit-for-bit agreement with the library closed loop.
 
-use quadrotor_fmu::fmi2::model::{Access, CoSimModel, Start};
+use quadrotor_fmu::fmi2::instance::fresh_model;
+use quadrotor_fmu::fmi2::model::{Access, CoSimModel};
 use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
 use quadrotor_fmu::model::closed_loop::{run, Scenario};
 use quadrotor_fmu::model::reference::{command_at, value_at};
@@ -9,16 +10,7 @@ use quadrotor_fmu::model::smc::GainUnits;
 
 /// What the runtime does on instantiation: Default, then every start value through its setter.
 fn instantiate<M: CoSimModel>() -> M {
-    let mut m = M::default();
-    for v in M::variables() {
-        match (&v.access, v.start) {
-            (Access::Real { set: Some(set), .. }, Some(Start::Real(x))) => set(&mut m, x),
-            (Access::Integer { set: Some(set), .. }, Some(Start::Integer(x))) => set(&mut m, x),
-            (Access::Boolean { set: Some(set), .. }, Some(Start::Boolean(x))) => set(&mut m, x),
-            _ => {}
-        }
-    }
-    m
+    fresh_model::<M>()
 }
 
 fn set_real<M: CoSimModel>(m: &mut M, name: &str, x: f64) {

@@ -595,7 +595,8 @@ fn main() -> Result<(), String> {
     let mut nn_sweep = Vec::new();
     for gamma in [20.0, 200.0, 2000.0] {
         let scn = Scenario::paper_simulation(GainUnits::Rad);
-        let nn = NnSmc::new(SmcParams::table1(GainUnits::Rad), RbfParams::grid(gamma)).map_err(|e| e.to_string())?;
+        let (nn, _) =
+            NnSmc::new(SmcParams::table1(GainUnits::Rad), RbfParams::grid(gamma)).map_err(|e| e.to_string())?;
         let trace = run_with(&scn, Controller::NnSmc(nn)).map_err(|e| e.to_string())?;
         nn_sweep.push((gamma, trace.metrics()));
     }

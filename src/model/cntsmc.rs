@@ -17,23 +17,13 @@ use serde::{Deserialize, Serialize};
 
 use super::params::{self, ParamError};
 use super::plant::AttitudeState;
+use super::reaching_law::sign;
 use super::smc::{tracking, Command, ControlError, ControlOutput, Tracking};
 use super::{kinematics, DEG_PER_RAD};
 
 /// sig^γ(x) = |x|^γ·sign(x).
 pub fn sig(x: f64, gamma: f64) -> f64 {
     x.abs().powf(gamma) * sign(x)
-}
-
-/// sign(x) with sign(0) = 0.
-fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
 }
 
 /// The disturbance observer of the CNTSMC.
@@ -141,11 +131,7 @@ impl Cntsmc {
     }
 
     pub fn reset(&mut self, meas: &AttitudeState) {
-        self.z = if kinematics::cos_theta_ok(meas.attitude.y) {
-            kinematics::euler_rates(&meas.attitude, &meas.omega)
-        } else {
-            Vector3::zeros()
-        };
+        self.z = kinematics::initial_euler_rates(meas);
         self.w = Vector3::zeros();
     }
 

@@ -106,8 +106,8 @@ impl Controller {
                 vec![],
             ),
             ControllerKind::NnSmc => {
-                let warnings = smc.validate()?;
-                (Controller::NnSmc(NnSmc::new(smc, RbfParams::paper_like())?), warnings)
+                let (c, w) = NnSmc::new(smc, RbfParams::paper_like())?;
+                (Controller::NnSmc(c), w)
             }
             ControllerKind::CascadePid => (
                 Controller::CascadePid(CascadePid::new(CascadePidParams::tuned(nominal))?),

@@ -90,6 +90,16 @@ pub fn euler_rates(attitude: &Vector3<f64>, omega: &Vector3<f64>) -> Vector3<f64
     w(attitude.x, attitude.y) * omega
 }
 
+/// x₂ = W·Ω at a measurement, for initialising filters and observers (x₂ᶠ(0) = x₂(0)); zero where W
+/// is singular, since the controller then refuses the measurement anyway (Assumption 1).
+pub fn initial_euler_rates(meas: &super::plant::AttitudeState) -> Vector3<f64> {
+    if cos_theta_ok(meas.attitude.y) {
+        euler_rates(&meas.attitude, &meas.omega)
+    } else {
+        Vector3::zeros()
+    }
+}
+
 /// Largest |θ| at which the Euler model is still integrated: beyond it W is numerically singular.
 pub const THETA_LIMIT: f64 = 89.0 * std::f64::consts::PI / 180.0;
 

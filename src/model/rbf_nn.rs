@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::params::{self, ParamError};
+use super::params::{self, ParamError, ParamWarning};
 use super::plant::AttitudeState;
 use super::smc::{tracking, Command, ControlError, ControlOutput, SmcParams};
 
@@ -96,15 +96,13 @@ pub struct NnSmc {
 }
 
 impl NnSmc {
-    pub fn new(smc: SmcParams, nn: RbfParams) -> Result<Self, ParamError> {
-        smc.validate()?;
+    /// Validates both parameter sets; returns Theorem 3's warnings for the SMC part like [`super::smc::UsdeSmc::new`].
+    pub fn new(smc: SmcParams, nn: RbfParams) -> Result<(Self, Vec<ParamWarning>), ParamError> {
+        let warnings = smc.validate()?;
         nn.validate()?;
         let n = nn.nodes();
-        Ok(Self {
-            smc,
-            nn,
-            weights: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
-        })
+        let weights = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        Ok((Self { smc, nn, weights }, warnings))
     }
 
     pub fn reset(&mut self) {
@@ -177,7 +175,7 @@ mod tests {
     /// The adaptive law integrates Γ·φ·s: with s > 0 held, the weight of the active node grows at Γ·s.
     #[test]
     fn adaptation_follows_the_gradient_law() {
-        let mut c = NnSmc::new(SmcParams::table1(GainUnits::Rad), RbfParams::grid(10.0)).unwrap();
+        let (mut c, _) = NnSmc::new(SmcParams::table1(GainUnits::Rad), RbfParams::grid(10.0)).unwrap();
         let out = ControlOutput {
             s: Vector3::new(0.5, 0.0, -0.5),
             e: Vector3::zeros(),

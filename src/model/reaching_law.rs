@@ -67,7 +67,7 @@ impl ReachingLaw {
 }
 
 /// sign(s) with sign(0) = 0, as in the switching laws of the paper.
-fn sign(s: f64) -> f64 {
+pub fn sign(s: f64) -> f64 {
     if s > 0.0 {
         1.0
     } else if s < 0.0 {

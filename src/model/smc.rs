@@ -218,12 +218,7 @@ impl UsdeSmc {
     /// Validates `params` and initialises the USDE at the first measurement (x₂ᶠ(0) = x₂(0)).
     pub fn new(params: SmcParams, initial: &AttitudeState) -> Result<(Self, Vec<ParamWarning>), ParamError> {
         let warnings = params.validate()?;
-        let x2_0 = if kinematics::cos_theta_ok(initial.attitude.y) {
-            kinematics::euler_rates(&initial.attitude, &initial.omega)
-        } else {
-            Vector3::zeros()
-        };
-        let usde = Usde::new(params.k, x2_0)?;
+        let usde = Usde::new(params.k, kinematics::initial_euler_rates(initial))?;
         Ok((Self { params, usde }, warnings))
     }
 
@@ -259,12 +254,7 @@ impl UsdeSmc {
 
     /// Re-initialises the USDE at a measurement (e.g. after an FMI reset).
     pub fn reset(&mut self, meas: &AttitudeState) {
-        let x2 = if kinematics::cos_theta_ok(meas.attitude.y) {
-            kinematics::euler_rates(&meas.attitude, &meas.omega)
-        } else {
-            Vector3::zeros()
-        };
-        self.usde.reset(x2);
+        self.usde.reset(kinematics::initial_euler_rates(meas));
     }
 }
 
