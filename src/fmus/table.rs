@@ -3,6 +3,35 @@
 
 use crate::fmi2::model::{Access, Causality, Initial, Start, Unit, Variability, Variable};
 
+/// The one place a row is assembled; the public constructors fix its FMI triple.
+#[allow(clippy::too_many_arguments)]
+const fn row<M>(
+    name: &'static str,
+    value_reference: u32,
+    description: &'static str,
+    (causality, variability, initial): (Causality, Variability, Option<Initial>),
+    start: Option<Start>,
+    unit: Option<Unit>,
+    access: Access<M>,
+) -> Variable<M> {
+    Variable {
+        name,
+        value_reference,
+        description,
+        causality,
+        variability,
+        initial,
+        start,
+        unit,
+        min: None,
+        max: None,
+        access,
+    }
+}
+
+const PARAMETER: (Causality, Variability, Option<Initial>) =
+    (Causality::Parameter, Variability::Fixed, Some(Initial::Exact));
+
 /// A fixed Real parameter (`causality="parameter" variability="fixed" initial="exact"`).
 pub const fn parameter<M>(
     name: &'static str,
@@ -13,19 +42,16 @@ pub const fn parameter<M>(
     get: fn(&M) -> f64,
     set: fn(&mut M, f64),
 ) -> Variable<M> {
-    Variable {
+    let access = Access::Real { get, set: Some(set) };
+    row(
         name,
         value_reference,
         description,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        start: Some(Start::Real(start)),
+        PARAMETER,
+        Some(Start::Real(start)),
         unit,
-        min: None,
-        max: None,
-        access: Access::Real { get, set: Some(set) },
-    }
+        access,
+    )
 }
 
 /// A fixed Integer parameter (`causality="parameter" variability="fixed" initial="exact"`).
@@ -37,19 +63,16 @@ pub const fn integer_parameter<M>(
     get: fn(&M) -> i32,
     set: fn(&mut M, i32),
 ) -> Variable<M> {
-    Variable {
+    let access = Access::Integer { get, set: Some(set) };
+    row(
         name,
         value_reference,
         description,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        start: Some(Start::Integer(start)),
-        unit: None,
-        min: None,
-        max: None,
-        access: Access::Integer { get, set: Some(set) },
-    }
+        PARAMETER,
+        Some(Start::Integer(start)),
+        None,
+        access,
+    )
 }
 
 /// A continuous Real input (`causality="input" variability="continuous"`, start required).
@@ -62,19 +85,16 @@ pub const fn input<M>(
     get: fn(&M) -> f64,
     set: fn(&mut M, f64),
 ) -> Variable<M> {
-    Variable {
+    let triple = (Causality::Input, Variability::Continuous, None);
+    row(
         name,
         value_reference,
         description,
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        initial: None,
-        start: Some(Start::Real(start)),
+        triple,
+        Some(Start::Real(start)),
         unit,
-        min: None,
-        max: None,
-        access: Access::Real { get, set: Some(set) },
-    }
+        Access::Real { get, set: Some(set) },
+    )
 }
 
 /// A continuous Real output computed by the model (`causality="output" initial="calculated"`).
@@ -85,19 +105,16 @@ pub const fn output<M>(
     description: &'static str,
     get: fn(&M) -> f64,
 ) -> Variable<M> {
-    Variable {
+    let triple = (Causality::Output, Variability::Continuous, Some(Initial::Calculated));
+    row(
         name,
         value_reference,
         description,
-        causality: Causality::Output,
-        variability: Variability::Continuous,
-        initial: Some(Initial::Calculated),
-        start: None,
+        triple,
+        None,
         unit,
-        min: None,
-        max: None,
-        access: Access::Real { get, set: None },
-    }
+        Access::Real { get, set: None },
+    )
 }
 
 /// Adds a declared (and enforced) range to a row.
