@@ -276,7 +276,7 @@ fn summary(dir: &Path, cosim: &CosimScenario, lib: &Scenario) {
 }
 
 /// `CLOSED_LOOP_PROFILE=bare|library|fmu` runs the 60 s scenario once without criterion, for
-/// `valgrind --tool=callgrind` instruction counts (FMU loading included; see docs/PERFORMANCE.md for
+/// `valgrind --tool=callgrind` instruction counts (`summary`: only the interleaved summary) (FMU loading included; see docs/PERFORMANCE.md for
 /// the `--toggle-collect` that isolates the stepping loop).
 fn profile(what: &str) {
     let lib = Scenario::paper_simulation(GainUnits::Rad);
@@ -311,7 +311,11 @@ fn profile(what: &str) {
             }
             println!("library trace checksum {h:016x}");
         }
-        other => panic!("CLOSED_LOOP_PROFILE={other}: expected bare, library, fmu or checksum"),
+        // Only the interleaved summary (the ratio), without the criterion groups.
+        "summary" => {
+            summary(&fmu_dir(), &paper_scenario(), &lib);
+        }
+        other => panic!("CLOSED_LOOP_PROFILE={other}: expected bare, library, fmu, checksum or summary"),
     }
 }
 

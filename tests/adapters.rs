@@ -1,7 +1,8 @@
 //! The FMU adapters driven through the `CoSimModel` trait (no FFI): start values from the tables,
 //! the canonical master step of design.md §3, and bit-for-bit agreement with the library closed loop.
 
-use quadrotor_fmu::fmi2::instance::fresh_model;
+use quadrotor_fmu::fmi2::fmu_state::Snapshot;
+use quadrotor_fmu::fmi2::instance::{fresh_model, RuntimeState};
 use quadrotor_fmu::fmi2::model::{Access, CoSimModel};
 use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
 use quadrotor_fmu::model::closed_loop::{run, Scenario};
@@ -131,12 +132,31 @@ fn plant_reports_gimbal_lock_as_discard() {
     assert!(err.to_string().contains("gimbal lock"));
 }
 
+/// The model value's bytes (the FMU-state encoding), to compare whole models.
+fn bytes<M: CoSimModel>(m: &M) -> Vec<u8> {
+    Snapshot::new(RuntimeState::new(), m.clone()).encode().unwrap()
+}
+
+/// `CoSimModel::update_outputs` must leave the model as it was when it fails: the runtime relies on
+/// that instead of copying the model (fmi2DoStep then refuses to step, see tests/conformance_bad_input.rs).
 #[test]
-fn controller_reports_singular_measurement() {
+fn controller_reports_singular_measurement_and_changes_nothing() {
     let mut ctrl: UsdeSmcController = instantiate();
     ctrl.exit_initialization().unwrap();
-    set_real(&mut ctrl, "theta", 89.5f64.to_radians());
-    let err = ctrl.update_outputs().unwrap_err();
-    assert!(err.to_string().contains("Assumption 1"), "{err}");
-    assert!(ctrl.do_step(0.0, 1e-3).is_err());
+    for primed in [false, true] {
+        if primed {
+            set_real(&mut ctrl, "theta", 0.1);
+            set_real(&mut ctrl, "q", 0.2);
+            ctrl.update_outputs().unwrap();
+            ctrl.do_step(0.0, 1e-3).unwrap();
+            ctrl.update_outputs().unwrap();
+        }
+        let before_out = get_real(&ctrl, "M_y");
+        set_real(&mut ctrl, "theta", 89.5f64.to_radians());
+        let before = bytes(&ctrl);
+        let err = ctrl.update_outputs().unwrap_err();
+        assert!(err.to_string().contains("Assumption 1"), "primed {primed}: {err}");
+        assert_eq!(bytes(&ctrl), before, "primed {primed}: the failed update changed the model");
+        assert_eq!(get_real(&ctrl, "M_y"), before_out);
+    }
 }

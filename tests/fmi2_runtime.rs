@@ -250,6 +250,16 @@ impl CoSimModel for Toy {
         })
     }
 
+    type Outputs = (f64, bool);
+
+    fn save_outputs(&self) -> (f64, bool) {
+        (self.z, self.settled)
+    }
+
+    fn restore_outputs(&mut self, (z, settled): (f64, bool)) {
+        (self.z, self.settled) = (z, settled);
+    }
+
     fn update_outputs(&mut self) -> Result<(), ModelError> {
         if self.mode == MODE_DOMAIN && self.u > 5.0 {
             return Err(ModelError::Error(format!("u = {} is outside the domain", self.u)));
@@ -1281,6 +1291,9 @@ fn xml_generation_panics_on_an_invalid_table() {
         fn exit_initialization(&mut self) -> Result<Warnings, ModelError> {
             Ok(Vec::new())
         }
+        type Outputs = ();
+        fn save_outputs(&self) {}
+        fn restore_outputs(&mut self, _: ()) {}
         fn update_outputs(&mut self) -> Result<(), ModelError> {
             Ok(())
         }

@@ -112,33 +112,69 @@ impl<M: CoSimModel> Instance<M> {
         self.rt = RuntimeState::new();
     }
 
-    /// Recomputes the outputs if an input or parameter was set since the last recomputation, and
-    /// checks that every Real output is finite (a non-finite output is a `ModelError::Error` naming
-    /// the variables, so no NaN or infinity is ever handed to a master). On error the outputs stay
-    /// stale and the model exactly as it was (the update runs on a copy, which replaces the model
-    /// only on success), so a failed `fmi2Get*` has no side effect and the next read or step retries
-    /// (and reports) it.
+    /// Recomputes the outputs if they are stale (an input they depend on or a parameter was set, or
+    /// a step was taken, since the last recomputation), and checks that every Real output is finite.
+    ///
+    /// A failure (the model's error, or non-finite outputs — a `ModelError::Error` naming the
+    /// variables) puts the previous outputs back ([`CoSimModel::save_outputs`]) and leaves them
+    /// marked stale, so a failed `fmi2Get*` has no side effect and the next read or step retries
+    /// (and reports) it. No value computed by a failed update is ever handed to a master.
     pub fn refresh_outputs(&mut self) -> Result<(), ModelError> {
         if self.rt.outputs_stale {
-            let mut next = self.model.clone();
-            next.update_outputs()?;
-            let bad = non_finite_outputs(&next);
-            if !bad.is_empty() {
-                return Err(ModelError::Error(format!(
-                    "the model produced non-finite outputs: {}",
-                    bad.join(", ")
-                )));
+            let saved = self.model.save_outputs();
+            if let Err(e) = self.model.update_outputs().and_then(|()| self.check_outputs()) {
+                self.model.restore_outputs(saved);
+                return Err(e);
             }
-            self.model = next;
             self.rt.outputs_stale = false;
         }
         Ok(())
     }
 
-    /// Recomputes and checks the outputs unconditionally (after initialisation and steps).
+    /// Recomputes and checks the outputs unconditionally (after initialisation).
     pub fn recompute_and_check_outputs(&mut self) -> Result<(), ModelError> {
         self.rt.outputs_stale = true;
         self.refresh_outputs()
+    }
+
+    /// Brings the outputs up to date after a successful `do_step`.
+    ///
+    /// - Without direct feedthrough the outputs are functions of the states only: they are
+    ///   recomputed and checked now, so a step that leaves them non-finite fails itself.
+    /// - With direct feedthrough they also depend on the inputs, which the master normally sets
+    ///   before reading them again: recomputing them now with the old inputs would be thrown away.
+    ///   The values the step itself wrote are checked now (a state-like output that became
+    ///   non-finite fails the step), and the outputs are marked stale, so the next `fmi2Get*` or
+    ///   `fmi2DoStep` evaluates them with the inputs current by then (and reports a failure there).
+    pub fn outputs_after_step(&mut self) -> Result<(), ModelError> {
+        if M::DIRECT_FEEDTHROUGH {
+            self.check_outputs()?;
+            self.rt.outputs_stale = true;
+            Ok(())
+        } else {
+            self.recompute_and_check_outputs()
+        }
+    }
+
+    /// Setting values marks the outputs stale when they may depend on them: parameters always,
+    /// inputs only for a model with direct feedthrough.
+    pub fn values_set(&mut self, parameter: bool) {
+        if parameter || M::DIRECT_FEEDTHROUGH {
+            self.rt.outputs_stale = true;
+        }
+    }
+
+    /// `Err` naming the Real outputs that are not finite.
+    fn check_outputs(&self) -> Result<(), ModelError> {
+        let bad = non_finite_outputs(&self.model, &self.index);
+        if bad.is_empty() {
+            Ok(())
+        } else {
+            Err(ModelError::Error(format!(
+                "the model produced non-finite outputs: {}",
+                bad.join(", ")
+            )))
+        }
     }
 }
 

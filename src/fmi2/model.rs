@@ -124,8 +124,10 @@ pub type Warnings = Vec<String>;
 /// Lifecycle as driven by the runtime:
 /// 1. `Default::default()` then every table start value is applied through its setter (instantiate, reset).
 /// 2. Masters set parameters/inputs; `exit_initialization` validates parameters and initialises states.
-/// 3. Before any `fmi2Get*` after a set (and after init/step), the runtime calls `update_outputs`.
-/// 4. `do_step(t, h)` advances the model over `[t, t+h)`.
+/// 3. Whenever the outputs are stale — after initialisation, after a step, after setting a parameter,
+///    or an input if the model has direct feedthrough — the runtime calls `update_outputs` before the
+///    next `fmi2Get*` or `fmi2DoStep`, and checks that every Real output is finite.
+/// 4. `do_step(t, h)` advances the model over `[t, t+h)`; the outputs are current when it is called.
 ///
 /// The whole value is the FMU state: `fmi2GetFMUstate` clones it, `fmi2SerializeFMUstate` serialises it.
 pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 'static {
@@ -148,12 +150,28 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     /// Validate parameters and initialise internal states from parameters and current inputs.
     fn exit_initialization(&mut self) -> Result<Warnings, ModelError>;
 
+    /// What [`CoSimModel::update_outputs`] writes: the outputs (and anything cached with them).
+    type Outputs: Copy;
+
+    /// A copy of the [`CoSimModel::Outputs`], which the runtime takes before every update so that it
+    /// can undo a failed one (an error, or a non-finite output) without copying the whole model.
+    fn save_outputs(&self) -> Self::Outputs;
+
+    /// Puts back what [`CoSimModel::save_outputs`] returned.
+    fn restore_outputs(&mut self, saved: Self::Outputs);
+
     /// Recompute outputs from the current inputs and states (direct feedthrough, if any).
     /// An error (e.g. a measurement outside the model's domain) is reported on the `fmi2Get*` call that
     /// triggered the update (and on the next `fmi2DoStep`), so no stale or garbage output is returned.
+    ///
+    /// Contract: write nothing but the [`CoSimModel::Outputs`]; the runtime restores them after a
+    /// failure, which then has no side effect at all (tests/conformance_fuzz.rs compares the whole
+    /// serialized instance before and after every failed call).
     fn update_outputs(&mut self) -> Result<(), ModelError>;
 
-    /// Advance over `[t, t + h)`, `h > 0`, with the inputs as currently set.
+    /// Advance over `[t, t + h)`, `h > 0`, with the inputs as currently set. The runtime calls it only
+    /// with current outputs (a successful `update_outputs` since the inputs last changed), so a
+    /// direct-feedthrough model may use them (e.g. the torque it applies over the step) as they are.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError>;
 
     /// Advice about the step `[t, t + h)` before it is taken (e.g. a step size the model handles

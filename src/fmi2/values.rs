@@ -37,7 +37,8 @@ impl VarType {
     }
 }
 
-/// (type, value reference) → row index lookup, built once per instance.
+/// (type, value reference) → row index lookup, plus what the hot paths need to know of each row,
+/// built once per instance from the (validated) table.
 ///
 /// Value references below [`DENSE_LIMIT`] are found by direct indexing (the hot path: every
 /// `fmi2Get*`/`fmi2Set*` resolves each of its value references); larger ones by binary search.
@@ -45,6 +46,12 @@ pub struct VarIndex {
     entries: Vec<(VarType, u32, usize)>,
     /// `dense[type][vr]` = row + 1 (0: no such variable).
     dense: [Vec<u32>; 4],
+    /// Per row: the [`Phase::bit`]s of the states in which a master may set it ([`settable_phases`]).
+    settable: Vec<u16>,
+    /// Per row: whether it is a parameter (setting one invalidates every output).
+    parameter: Vec<bool>,
+    /// Rows of the Real outputs, in table order (checked for finiteness after every update).
+    real_outputs: Vec<usize>,
 }
 
 /// Value references up to this bound get a direct-indexed slot.
@@ -73,10 +80,19 @@ impl VarIndex {
                 slots[vr as usize] = i as u32 + 1;
             }
         }
-        VarIndex { entries, dense }
+        VarIndex {
+            entries,
+            dense,
+            settable: vars.iter().map(settable_phases).collect(),
+            parameter: vars.iter().map(|v| v.causality == Causality::Parameter).collect(),
+            real_outputs: (0..vars.len())
+                .filter(|&i| vars[i].causality == Causality::Output && VarType::of(&vars[i].access) == VarType::Real)
+                .collect(),
+        }
     }
 
     /// The row of the `ty` variable with value reference `vr`.
+    #[inline]
     pub fn find(&self, ty: VarType, vr: u32) -> Option<usize> {
         if vr < DENSE_LIMIT {
             return match self.dense[type_order(ty) as usize].get(vr as usize) {
@@ -90,6 +106,25 @@ impl VarIndex {
             .map(|i| self.entries[i].2)
     }
 
+    /// Whether every value reference in `vrs` names a `ty` variable.
+    #[inline]
+    pub fn all_known(&self, ty: VarType, vrs: &[u32]) -> bool {
+        vrs.iter().all(|&vr| self.find(ty, vr).is_some())
+    }
+
+    /// Whether the variable in `row` may be set in `phase` (see [`check_settable`] for the reason
+    /// when it may not).
+    #[inline]
+    pub fn settable_in(&self, row: usize, phase: Phase) -> bool {
+        self.settable[row] & phase.bit() != 0
+    }
+
+    /// Whether the variable in `row` is a parameter.
+    #[inline]
+    pub fn is_parameter(&self, row: usize) -> bool {
+        self.parameter[row]
+    }
+
     /// The rows of other types using `vr` (to explain a type mismatch).
     fn others(&self, ty: VarType, vr: u32) -> impl Iterator<Item = usize> + '_ {
         self.entries
@@ -100,11 +135,18 @@ impl VarIndex {
 }
 
 /// Resolves `vr` as a `ty` variable, or explains why it is not one.
+#[inline]
 pub fn resolve<M: CoSimModel>(index: &VarIndex, ty: VarType, vr: u32) -> Result<&'static Variable<M>, String> {
-    let vars = M::variables();
-    if let Some(i) = index.find(ty, vr) {
-        return Ok(&vars[i]);
+    match index.find(ty, vr) {
+        Some(i) => Ok(&M::variables()[i]),
+        None => Err(unresolved::<M>(index, ty, vr)),
     }
+}
+
+/// Why `vr` is not a `ty` variable: unknown, or a variable of another type.
+#[cold]
+fn unresolved<M: CoSimModel>(index: &VarIndex, ty: VarType, vr: u32) -> String {
+    let vars = M::variables();
     let others: Vec<String> = index
         .others(ty, vr)
         .map(|i| format!("{} variable '{}'", type_name(&vars[i].access), vars[i].name))
@@ -114,7 +156,7 @@ pub fn resolve<M: CoSimModel>(index: &VarIndex, ty: VarType, vr: u32) -> Result<
     } else {
         ""
     };
-    Err(if others.is_empty() {
+    if others.is_empty() {
         format!("unknown {} value reference {vr}{none}", ty.name())
     } else {
         format!(
@@ -123,93 +165,165 @@ pub fn resolve<M: CoSimModel>(index: &VarIndex, ty: VarType, vr: u32) -> Result<
             ty.name(),
             others.join(" and the ")
         )
-    })
+    }
 }
 
-/// Whether `var` may be set in `phase` (spec 4.2.4 and the causality/variability of `var`):
-/// fixed parameters before `fmi2ExitInitializationMode` only; tunable parameters and inputs also
-/// in `StepComplete`.
-pub fn check_settable<M>(var: &Variable<M>, phase: Phase) -> Result<(), String> {
-    let what = || {
-        format!(
-            "variable '{}' (causality {}, variability {})",
-            var.name,
-            causality_name(var.causality),
-            variability_name(var.variability)
-        )
-    };
+/// The states in which a master may set `var`, as a mask of [`Phase::bit`]s (spec 4.2.4 and the
+/// causality/variability of `var`): inputs and parameters with a setter before
+/// `fmi2ExitInitializationMode`; inputs and tunable parameters also in `StepComplete`.
+pub fn settable_phases<M>(var: &Variable<M>) -> u16 {
     let settable_kind = matches!(var.causality, Causality::Parameter | Causality::Input);
     if !settable_kind || !super::rules::has_setter(&var.access) {
-        return Err(format!("{} cannot be set by a master", what()));
+        return 0;
     }
-    let ok = match phase {
-        Phase::Instantiated | Phase::InitializationMode => true,
-        Phase::StepComplete => var.causality == Causality::Input || var.variability == Variability::Tunable,
-        _ => false,
-    };
-    if ok {
-        Ok(())
+    let before_init = Phase::Instantiated.bit() | Phase::InitializationMode.bit();
+    if var.causality == Causality::Input || var.variability == Variability::Tunable {
+        before_init | Phase::StepComplete.bit()
+    } else {
+        before_init
+    }
+}
+
+/// Whether `var` may be set in `phase` ([`settable_phases`]), with the reason when it may not.
+pub fn check_settable<M>(var: &Variable<M>, phase: Phase) -> Result<(), String> {
+    if settable_phases(var) & phase.bit() != 0 {
+        return Ok(());
+    }
+    let what = format!(
+        "variable '{}' (causality {}, variability {})",
+        var.name,
+        causality_name(var.causality),
+        variability_name(var.variability)
+    );
+    if settable_phases(var) == 0 {
+        Err(format!("{what} cannot be set by a master"))
     } else {
         Err(format!(
-            "{} cannot be set in state {phase:?} (fixed parameters only before fmi2ExitInitializationMode)",
-            what()
+            "{what} cannot be set in state {phase:?} (fixed parameters only before fmi2ExitInitializationMode)"
         ))
     }
 }
 
-/// Checks a Real value against finiteness and the variable's bounds.
-pub fn check_real<M>(var: &Variable<M>, x: f64) -> Result<(), String> {
-    if !x.is_finite() {
-        return Err(format!("'{}' = {x} rejected: value is not finite", var.name));
-    }
-    if let Some(min) = var.min.filter(|m| x < *m) {
-        return Err(format!("'{}' = {x} rejected: below min {min}", var.name));
-    }
-    if let Some(max) = var.max.filter(|m| x > *m) {
-        return Err(format!("'{}' = {x} rejected: above max {max}", var.name));
-    }
-    Ok(())
+/// Why a setter refused a value; turned into a message (naming the variable and the value) only
+/// when a call fails, so that accepting values allocates nothing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rejection {
+    NotFinite,
+    BelowMin(f64),
+    AboveMax(f64),
+    /// The accessor's type differs from the index (a runtime bug, never a master's).
+    WrongType,
 }
 
-/// Writes `values` into `model` atomically: every pair is checked with `setter` (which returns the
-/// table's setter and the converted value) before any is applied. Errors name every offending pair.
+impl Rejection {
+    /// The message for `var` set to `x`.
+    #[cold]
+    pub fn message<M>(self, var: &Variable<M>, x: impl std::fmt::Display) -> String {
+        let name = var.name;
+        match self {
+            Rejection::NotFinite => format!("'{name}' = {x} rejected: value is not finite"),
+            Rejection::BelowMin(min) => format!("'{name}' = {x} rejected: below min {min}"),
+            Rejection::AboveMax(max) => format!("'{name}' = {x} rejected: above max {max}"),
+            Rejection::WrongType => "internal error: accessor type differs from the index".to_owned(),
+        }
+    }
+}
+
+/// Checks a Real value against finiteness and the variable's bounds.
+#[inline]
+pub fn check_real<M>(var: &Variable<M>, x: f64) -> Result<(), Rejection> {
+    if !x.is_finite() {
+        return Err(Rejection::NotFinite);
+    }
+    match (var.min, var.max) {
+        (Some(min), _) if x < min => Err(Rejection::BelowMin(min)),
+        (_, Some(max)) if x > max => Err(Rejection::AboveMax(max)),
+        _ => Ok(()),
+    }
+}
+
+/// A table setter with the value converted for it, or why the value is refused.
+pub type Checked<M, S> = Result<(fn(&mut M, S), S), Rejection>;
+
+/// Writes `values` into `model` atomically: every pair is checked — known value reference, settable
+/// in `phase`, and `setter` (which returns the table's setter and the converted value) — before any
+/// is applied. Errors name every offending pair. Returns whether a parameter was among the values.
+/// Allocates nothing unless a value is rejected.
 #[allow(clippy::too_many_arguments)]
-pub fn set_all<M: CoSimModel, T: Copy + std::fmt::Debug, S>(
+pub fn set_all<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
     model: &mut M,
     index: &VarIndex,
     phase: Phase,
     ty: VarType,
     vrs: &[u32],
     values: &[T],
-    setter: impl Fn(&'static Variable<M>, T) -> Result<(fn(&mut M, S), S), String>,
-) -> Result<(), String> {
-    let mut plan = Vec::with_capacity(vrs.len());
-    let mut errors = Vec::new();
-    for (k, (&vr, &value)) in vrs.iter().zip(values).enumerate() {
-        let checked = resolve::<M>(index, ty, vr).and_then(|var| {
-            check_settable(var, phase)?;
-            setter(var, value)
-        });
-        match checked {
-            Ok(step) => plan.push(step),
-            Err(e) => errors.push(format!("vr[{k}] = {vr}, value {value:?}: {e}")),
-        }
+    setter: impl Fn(&'static Variable<M>, T) -> Checked<M, S>,
+) -> Result<bool, String> {
+    let vars = M::variables();
+    let accepted = |vr: u32, value: T| {
+        let row = index.find(ty, vr)?;
+        let ok = index.settable_in(row, phase) && setter(&vars[row], value).is_ok();
+        ok.then_some(row)
+    };
+    if !vrs.iter().zip(values).all(|(&vr, &value)| accepted(vr, value).is_some()) {
+        return Err(rejected(index, phase, ty, vrs, values, &setter));
     }
-    if !errors.is_empty() {
-        return Err(format!(
-            "{} of {} values rejected, none applied: {}",
-            errors.len(),
-            vrs.len(),
-            errors.join("; ")
-        ));
+    let mut parameter = false;
+    for (&vr, &value) in vrs.iter().zip(values) {
+        let row = index.find(ty, vr).expect("checked above");
+        let (set, converted) = setter(&vars[row], value).expect("checked above");
+        set(model, converted);
+        parameter |= index.is_parameter(row);
     }
-    for (set, value) in plan {
-        set(model, value);
-    }
-    Ok(())
+    Ok(parameter)
 }
 
-/// Reads the `ty` values of `vrs` into `out` (all resolved before any is written).
+/// The message of a rejected `fmi2Set*`: every offending (value reference, value) pair and why.
+#[cold]
+fn rejected<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
+    index: &VarIndex,
+    phase: Phase,
+    ty: VarType,
+    vrs: &[u32],
+    values: &[T],
+    setter: &impl Fn(&'static Variable<M>, T) -> Checked<M, S>,
+) -> String {
+    let errors: Vec<String> = vrs
+        .iter()
+        .zip(values)
+        .enumerate()
+        .filter_map(|(k, (&vr, &value))| {
+            let checked = resolve::<M>(index, ty, vr).and_then(|var| {
+                check_settable(var, phase)?;
+                setter(var, value).map(|_| ()).map_err(|r| r.message(var, value))
+            });
+            checked.err().map(|e| format!("vr[{k}] = {vr}, value {value:?}: {e}"))
+        })
+        .collect();
+    format!(
+        "{} of {} values rejected, none applied: {}",
+        errors.len(),
+        vrs.len(),
+        errors.join("; ")
+    )
+}
+
+/// `Err` naming every value reference of `vrs` that is not a `ty` variable, and why.
+#[inline]
+pub fn check_known<M: CoSimModel>(index: &VarIndex, ty: VarType, vrs: &[u32]) -> Result<(), String> {
+    if index.all_known(ty, vrs) {
+        return Ok(());
+    }
+    let errors: Vec<String> = vrs
+        .iter()
+        .enumerate()
+        .filter_map(|(k, &vr)| resolve::<M>(index, ty, vr).err().map(|e| format!("vr[{k}] = {vr}: {e}")))
+        .collect();
+    Err(errors.join("; "))
+}
+
+/// Reads the `ty` values of `vrs` into `out`. Call [`check_known`] first (before computing anything):
+/// then this cannot fail, and `out` is written only when every value reference is known.
 pub fn get_all<M: CoSimModel, T>(
     model: &M,
     index: &VarIndex,
@@ -218,38 +332,30 @@ pub fn get_all<M: CoSimModel, T>(
     out: &mut [T],
     getter: impl Fn(&'static Variable<M>, &M) -> Option<T>,
 ) -> Result<(), String> {
-    let mut read = Vec::with_capacity(vrs.len());
-    let mut errors = Vec::new();
-    for (k, &vr) in vrs.iter().enumerate() {
-        match resolve::<M>(index, ty, vr) {
-            Ok(var) => match getter(var, model) {
-                Some(v) => read.push(v),
-                None => errors.push(format!("vr[{k}] = {vr}: internal type mismatch")),
-            },
-            Err(e) => errors.push(format!("vr[{k}] = {vr}: {e}")),
-        }
-    }
-    if !errors.is_empty() {
-        return Err(errors.join("; "));
-    }
-    for (slot, v) in out.iter_mut().zip(read) {
-        *slot = v;
+    let vars = M::variables();
+    for (slot, &vr) in out.iter_mut().zip(vrs) {
+        let var = &vars[index.find(ty, vr).ok_or_else(|| format!("unknown {} value reference {vr}", ty.name()))?];
+        // The index is built from the accessors' types, so the getter always matches.
+        *slot = getter(var, model).ok_or_else(|| format!("'{}': internal type mismatch", var.name))?;
     }
     Ok(())
 }
 
-/// The Real outputs of `model` that are not finite, as "name = value" strings.
-pub fn non_finite_outputs<M: CoSimModel>(model: &M) -> Vec<String> {
-    M::variables()
+/// The Real outputs of `model` that are not finite, as "name = value" strings (empty: all finite).
+pub fn non_finite_outputs<M: CoSimModel>(model: &M, index: &VarIndex) -> Vec<String> {
+    let vars = M::variables();
+    let value = |i: usize| match vars[i].access {
+        Access::Real { get, .. } => get(model),
+        _ => 0.0,
+    };
+    if index.real_outputs.iter().all(|&i| value(i).is_finite()) {
+        return Vec::new();
+    }
+    index
+        .real_outputs
         .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .filter_map(|v| match v.access {
-            Access::Real { get, .. } => {
-                let x = get(model);
-                (!x.is_finite()).then(|| format!("'{}' = {x}", v.name))
-            }
-            _ => None,
-        })
+        .filter(|&&i| !value(i).is_finite())
+        .map(|&i| format!("'{}' = {}", vars[i].name, value(i)))
         .collect()
 }
 

@@ -292,6 +292,16 @@ impl CoSimModel for QuadrotorAttitude {
         Ok(Vec::new())
     }
 
+    type Outputs = AttitudeState;
+
+    fn save_outputs(&self) -> AttitudeState {
+        self.outputs
+    }
+
+    fn restore_outputs(&mut self, saved: AttitudeState) {
+        self.outputs = saved;
+    }
+
     fn update_outputs(&mut self) -> Result<(), ModelError> {
         self.outputs = match &self.plant {
             Some(plant) => plant.state,

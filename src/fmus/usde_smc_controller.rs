@@ -14,7 +14,7 @@ use crate::fmi2::model::{CoSimModel, ModelError, Unit, Variable, Warnings};
 use crate::model::controller::{Controller, ControllerKind};
 use crate::model::plant::AttitudeState;
 use crate::model::reaching_law::ReachingLaw;
-use crate::model::smc::{Command, ControlOutput, GainUnits, SmcParams};
+use crate::model::smc::{Command, ControlError, ControlOutput, GainUnits, SmcParams};
 
 /// Parameters, inputs, outputs and the controller state of the `UsdeSmcController` FMU.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -203,17 +203,32 @@ impl CoSimModel for UsdeSmcController {
         Ok(warnings.iter().map(|w| w.to_string()).collect())
     }
 
+    type Outputs = ControlOutput;
+
+    fn save_outputs(&self) -> ControlOutput {
+        self.out
+    }
+
+    fn restore_outputs(&mut self, saved: ControlOutput) {
+        self.out = saved;
+    }
+
     fn update_outputs(&mut self) -> Result<(), ModelError> {
         let (meas, cmd) = (self.measurement(), self.command());
-        let Some(ctrl) = self.ctrl.as_mut() else {
+        let Some(ctrl) = self.ctrl.as_ref() else {
             // Before initialisation ends there is no controller yet: outputs stay at zero.
             return Ok(());
         };
-        if !self.primed {
-            ctrl.reset(&meas);
-        }
-        // On error the outputs are left as they were and the error is reported to the caller.
-        self.out = ctrl.output(&meas, &cmd).map_err(|e| ModelError::Error(e.to_string()))?;
+        // Until the first step the filters follow the measurement: they are evaluated as if
+        // re-initialised there (`do_step` then re-initialises them for real). Only `out` is written.
+        let out = if self.primed {
+            ctrl.output(&meas, &cmd)
+        } else {
+            let mut fresh = ctrl.clone();
+            fresh.reset(&meas);
+            fresh.output(&meas, &cmd)
+        };
+        self.out = out.map_err(|e: ControlError| ModelError::Error(e.to_string()))?;
         Ok(())
     }
 
@@ -236,13 +251,18 @@ impl CoSimModel for UsdeSmcController {
         }
     }
 
+    /// Advances the filters over [t, t + h) with the torque `out` holds: the runtime has evaluated
+    /// it at the current inputs (CoSimModel's contract), so it is not evaluated a second time here.
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), ModelError> {
-        self.update_outputs()?;
         let meas = self.measurement();
         let ctrl = self
             .ctrl
             .as_mut()
             .ok_or_else(|| ModelError::Error("controller not initialised".into()))?;
+        if !self.primed {
+            // x₂ᶠ(0) = x₂(0) at the first communication point, as `out` was evaluated.
+            ctrl.reset(&meas);
+        }
         ctrl.advance(&meas, &self.out, h)
             .map_err(|e| ModelError::Error(e.to_string()))?;
         self.primed = true;

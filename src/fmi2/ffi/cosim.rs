@@ -31,7 +31,8 @@ fn tolerance(t: f64) -> f64 {
 ///   and `t + h` must not pass a defined `stopTime` (usage errors, instance unchanged).
 /// - warnings of `CoSimModel::step_warnings` are logged and a successful step returns `fmi2Warning`.
 /// - `ModelError::Discard` → `fmi2Discard`, state `StepFailed`, time not advanced.
-/// - `ModelError::Error`, a panic, or a non-finite Real output afterwards → `fmi2Error`, state `Error`.
+/// - `ModelError::Error`, a panic, or a non-finite Real output afterwards (as far as the step decides
+///   it, see [`crate::fmi2::instance::Instance::outputs_after_step`]) → `fmi2Error`, state `Error`.
 ///
 /// # Safety
 /// `c` must be NULL or a live instance of this FMU.
@@ -72,14 +73,15 @@ pub unsafe fn do_step<M: CoSimModel>(
                 }
                 let warnings = inst.model.step_warnings(t, h);
                 // Outputs stale since the last set are computed first: the step uses them (e.g. a
-                // controller's torque) and their failure is reported here.
+                // controller's torque), `CoSimModel::do_step` may rely on them being current, and
+                // their failure is reported here.
                 let result = inst
                     .refresh_outputs()
                     .map_err(|e| ("computing the outputs before the step", e))
                     .and_then(|()| inst.model.do_step(t, h).map_err(|e| ("the step", e)))
                     .and_then(|()| {
-                        inst.recompute_and_check_outputs()
-                            .map_err(|e| ("computing the outputs after the step", e))
+                        inst.outputs_after_step()
+                            .map_err(|e| ("checking the outputs after the step", e))
                     });
                 match result {
                     Ok(()) => {

@@ -1,7 +1,7 @@
 //! `fmi2Get*` / `fmi2Set*` for Real, Integer, Boolean and String.
 //!
 //! Gets recompute stale outputs first. Sets are all-or-nothing (see [`crate::fmi2::values`]) and mark
-//! the outputs stale. Booleans: any non-zero `fmi2Boolean` is true; gets write `fmi2True`/`fmi2False`.
+//! the outputs stale when they may depend on the values set ([`crate::fmi2::instance::Instance::values_set`]). Booleans: any non-zero `fmi2Boolean` is true; gets write `fmi2True`/`fmi2False`.
 
 use fmi_sys::fmi2::{
     fmi2Boolean, fmi2Component, fmi2False, fmi2Integer, fmi2Real, fmi2Status, fmi2Status_fmi2OK, fmi2String, fmi2True,
@@ -11,7 +11,7 @@ use fmi_sys::fmi2::{
 use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
 use super::super::model::{Access, CoSimModel, Variable};
 use super::super::state::Func;
-use super::super::values::{check_real, get_all, resolve, set_all, VarType};
+use super::super::values::{check_known, check_real, get_all, resolve, set_all, Checked, Rejection, VarType};
 use super::{c_str, show};
 
 /// Shared body of the numeric getters.
@@ -41,18 +41,7 @@ unsafe fn get_typed<M: CoSimModel, T: Copy + std::fmt::Debug>(
                 }
                 // Bad value references are reported before anything is computed, so that a failed
                 // call has no side effect at all.
-                let unknown: Vec<String> = vrs
-                    .iter()
-                    .enumerate()
-                    .filter_map(|(k, vr)| {
-                        resolve::<M>(&inst.index, ty, *vr)
-                            .err()
-                            .map(|e| format!("vr[{k}] = {vr}: {e}"))
-                    })
-                    .collect();
-                if !unknown.is_empty() {
-                    return usage(unknown.join("; "));
-                }
+                check_known::<M>(&inst.index, ty, vrs).map_err(Failure::Usage)?;
                 inst.refresh_outputs().map_err(|e| {
                     Failure::Usage(format!(
                         "cannot compute the outputs from the current inputs and parameters: {e} (outputs stay stale; set valid inputs and retry)"
@@ -71,14 +60,14 @@ unsafe fn get_typed<M: CoSimModel, T: Copy + std::fmt::Debug>(
 ///
 /// # Safety
 /// Pointer arguments must be valid for `nvr` elements (or NULL with `nvr == 0`).
-unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug, S>(
+unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
     c: fmi2Component,
     func: Func,
     ty: VarType,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const T,
-    setter: impl Fn(&'static Variable<M>, T) -> Result<(fn(&mut M, S), S), String>,
+    setter: impl Fn(&'static Variable<M>, T) -> Checked<M, S>,
 ) -> fmi2Status {
     // SAFETY: forwarded contract (for every `unsafe` below).
     unsafe {
@@ -93,15 +82,14 @@ unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug, S>(
                     return Ok(fmi2Status_fmi2OK);
                 }
                 let phase = inst.rt.phase;
-                set_all(&mut inst.model, &inst.index, phase, ty, vrs, values, setter).map_err(Failure::Usage)?;
-                inst.rt.outputs_stale = true;
+                let parameter =
+                    set_all(&mut inst.model, &inst.index, phase, ty, vrs, values, setter).map_err(Failure::Usage)?;
+                inst.values_set(parameter);
                 Ok(fmi2Status_fmi2OK)
             },
         )
     }
 }
-
-const TYPE_MISMATCH: &str = "internal error: accessor type differs from the index";
 
 /// `fmi2GetReal`.
 ///
@@ -219,7 +207,7 @@ pub unsafe fn set_real<M: CoSimModel>(
                 check_real(v, x)?;
                 Ok((set, x))
             }
-            _ => Err(TYPE_MISMATCH.to_owned()),
+            _ => Err(Rejection::WrongType),
         })
     }
 }
@@ -239,7 +227,7 @@ pub unsafe fn set_integer<M: CoSimModel>(
         set_typed::<M, fmi2Integer, i32>(c, Func::SetInteger, VarType::Integer, vr, nvr, value, |v, x| {
             match v.access {
                 Access::Integer { set: Some(set), .. } => Ok((set, x)),
-                _ => Err(TYPE_MISMATCH.to_owned()),
+                _ => Err(Rejection::WrongType),
             }
         })
     }
@@ -260,7 +248,7 @@ pub unsafe fn set_boolean<M: CoSimModel>(
         set_typed::<M, fmi2Boolean, bool>(c, Func::SetBoolean, VarType::Boolean, vr, nvr, value, |v, x| {
             match v.access {
                 Access::Boolean { set: Some(set), .. } => Ok((set, x != 0)),
-                _ => Err(TYPE_MISMATCH.to_owned()),
+                _ => Err(Rejection::WrongType),
             }
         })
     }
