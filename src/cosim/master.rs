@@ -200,25 +200,28 @@ impl Master {
                 .collect(),
             data: Vec::with_capacity(width * n_steps),
         };
-        let mut values = Vec::with_capacity(self.links.len());
-        let noise = Normal::new(0.0, 1.0).expect("unit normal");
+        let recorded: Vec<usize> = self.columns.iter().map(|(_, slot)| *slot).collect();
+        let mut noise = Noise {
+            rng: &mut self.rng,
+            unit: Normal::new(0.0, 1.0).expect("unit normal"),
+        };
         for n in 0..n_steps {
             let t = t0 + n as f64 * h;
             externals(t, &mut ext);
-            for (i, sp) in plan.slaves.iter_mut().enumerate() {
-                self.apply(&sp.early, &sp.early_vrs, &ext, &cache, &mut values, &noise, t)?;
+            for (slave, sp) in self.slaves.iter_mut().zip(&mut plan.slaves) {
+                sp.early.apply(slave, &ext, &cache, &mut noise, t)?;
                 if !sp.read_vrs.is_empty() {
-                    self.slaves[i].get_real(&sp.read_vrs, &mut sp.got, t)?;
+                    slave.get_real(&sp.read_vrs, &mut sp.got, t)?;
                 }
                 for (slot, v) in sp.read_slots.iter().zip(&sp.got) {
                     cache[*slot] = *v;
                 }
             }
-            for sp in &plan.slaves {
-                self.apply(&sp.late, &sp.late_vrs, &ext, &cache, &mut values, &noise, t)?;
+            for (slave, sp) in self.slaves.iter_mut().zip(&mut plan.slaves) {
+                sp.late.apply(slave, &ext, &cache, &mut noise, t)?;
             }
             rec.data.push(t);
-            rec.data.extend(self.columns.iter().map(|(_, slot)| cache[*slot]));
+            rec.data.extend(recorded.iter().map(|slot| cache[*slot]));
             for s in &mut self.slaves {
                 s.do_step(t, h)?;
             }
@@ -229,50 +232,72 @@ impl Master {
         }
         Ok(rec)
     }
+}
 
-    /// Sets the inputs of `links` (all of one slave, value references `vrs`) from the cache and the
-    /// externals.
-    #[allow(clippy::too_many_arguments)]
+/// The seeded Gaussian noise of noisy connections.
+struct Noise<'a> {
+    rng: &'a mut Option<rand::rngs::StdRng>,
+    unit: Normal<f64>,
+}
+
+impl Noise<'_> {
+    fn sample(&mut self, std: f64) -> f64 {
+        let rng = self.rng.get_or_insert_with(|| rand::rngs::StdRng::seed_from_u64(0));
+        std * self.unit.sample(rng)
+    }
+}
+
+/// The inputs of one slave set in one `fmi2SetReal` call: where each value comes from.
+#[derive(Default)]
+struct InputGroup {
+    /// (source, noise standard deviation) per input, in the order of `vrs`.
+    sources: Vec<(Source, f64)>,
+    vrs: Vec<u32>,
+    /// Buffer for the values.
+    values: Vec<f64>,
+}
+
+impl InputGroup {
+    fn new(m: &Master, links: impl Iterator<Item = usize>) -> Self {
+        let links: Vec<Link> = links.map(|k| m.links[k]).collect();
+        InputGroup {
+            sources: links.iter().map(|l| (l.source, l.noise_std)).collect(),
+            vrs: links.iter().map(|l| l.vr).collect(),
+            values: vec![0.0; links.len()],
+        }
+    }
+
+    /// Sets the inputs from the output cache and the externals.
     fn apply(
         &mut self,
-        links: &[usize],
-        vrs: &[u32],
+        slave: &mut Slave,
         ext: &[f64],
         cache: &[f64],
-        values: &mut Vec<f64>,
-        noise: &Normal<f64>,
+        noise: &mut Noise,
         t: f64,
     ) -> Result<(), CosimError> {
-        let Some(&first) = links.first() else {
+        if self.vrs.is_empty() {
             return Ok(());
-        };
-        let slave = self.links[first].slave;
-        values.clear();
-        for &k in links {
-            let l = self.links[k];
-            let mut v = match l.source {
+        }
+        for (v, &(source, noise_std)) in self.values.iter_mut().zip(&self.sources) {
+            *v = match source {
                 Source::Output { slot, .. } => cache[slot],
                 Source::External(i) => ext[i],
             };
-            if l.noise_std > 0.0 {
-                let rng = self.rng.get_or_insert_with(|| rand::rngs::StdRng::seed_from_u64(0));
-                v += l.noise_std * noise.sample(rng);
+            if noise_std > 0.0 {
+                *v += noise.sample(noise_std);
             }
-            values.push(v);
         }
-        self.slaves[slave].set_real(vrs, values, t)
+        slave.set_real(&self.vrs, &self.values, t)
     }
 }
 
 /// Precomputed per-slave work of one step.
 struct SlavePlan {
-    /// Links set before the slave is read (external or earlier source).
-    early: Vec<usize>,
-    /// Links set after all slaves are read (same or later source).
-    late: Vec<usize>,
-    /// Value references of `early` and `late`, in the same order.
-    early_vrs: Vec<u32>,
-    late_vrs: Vec<u32>,
+    /// Inputs set before the slave is read (external or earlier source).
+    early: InputGroup,
+    /// Inputs set after all slaves are read (same or later source).
+    late: InputGroup,
     read_vrs: Vec<u32>,
     read_slots: Vec<usize>,
     /// Buffer for the values of `read_vrs`.
@@ -287,18 +312,14 @@ impl Plan {
     fn new(m: &Master) -> Self {
         let slaves = (0..m.slaves.len())
             .map(|i| {
-                let mine = |k: &usize| m.links[*k].slave == i;
-                let early: Vec<usize> = (0..m.links.len())
+                let mine = move |k: &usize| m.links[*k].slave == i;
+                let early = (0..m.links.len()).filter(mine).filter(|k| match m.links[*k].source {
+                    Source::External(_) => true,
+                    Source::Output { slave, .. } => slave < i,
+                });
+                let late = (0..m.links.len())
                     .filter(mine)
-                    .filter(|k| match m.links[*k].source {
-                        Source::External(_) => true,
-                        Source::Output { slave, .. } => slave < i,
-                    })
-                    .collect();
-                let late: Vec<usize> = (0..m.links.len())
-                    .filter(mine)
-                    .filter(|k| matches!(m.links[*k].source, Source::Output { slave, .. } if slave >= i))
-                    .collect();
+                    .filter(|k| matches!(m.links[*k].source, Source::Output { slave, .. } if slave >= i));
                 let reads: Vec<(usize, u32)> = m
                     .reads
                     .iter()
@@ -306,12 +327,9 @@ impl Plan {
                     .filter(|(_, r)| r.0 == i)
                     .map(|(k, r)| (k, r.1))
                     .collect();
-                let vrs = |links: &[usize]| links.iter().map(|k| m.links[*k].vr).collect();
                 SlavePlan {
-                    early_vrs: vrs(&early),
-                    late_vrs: vrs(&late),
-                    early,
-                    late,
+                    early: InputGroup::new(m, early),
+                    late: InputGroup::new(m, late),
                     read_vrs: reads.iter().map(|r| r.1).collect(),
                     read_slots: reads.iter().map(|r| r.0).collect(),
                     got: vec![0.0; reads.len()],

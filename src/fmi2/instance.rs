@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::logger::Logger;
-use super::model::{Access, CoSimModel, ModelError, Start};
+use super::model::{Access, Causality, CoSimModel, ModelError, Start};
 use super::state::Phase;
 use super::values::{non_finite_outputs, VarIndex};
 
@@ -73,6 +73,8 @@ pub struct Instance<M: CoSimModel> {
     pub rt: RuntimeState,
     /// Value reference lookup.
     pub index: VarIndex,
+    /// The getters of the Real outputs, for the finiteness check after every update.
+    real_outputs: Box<[fn(&M) -> f64]>,
     /// `fmuResourceLocation` as given (NULL or empty → `None`).
     pub resource_location: Option<String>,
     /// `visible` as given (this FMU has no GUI; recorded for completeness).
@@ -91,6 +93,14 @@ impl<M: CoSimModel> Instance<M> {
             model: fresh_model::<M>(),
             rt: RuntimeState::new(),
             index: VarIndex::build(M::variables()),
+            real_outputs: M::variables()
+                .iter()
+                .filter(|v| v.causality == Causality::Output)
+                .filter_map(|v| match v.access {
+                    Access::Real { get, .. } => Some(get),
+                    _ => None,
+                })
+                .collect(),
             resource_location,
             visible,
         }
@@ -166,15 +176,13 @@ impl<M: CoSimModel> Instance<M> {
 
     /// `Err` naming the Real outputs that are not finite.
     fn check_outputs(&self) -> Result<(), ModelError> {
-        let bad = non_finite_outputs(&self.model, &self.index);
-        if bad.is_empty() {
-            Ok(())
-        } else {
-            Err(ModelError::Error(format!(
-                "the model produced non-finite outputs: {}",
-                bad.join(", ")
-            )))
+        if self.real_outputs.iter().all(|get| get(&self.model).is_finite()) {
+            return Ok(());
         }
+        Err(ModelError::Error(format!(
+            "the model produced non-finite outputs: {}",
+            non_finite_outputs(&self.model).join(", ")
+        )))
     }
 }
 

@@ -50,8 +50,6 @@ pub struct VarIndex {
     settable: Vec<u16>,
     /// Per row: whether it is a parameter (setting one invalidates every output).
     parameter: Vec<bool>,
-    /// Rows of the Real outputs, in table order (checked for finiteness after every update).
-    real_outputs: Vec<usize>,
 }
 
 /// Value references up to this bound get a direct-indexed slot.
@@ -85,9 +83,6 @@ impl VarIndex {
             dense,
             settable: vars.iter().map(settable_phases).collect(),
             parameter: vars.iter().map(|v| v.causality == Causality::Parameter).collect(),
-            real_outputs: (0..vars.len())
-                .filter(|&i| vars[i].causality == Causality::Output && VarType::of(&vars[i].access) == VarType::Real)
-                .collect(),
         }
     }
 
@@ -341,21 +336,19 @@ pub fn get_all<M: CoSimModel, T>(
     Ok(())
 }
 
-/// The Real outputs of `model` that are not finite, as "name = value" strings (empty: all finite).
-pub fn non_finite_outputs<M: CoSimModel>(model: &M, index: &VarIndex) -> Vec<String> {
-    let vars = M::variables();
-    let value = |i: usize| match vars[i].access {
-        Access::Real { get, .. } => get(model),
-        _ => 0.0,
-    };
-    if index.real_outputs.iter().all(|&i| value(i).is_finite()) {
-        return Vec::new();
-    }
-    index
-        .real_outputs
+/// The Real outputs of `model` that are not finite, as "name = value" strings (for the message).
+#[cold]
+pub fn non_finite_outputs<M: CoSimModel>(model: &M) -> Vec<String> {
+    M::variables()
         .iter()
-        .filter(|&&i| !value(i).is_finite())
-        .map(|&i| format!("'{}' = {}", vars[i].name, value(i)))
+        .filter(|v| v.causality == Causality::Output)
+        .filter_map(|v| match v.access {
+            Access::Real { get, .. } => {
+                let x = get(model);
+                (!x.is_finite()).then(|| format!("'{}' = {x}", v.name))
+            }
+            _ => None,
+        })
         .collect()
 }
 
