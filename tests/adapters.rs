@@ -156,7 +156,11 @@ fn controller_reports_singular_measurement_and_changes_nothing() {
         let before = bytes(&ctrl);
         let err = ctrl.update_outputs().unwrap_err();
         assert!(err.to_string().contains("Assumption 1"), "primed {primed}: {err}");
-        assert_eq!(bytes(&ctrl), before, "primed {primed}: the failed update changed the model");
+        assert_eq!(
+            bytes(&ctrl),
+            before,
+            "primed {primed}: the failed update changed the model"
+        );
         assert_eq!(get_real(&ctrl, "M_y"), before_out);
     }
 }

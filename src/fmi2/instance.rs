@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::logger::Logger;
 use super::model::{Access, Causality, CoSimModel, ModelError, Start};
+use super::reals::RealSlots;
 use super::state::Phase;
 use super::values::{non_finite_outputs, VarIndex};
 
@@ -75,6 +76,8 @@ pub struct Instance<M: CoSimModel> {
     pub index: VarIndex,
     /// The getters of the Real outputs, for the finiteness check after every update.
     real_outputs: Box<[fn(&M) -> f64]>,
+    /// The hot path of `fmi2GetReal` / `fmi2SetReal`.
+    pub(crate) reals: RealSlots<M>,
     /// `fmuResourceLocation` as given (NULL or empty → `None`).
     pub resource_location: Option<String>,
     /// `visible` as given (this FMU has no GUI; recorded for completeness).
@@ -101,6 +104,7 @@ impl<M: CoSimModel> Instance<M> {
                     _ => None,
                 })
                 .collect(),
+            reals: RealSlots::build(M::variables()),
             resource_location,
             visible,
         }

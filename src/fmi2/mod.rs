@@ -15,6 +15,7 @@
 //! | [`state`] | the FMI 2.0 CS state machine (which call is allowed when) |
 //! | [`logger`] | logging through the master's callback, log categories |
 //! | [`values`] | value reference lookup, get/set rules (atomic, validated writes) |
+//! | `reals` | the dense hot path of `fmi2GetReal`/`fmi2SetReal`, falling back to `values` |
 //! | [`fmu_state`] | FMU state snapshots and their versioned, checksummed byte format |
 //! | [`rules`] | the spec's causality/variability/initial rules |
 //! | [`validate`] | variable table validation |
@@ -34,6 +35,7 @@ mod guard;
 pub mod instance;
 mod live;
 pub mod logger;
+mod reals;
 pub mod rules;
 pub mod state;
 pub mod validate;

@@ -260,7 +260,11 @@ pub fn set_all<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
         let ok = index.settable_in(row, phase) && setter(&vars[row], value).is_ok();
         ok.then_some(row)
     };
-    if !vrs.iter().zip(values).all(|(&vr, &value)| accepted(vr, value).is_some()) {
+    if !vrs
+        .iter()
+        .zip(values)
+        .all(|(&vr, &value)| accepted(vr, value).is_some())
+    {
         return Err(rejected(index, phase, ty, vrs, values, &setter));
     }
     let mut parameter = false;
@@ -312,7 +316,11 @@ pub fn check_known<M: CoSimModel>(index: &VarIndex, ty: VarType, vrs: &[u32]) ->
     let errors: Vec<String> = vrs
         .iter()
         .enumerate()
-        .filter_map(|(k, &vr)| resolve::<M>(index, ty, vr).err().map(|e| format!("vr[{k}] = {vr}: {e}")))
+        .filter_map(|(k, &vr)| {
+            resolve::<M>(index, ty, vr)
+                .err()
+                .map(|e| format!("vr[{k}] = {vr}: {e}"))
+        })
         .collect();
     Err(errors.join("; "))
 }
@@ -329,7 +337,9 @@ pub fn get_all<M: CoSimModel, T>(
 ) -> Result<(), String> {
     let vars = M::variables();
     for (slot, &vr) in out.iter_mut().zip(vrs) {
-        let var = &vars[index.find(ty, vr).ok_or_else(|| format!("unknown {} value reference {vr}", ty.name()))?];
+        let var = &vars[index
+            .find(ty, vr)
+            .ok_or_else(|| format!("unknown {} value reference {vr}", ty.name()))?];
         // The index is built from the accessors' types, so the getter always matches.
         *slot = getter(var, model).ok_or_else(|| format!("'{}': internal type mismatch", var.name))?;
     }

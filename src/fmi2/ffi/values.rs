@@ -9,16 +9,46 @@ use fmi_sys::fmi2::{
 };
 
 use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
+use super::super::instance::Instance;
 use super::super::model::{Access, CoSimModel, Variable};
 use super::super::state::Func;
 use super::super::values::{check_known, check_real, get_all, resolve, set_all, Checked, Rejection, VarType};
 use super::{c_str, show};
 
+/// The dense fast path of a value type: Real has one ([`crate::fmi2::reals`]); Integer and Boolean
+/// (both `c_int`) always take the checked path. Each method may decline, and the checked path then
+/// decides.
+trait FastPath<M: CoSimModel>: Sized {
+    fn known(_inst: &Instance<M>, _vrs: &[u32]) -> bool {
+        false
+    }
+    fn read(_inst: &Instance<M>, _vrs: &[u32], _out: &mut [Self]) -> bool {
+        false
+    }
+    fn write(_inst: &mut Instance<M>, _vrs: &[u32], _values: &[Self]) -> Option<bool> {
+        None
+    }
+}
+
+impl<M: CoSimModel> FastPath<M> for fmi2Real {
+    fn known(inst: &Instance<M>, vrs: &[u32]) -> bool {
+        inst.reals.known(vrs)
+    }
+    fn read(inst: &Instance<M>, vrs: &[u32], out: &mut [f64]) -> bool {
+        inst.reals.read(&inst.model, vrs, out)
+    }
+    fn write(inst: &mut Instance<M>, vrs: &[u32], values: &[f64]) -> Option<bool> {
+        inst.reals.write(&mut inst.model, inst.rt.phase, vrs, values)
+    }
+}
+
+impl<M: CoSimModel> FastPath<M> for fmi2Integer {}
+
 /// Shared body of the numeric getters.
 ///
 /// # Safety
 /// Pointer arguments must be valid for `nvr` elements (or NULL with `nvr == 0`).
-unsafe fn get_typed<M: CoSimModel, T: Copy + std::fmt::Debug>(
+unsafe fn get_typed<M: CoSimModel, T: Copy + std::fmt::Debug + FastPath<M>>(
     c: fmi2Component,
     func: Func,
     ty: VarType,
@@ -41,13 +71,17 @@ unsafe fn get_typed<M: CoSimModel, T: Copy + std::fmt::Debug>(
                 }
                 // Bad value references are reported before anything is computed, so that a failed
                 // call has no side effect at all.
-                check_known::<M>(&inst.index, ty, vrs).map_err(Failure::Usage)?;
+                if !T::known(inst, vrs) {
+                    check_known::<M>(&inst.index, ty, vrs).map_err(Failure::Usage)?;
+                }
                 inst.refresh_outputs().map_err(|e| {
                     Failure::Usage(format!(
                         "cannot compute the outputs from the current inputs and parameters: {e} (outputs stay stale; set valid inputs and retry)"
                     ))
                 })?;
-                get_all(&inst.model, &inst.index, ty, vrs, out, getter).map_err(Failure::Usage)?;
+                if !T::read(inst, vrs, out) {
+                    get_all(&inst.model, &inst.index, ty, vrs, out, getter).map_err(Failure::Usage)?;
+                }
                 inst.logger
                     .call(|| format!("{}: values = {}", func.name(), show(value, nvr)));
                 Ok(fmi2Status_fmi2OK)
@@ -60,7 +94,7 @@ unsafe fn get_typed<M: CoSimModel, T: Copy + std::fmt::Debug>(
 ///
 /// # Safety
 /// Pointer arguments must be valid for `nvr` elements (or NULL with `nvr == 0`).
-unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
+unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display + FastPath<M>, S>(
     c: fmi2Component,
     func: Func,
     ty: VarType,
@@ -82,8 +116,12 @@ unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display
                     return Ok(fmi2Status_fmi2OK);
                 }
                 let phase = inst.rt.phase;
-                let parameter =
-                    set_all(&mut inst.model, &inst.index, phase, ty, vrs, values, setter).map_err(Failure::Usage)?;
+                let parameter = match T::write(inst, vrs, values) {
+                    Some(parameter) => parameter,
+                    None => {
+                        set_all(&mut inst.model, &inst.index, phase, ty, vrs, values, setter).map_err(Failure::Usage)?
+                    }
+                };
                 inst.values_set(parameter);
                 Ok(fmi2Status_fmi2OK)
             },
