@@ -9,11 +9,16 @@
 //! "all the allocated memory" of the instance).
 //!
 //! One registry per shared library (it is a `static` of this crate); a mutex makes it safe for
-//! masters that drive different instances from different threads (libcosim). Nothing here is
-//! thread-local.
+//! masters that drive different instances from different threads (libcosim). Since every entry
+//! point asks, each thread also remembers its last positive answer together with the registry's
+//! generation (a counter bumped after every removal or insertion): while nothing was removed, asking
+//! again about the same pointer costs two loads instead of a lock and a hash lookup. An instance
+//! migrated to another thread is simply looked up there once.
 
+use std::cell::Cell;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard};
 
 /// A multiplicative hash for pointer keys: every entry point looks its component up, and SipHash
@@ -49,52 +54,71 @@ struct Entry {
 
 static LIVE: Mutex<Option<PtrMap>> = Mutex::new(None);
 
+/// Bumped after every change of the registry's contents (see the module documentation).
+static GENERATION: AtomicU64 = AtomicU64::new(0);
+
+thread_local! {
+    /// This thread's last positive answer: (pointer, tag, generation read before the lookup).
+    static LAST_LIVE: Cell<(usize, u64, u64)> = const { Cell::new((0, 0, u64::MAX)) };
+}
+
 fn registry() -> MutexGuard<'static, Option<PtrMap>> {
     // A panic while holding the lock cannot leave the map inconsistent (single insert/remove calls).
     LIVE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
+/// Runs `change` on the registry, then invalidates every thread's remembered answer.
+fn change<R>(change: impl FnOnce(&mut PtrMap) -> R) -> R {
+    let r = change(registry().get_or_insert_with(PtrMap::default));
+    GENERATION.fetch_add(1, Ordering::Release);
+    r
+}
+
 /// Records `p` as a live object with `tag`, owned by `owner` (0 for instances).
 pub fn insert<T>(p: *const T, tag: u64, owner: usize) {
-    registry()
-        .get_or_insert_with(PtrMap::default)
-        .insert(p as usize, Entry { tag, owner });
+    change(|m| m.insert(p as usize, Entry { tag, owner }));
 }
 
 /// Whether `p` is a live object with `tag`.
 pub fn is_live<T>(p: *const T, tag: u64) -> bool {
-    registry()
+    let key = (p as usize, tag, GENERATION.load(Ordering::Acquire));
+    if LAST_LIVE.get() == key {
+        return true;
+    }
+    let live = registry()
         .as_ref()
-        .and_then(|m| m.get(&(p as usize)))
-        .is_some_and(|e| e.tag == tag)
+        .and_then(|m| m.get(&key.0))
+        .is_some_and(|e| e.tag == tag);
+    if live {
+        LAST_LIVE.set(key);
+    }
+    live
 }
 
 /// Forgets `p` if it is a live object with `tag`; returns whether it was.
 pub fn remove<T>(p: *const T, tag: u64) -> bool {
-    let mut reg = registry();
-    let Some(m) = reg.as_mut() else { return false };
-    match m.get(&(p as usize)) {
+    change(|m| match m.get(&(p as usize)) {
         Some(e) if e.tag == tag => {
             m.remove(&(p as usize));
             true
         }
         _ => false,
-    }
+    })
 }
 
 /// Forgets and returns every live object with `tag` owned by `owner`.
 pub fn remove_owned_by(owner: usize, tag: u64) -> Vec<usize> {
-    let mut reg = registry();
-    let Some(m) = reg.as_mut() else { return Vec::new() };
-    let owned: Vec<usize> = m
-        .iter()
-        .filter(|(_, e)| e.owner == owner && e.tag == tag)
-        .map(|(p, _)| *p)
-        .collect();
-    for p in &owned {
-        m.remove(p);
-    }
-    owned
+    change(|m| {
+        let owned: Vec<usize> = m
+            .iter()
+            .filter(|(_, e)| e.owner == owner && e.tag == tag)
+            .map(|(p, _)| *p)
+            .collect();
+        for p in &owned {
+            m.remove(p);
+        }
+        owned
+    })
 }
 
 /// Re-assigns the FMU state `p` to `owner` (a state reused by another instance's `fmi2GetFMUstate`).
@@ -120,6 +144,26 @@ mod tests {
         assert!(remove(a, 7));
         assert!(!is_live(a, 7));
         assert!(!remove(a, 7));
+        // SAFETY: `a` came from Box::into_raw above.
+        drop(unsafe { Box::from_raw(a) });
+    }
+
+    #[test]
+    fn a_remembered_answer_does_not_outlive_a_removal() {
+        let a = Box::into_raw(Box::new(3u8));
+        insert(a, 11, 0);
+        assert!(is_live(a, 11));
+        assert!(is_live(a, 11), "second ask (remembered)");
+        assert!(!is_live(a, 12), "the tag is part of the question");
+        assert!(remove(a, 11));
+        assert!(!is_live(a, 11), "removed on this thread");
+        insert(a, 11, 0);
+        assert!(is_live(a, 11));
+        let addr = a as usize;
+        std::thread::spawn(move || assert!(remove(addr as *const u8, 11)))
+            .join()
+            .unwrap();
+        assert!(!is_live(a, 11), "removed on another thread");
         // SAFETY: `a` came from Box::into_raw above.
         drop(unsafe { Box::from_raw(a) });
     }
