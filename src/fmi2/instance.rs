@@ -61,6 +61,9 @@ impl Default for RuntimeState {
     }
 }
 
+/// The getter of a Real variable.
+type RealGetter<M> = fn(&M) -> f64;
+
 /// A live FMU instance. `#[repr(C)]` so that the tag is the first word, which lets every entry point
 /// reject a pointer that is not an instance of this model (best effort, see [`Instance::TAG`]).
 #[repr(C)]
@@ -75,7 +78,7 @@ pub struct Instance<M: CoSimModel> {
     /// Value reference lookup.
     pub index: VarIndex,
     /// The getters of the Real outputs, for the finiteness check after every update.
-    real_outputs: Box<[fn(&M) -> f64]>,
+    real_outputs: Box<[RealGetter<M>]>,
     /// The hot path of `fmi2GetReal` / `fmi2SetReal`.
     pub(crate) reals: RealSlots<M>,
     /// `fmuResourceLocation` as given (NULL or empty → `None`).
