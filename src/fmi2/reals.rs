@@ -26,24 +26,28 @@ struct RealSlot<M: 'static> {
     parameter: bool,
 }
 
-/// Dense Real slots indexed by value reference (`None`: no Real variable there).
+/// The Real slots, found by value reference through a dense index (2 bytes per value reference, so
+/// that sparse value references cost little memory per instance).
 pub struct RealSlots<M: 'static> {
-    slots: Vec<Option<RealSlot<M>>>,
+    /// `index[vr]` = position in `slots` + 1 (0: no Real variable there).
+    index: Vec<u16>,
+    slots: Vec<RealSlot<M>>,
 }
 
 impl<M: 'static> RealSlots<M> {
     /// Slots for the Real variables of a (validated) table with value references below [`DENSE_LIMIT`].
     pub fn build(vars: &'static [Variable<M>]) -> Self {
-        let mut slots: Vec<Option<RealSlot<M>>> = Vec::new();
+        let mut index: Vec<u16> = Vec::new();
+        let mut slots = Vec::new();
         for var in vars {
             let (Access::Real { get, set }, true) = (&var.access, var.value_reference < DENSE_LIMIT) else {
                 continue;
             };
             let vr = var.value_reference as usize;
-            if slots.len() <= vr {
-                slots.resize_with(vr + 1, || None);
+            if index.len() <= vr {
+                index.resize(vr + 1, 0);
             }
-            slots[vr] = Some(RealSlot {
+            slots.push(RealSlot {
                 get: *get,
                 set: *set,
                 lo: var.min.unwrap_or(f64::MIN),
@@ -51,13 +55,17 @@ impl<M: 'static> RealSlots<M> {
                 settable: settable_phases(var),
                 parameter: var.causality == Causality::Parameter,
             });
+            index[vr] = u16::try_from(slots.len()).expect("fewer than 65535 Real variables");
         }
-        RealSlots { slots }
+        RealSlots { index, slots }
     }
 
     #[inline]
     fn slot(&self, vr: u32) -> Option<&RealSlot<M>> {
-        self.slots.get(vr as usize).and_then(Option::as_ref)
+        match self.index.get(vr as usize) {
+            Some(&k) if k > 0 => self.slots.get(usize::from(k) - 1),
+            _ => None,
+        }
     }
 
     /// Whether every value reference has a slot (else: ask the checked path).
