@@ -13,16 +13,7 @@ use fmi_sys::fmi2::*;
 /// n steps of h from the instance's current time, with a time-varying input; the outputs' bits.
 fn run_from(i: &Fmu, n: usize, h: f64) -> Vec<u64> {
     let input = if i.api.name == PLANT { "M_y" } else { "theta_ref" };
-    let (_, mut t) = i.time();
-    let mut out = Vec::new();
-    for _ in 0..n {
-        assert_eq!(i.set_real(input, 0.05 * (3.0 * t).sin()), OK);
-        out.extend(bits(&i.outputs()));
-        assert_eq!(i.step(t, h), OK, "{:?}", i.errors());
-        t += h;
-    }
-    out.extend(bits(&i.outputs()));
-    out
+    output_bits(i, i.time().1, n, h, input, |t| 0.05 * (3.0 * t).sin())
 }
 
 #[test]

@@ -365,16 +365,7 @@ fn free_instance_is_accepted_in_every_state_and_ignores_null() {
 
 /// Runs the canonical experiment on a fresh instance: n steps of h with a constant input.
 fn run(i: &Fmu, n: usize, h: f64) -> Vec<u64> {
-    let mut out = Vec::new();
-    let mut t = 0.0;
-    for _ in 0..n {
-        assert_eq!(i.set_real(an_input(i.api.name), 0.01), OK);
-        out.extend(bits(&i.outputs()));
-        assert_eq!(i.step(t, h), OK, "{:?}", i.errors());
-        t += h;
-    }
-    out.extend(bits(&i.outputs()));
-    out
+    output_bits(i, 0.0, n, h, an_input(i.api.name), |_| 0.01)
 }
 
 #[test]

@@ -4,12 +4,11 @@
 //! The toy model is a first-order lag `tau·y' = u − y` (exact discretisation), a direct-feedthrough
 //! output `z = gain·u`, a step counter, a Boolean `settled`, and an Integer `mode` that makes it fail
 //! in chosen ways. The master's logger is fmi-sys's C variadic logger (it formats the message with
-//! `vsnprintf`, like fmpy), which forwards to the `log` crate, captured here per instance name.
+//! `vsnprintf`, like fmpy), which forwards to the `log` crate, captured per instance name by the
+//! conformance harness's [`common::capture`].
 
-use std::collections::HashMap;
 use std::ffi::{c_void, CString};
 use std::ptr::{null, null_mut};
-use std::sync::{Mutex, Once};
 
 use serde::{Deserialize, Serialize};
 
@@ -18,6 +17,10 @@ use quadrotor_fmu::fmi2::model::{
     Access, Causality, CoSimModel, Initial, ModelError, Start, Unit, Variability, Variable, Warnings,
 };
 use quadrotor_fmu::fmi2::{model_description, validate_model, validate_variables};
+
+/// The master-side log capture of the conformance harness (the rest of it is unused here).
+mod common;
+use common::{capture, errors_of, logs_of};
 
 // ---------------------------------------------------------------------------------------------
 // The toy model
@@ -367,49 +370,6 @@ const ERROR: fmi2Status = fmi2Status_fmi2Error;
 // Master-side harness
 // ---------------------------------------------------------------------------------------------
 
-/// Log records delivered through fmi-sys's logger, by instance name: (level, message).
-type LogMap = HashMap<String, Vec<(log::Level, String)>>;
-static LOGS: Mutex<Option<LogMap>> = Mutex::new(None);
-
-struct Capture;
-
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, record: &log::Record) {
-        let mut logs = LOGS.lock().unwrap_or_else(|e| e.into_inner());
-        logs.get_or_insert_with(HashMap::new)
-            .entry(record.target().to_owned())
-            .or_default()
-            .push((record.level(), record.args().to_string()));
-    }
-    fn flush(&self) {}
-}
-
-static CAPTURE: Capture = Capture;
-static INIT_LOG: Once = Once::new();
-
-fn install_logger() {
-    INIT_LOG.call_once(|| {
-        log::set_logger(&CAPTURE).expect("no other logger");
-        log::set_max_level(log::LevelFilter::Trace);
-    });
-}
-
-fn logs_of(name: &str) -> Vec<(log::Level, String)> {
-    let logs = LOGS.lock().unwrap_or_else(|e| e.into_inner());
-    logs.as_ref().and_then(|m| m.get(name)).cloned().unwrap_or_default()
-}
-
-fn errors_of(name: &str) -> Vec<String> {
-    logs_of(name)
-        .into_iter()
-        .filter(|(l, _)| *l == log::Level::Error)
-        .map(|(_, m)| m)
-        .collect()
-}
-
 /// Asserts that the last error logged for `name` contains every needle.
 fn assert_last_error(name: &str, needles: &[&str]) {
     let errors = errors_of(name);
@@ -447,7 +407,7 @@ fn instantiate_raw(
     f: Option<&fmi2CallbackFunctions>,
     logging_on: bool,
 ) -> fmi2Component {
-    install_logger();
+    capture();
     let name = cstr(name);
     let guid = guid.map(cstr);
     let res = res.map(cstr);

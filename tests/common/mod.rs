@@ -1,5 +1,6 @@
 //! Shared support of the conformance tests (`tests/conformance_*.rs`), the fuzz target (`fuzz/`,
-//! which includes this file by path) and nothing else: the REAL built FMU shared libraries
+//! which includes this file by path) and the examples driving the real libraries
+//! (`tests/fmi2_runtime.rs` uses only its log capture): the REAL built FMU shared libraries
 //! (`lib<Name>.so`), loaded with `libloading` and driven through their C ABI exactly as a master
 //! would, with the `fmi2…TYPE` function types of `fmi-sys`.
 //!
@@ -649,6 +650,21 @@ impl Drop for Fmu {
 /// f64 vectors compared bit for bit.
 pub fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// n steps of h from t0, setting `input` to u(t) before each: the bits of every Real output at every
+/// communication point (the fingerprint of a run, compared bit for bit after restores and resets).
+pub fn output_bits(i: &Fmu, t0: f64, n: usize, h: f64, input: &str, u: impl Fn(f64) -> f64) -> Vec<u64> {
+    let mut out = Vec::new();
+    let mut t = t0;
+    for _ in 0..n {
+        assert_eq!(i.set_real(input, u(t)), OK);
+        out.extend(bits(&i.outputs()));
+        assert_eq!(i.step(t, h), OK, "{:?}", i.errors());
+        t += h;
+    }
+    out.extend(bits(&i.outputs()));
+    out
 }
 
 // ---------------------------------------------------------------------------------------------
