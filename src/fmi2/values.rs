@@ -37,8 +37,7 @@ impl VarType {
     }
 }
 
-/// (type, value reference) → row index lookup, plus what the hot paths need to know of each row,
-/// built once per instance from the (validated) table.
+/// (type, value reference) → row index lookup, built once per instance from the (validated) table.
 ///
 /// Value references below [`DENSE_LIMIT`] are found by direct indexing (the hot path: every
 /// `fmi2Get*`/`fmi2Set*` resolves each of its value references); larger ones by binary search.
@@ -46,10 +45,6 @@ pub struct VarIndex {
     entries: Vec<(VarType, u32, usize)>,
     /// `dense[type][vr]` = row + 1 (0: no such variable).
     dense: [Vec<u32>; 4],
-    /// Per row: the [`Phase::bit`]s of the states in which a master may set it ([`settable_phases`]).
-    settable: Vec<u16>,
-    /// Per row: whether it is a parameter (setting one invalidates every output).
-    parameter: Vec<bool>,
 }
 
 /// Value references up to this bound get a direct-indexed slot.
@@ -78,12 +73,7 @@ impl VarIndex {
                 slots[vr as usize] = i as u32 + 1;
             }
         }
-        VarIndex {
-            entries,
-            dense,
-            settable: vars.iter().map(settable_phases).collect(),
-            parameter: vars.iter().map(|v| v.causality == Causality::Parameter).collect(),
-        }
+        VarIndex { entries, dense }
     }
 
     /// The row of the `ty` variable with value reference `vr`.
@@ -105,19 +95,6 @@ impl VarIndex {
     #[inline]
     pub fn all_known(&self, ty: VarType, vrs: &[u32]) -> bool {
         vrs.iter().all(|&vr| self.find(ty, vr).is_some())
-    }
-
-    /// Whether the variable in `row` may be set in `phase` (see [`check_settable`] for the reason
-    /// when it may not).
-    #[inline]
-    pub fn settable_in(&self, row: usize, phase: Phase) -> bool {
-        self.settable[row] & phase.bit() != 0
-    }
-
-    /// Whether the variable in `row` is a parameter.
-    #[inline]
-    pub fn is_parameter(&self, row: usize) -> bool {
-        self.parameter[row]
     }
 
     /// The rows of other types using `vr` (to explain a type mismatch).
@@ -257,7 +234,8 @@ pub fn set_all<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
     let vars = M::variables();
     let accepted = |vr: u32, value: T| {
         let row = index.find(ty, vr)?;
-        let ok = index.settable_in(row, phase) && setter(&vars[row], value).is_ok();
+        let var = &vars[row];
+        let ok = settable_phases(var) & phase.bit() != 0 && setter(var, value).is_ok();
         ok.then_some(row)
     };
     if !vrs
@@ -269,10 +247,10 @@ pub fn set_all<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
     }
     let mut parameter = false;
     for (&vr, &value) in vrs.iter().zip(values) {
-        let row = index.find(ty, vr).expect("checked above");
-        let (set, converted) = setter(&vars[row], value).expect("checked above");
+        let var = &vars[index.find(ty, vr).expect("checked above")];
+        let (set, converted) = setter(var, value).expect("checked above");
         set(model, converted);
-        parameter |= index.is_parameter(row);
+        parameter |= var.causality == Causality::Parameter;
     }
     Ok(parameter)
 }
