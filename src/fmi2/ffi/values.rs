@@ -1,7 +1,10 @@
 //! `fmi2Get*` / `fmi2Set*` for Real, Integer, Boolean and String.
 //!
 //! Gets recompute stale outputs first. Sets are all-or-nothing (see [`crate::fmi2::values`]) and mark
-//! the outputs stale when they may depend on the values set ([`crate::fmi2::instance::Instance::values_set`]). Booleans: any non-zero `fmi2Boolean` is true; gets write `fmi2True`/`fmi2False`.
+//! the outputs stale when they may depend on the values set
+//! ([`crate::fmi2::instance::Instance::values_set`]). Real values take the dense hot path of
+//! [`crate::fmi2::reals`] when they can. Booleans: any non-zero `fmi2Boolean` is true; gets write
+//! `fmi2True`/`fmi2False`.
 
 use fmi_sys::fmi2::{
     fmi2Boolean, fmi2Component, fmi2False, fmi2Integer, fmi2Real, fmi2Status, fmi2Status_fmi2OK, fmi2String, fmi2True,
