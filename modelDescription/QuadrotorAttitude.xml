@@ -127,8 +127,8 @@
       <Real unit="rad/s" displayUnit="deg/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="h_max" valueReference="120" description="Largest internal RK4 substep; a communication step h is split into ceil(h/h_max) equal substeps" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" start="0.001"/>
+    <ScalarVariable name="h_max" valueReference="120" description="Largest internal RK4 substep (at least 1e-6 s); a communication step h is split into ceil(h/h_max) equal substeps, at most 100000 per step (so h &lt;= 100000*h_max)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-6" start="0.001"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -4,6 +4,11 @@
 //! (illegal calls → fmi2Error with a message and no change, no non-finite Real read with fmi2OK,
 //! FMU-state round trips byte-identical, corrupted blobs rejected).
 //!
+//! The structure-aware mode (`crafted_fmu_states_*`, and `Op::CraftState` inside every sequence)
+//! decodes real FMU states, mutates their typed fields (NaN and extreme values, inflated or emptied
+//! arrays, other variant names) and re-encodes them with a valid checksum, so that the FMU's own
+//! validation of a deserialized state is what gets fuzzed, not its CRC check.
+//!
 //! Budget: `PROPTEST_CASES` cases per FMU (default 64, a few seconds in CI); e.g.
 //! `PROPTEST_CASES=20000 cargo test --release --test conformance_fuzz` for a long run. The
 //! coverage-guided fuzzer over the same driver is `fuzz/` (see fuzz/README.md).
@@ -51,6 +56,7 @@ fn op() -> impl Strategy<Value = Op> {
         1 => any::<u8>().prop_map(|kind| Op::Status { kind }),
         1 => any::<u8>().prop_map(|which| Op::NullArrays { which }),
         1 => any::<u8>().prop_map(|which| Op::Unsupported { which }),
+        2 => (any::<u8>(), any::<u64>()).prop_map(|(slot, seed)| Op::CraftState { slot, seed }),
     ]
 }
 
@@ -99,6 +105,73 @@ fn random_call_sequences_plant() {
 #[test]
 fn random_call_sequences_controller() {
     fuzz(CONTROLLER);
+}
+
+/// A sequence that reaches a running instance of either FMU (any controller mode), saves its state
+/// a few times, and then crafts FMU states from them.
+fn crafted_sequence(mode_var: Option<u16>) -> impl Strategy<Value = Vec<Op>> {
+    (
+        0..6i32,
+        1..40usize,
+        proptest::collection::vec((any::<u8>(), any::<u64>()), 1..12),
+    )
+        .prop_map(move |(mode, steps, crafts)| {
+            let mut v = vec![Op::Setup { t0: 0.0, stop: None }];
+            if let Some(var) = mode_var {
+                v.push(Op::SetInteger { var, x: mode });
+            }
+            v.push(Op::EnterInit);
+            v.push(Op::ExitInit);
+            for k in 0..steps {
+                v.push(Op::DoStep {
+                    h: 1e-3,
+                    dt: 0.0,
+                    no_set_prior: false,
+                });
+                if k % 10 == 0 {
+                    v.push(Op::GetState);
+                }
+            }
+            v.extend(crafts.into_iter().map(|(slot, seed)| Op::CraftState { slot, seed }));
+            v
+        })
+}
+
+fn fuzz_crafted(fmu: &str) {
+    let mut runner = TestRunner::new(Config {
+        cases: cases(),
+        failure_persistence: None,
+        ..Config::default()
+    });
+    // The controller mode (all six controllers' states get crafted), by its row in the table.
+    let mode_var = common::api(fmu)
+        .vars
+        .iter()
+        .position(|v| v.name == "controller")
+        .map(|i| i as u16);
+    let started = std::time::Instant::now();
+    let result = runner.run(&crafted_sequence(mode_var), |ops| {
+        run_ops(fmu, &ops).map_err(TestCaseError::fail)?;
+        Ok(())
+    });
+    eprintln!(
+        "{fmu}: {} crafted-state sequences in {:.2?}",
+        cases(),
+        started.elapsed()
+    );
+    if let Err(e) = result {
+        panic!("{fmu}: {e}");
+    }
+}
+
+#[test]
+fn crafted_fmu_states_plant() {
+    fuzz_crafted(PLANT);
+}
+
+#[test]
+fn crafted_fmu_states_controller() {
+    fuzz_crafted(CONTROLLER);
 }
 
 /// The fuzz target's byte decoder accepts anything, and its sequences keep the invariants too.

@@ -283,6 +283,14 @@ impl CoSimModel for Toy {
         self.steps += 1;
         Ok(())
     }
+
+    /// Everything of the toy is a table variable (checked by the runtime) except the step count.
+    fn validate_state(&self, _initialized: bool) -> Result<(), String> {
+        if self.steps < 0 {
+            return Err(format!("steps = {} is negative", self.steps));
+        }
+        Ok(())
+    }
 }
 
 quadrotor_fmu::export_fmi2!(Toy);
@@ -1004,6 +1012,47 @@ fn model_error_enters_error_state_and_reset_recovers() {
     assert_eq!(fmu.step(0.0, 0.1), OK);
 }
 
+/// The child process of [`a_contained_panic_prints_nothing`]: panics inside the FMU, with backtraces on.
+#[test]
+fn panicking_child() {
+    if std::env::var_os("FMU_PANIC_CHILD").is_none() {
+        return;
+    }
+    let fmu = Fmu::new("panic-child");
+    assert_eq!(fmu.set_int(VR_MODE, MODE_PANIC), OK);
+    assert_eq!(fmu.init(), OK);
+    assert_eq!(fmu.step(0.0, 0.1), ERROR);
+    fmu.last_error(&["toy panics at t = 0 at tests/fmi2_runtime.rs:"]);
+    // A panic outside FMI calls still reaches the previous hook (the test harness's).
+    assert!(std::panic::catch_unwind(|| panic!("outside the FMU")).is_err());
+}
+
+/// Issue #11, item 5: a panic inside an FMI call writes nothing to the host's stderr (Rust's default
+/// hook would print "thread ... panicked at ..." and, with RUST_BACKTRACE=1, a backtrace); its
+/// message and location reach the master's logger instead. Panics outside FMI calls keep the hook
+/// the host had.
+#[test]
+fn a_contained_panic_prints_nothing() {
+    let out = std::process::Command::new(std::env::current_exe().expect("test binary"))
+        .args(["--exact", "panicking_child", "--nocapture", "--test-threads=1"])
+        .env("FMU_PANIC_CHILD", "1")
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("run the child");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "child failed:\n{stdout}\n{stderr}");
+    assert!(stdout.contains("1 passed"), "the child test did not run:\n{stdout}");
+    assert!(
+        !stderr.contains("toy panics"),
+        "the FMU's panic reached stderr:\n{stderr}"
+    );
+    assert!(
+        stderr.contains("outside the FMU"),
+        "the host's own hook was lost:\n{stderr}"
+    );
+}
+
 #[test]
 fn panic_in_the_model_is_contained() {
     let fmu = Fmu::new("panic");
@@ -1258,6 +1307,9 @@ fn xml_generation_panics_on_an_invalid_table() {
             Ok(())
         }
         fn do_step(&mut self, _: f64, _: f64) -> Result<(), ModelError> {
+            Ok(())
+        }
+        fn validate_state(&self, _: bool) -> Result<(), String> {
             Ok(())
         }
     }

@@ -13,11 +13,22 @@
 //! | payload | postcard encoding of ([`RuntimeState`], model) |
 //! | 4 | CRC-32 (IEEE) of everything before it |
 //!
-//! A blob that is truncated, has trailing bytes, fails the checksum, or comes from another FMU
-//! (identifier/GUID) or format version is rejected with a message saying which.
+//! A blob that is larger than [`MAX_SERIALIZED_SIZE`], is truncated, has trailing bytes, fails the
+//! checksum, or comes from another FMU (identifier/GUID) or format version is rejected with a message
+//! saying which. The checksum guards against accidents, not against a crafted blob: a decoded state
+//! must also pass [`Snapshot::validate`] — the runtime's invariants, the table's bounds and the
+//! model's own [`CoSimModel::validate_state`] — before it may replace anything.
+
+use fmi_sys::fmi2::{fmi2Status_fmi2Error, fmi2Status_fmi2OK};
 
 use super::instance::{fnv1a, RuntimeState};
 use super::model::CoSimModel;
+use super::state::Phase;
+use super::values::check_reals;
+
+/// The largest serialized FMU state `fmi2DeSerializeFMUstate` accepts (1 MiB). This runtime's
+/// states are a few kilobytes; the cap bounds what a blob can make the FMU allocate.
+pub const MAX_SERIALIZED_SIZE: usize = 1 << 20;
 
 /// First bytes of every serialized FMU state of this runtime.
 pub const MAGIC: &[u8; 8] = b"RFMI2ST\0";
@@ -124,6 +135,43 @@ impl<M: CoSimModel> Snapshot<M> {
             ));
         }
         Ok(Snapshot::new(rt, model))
+    }
+
+    /// Checks a decoded snapshot before it may replace anything: the runtime state is one this
+    /// runtime can be in (not `Fatal`, finite times in order, a valid step status), every Real
+    /// variable of the table is finite and within its bounds, and the model accepts its own value
+    /// ([`CoSimModel::validate_state`]). `Err` names the offending field.
+    pub fn validate(&self) -> Result<(), String> {
+        let rt = &self.rt;
+        if rt.phase == Phase::Fatal {
+            return Err("runtime state: phase Fatal cannot be restored".into());
+        }
+        if !rt.start_time.is_finite() {
+            return Err(format!("runtime state: startTime = {} is not finite", rt.start_time));
+        }
+        if !(rt.time.is_finite() && rt.time >= rt.start_time) {
+            return Err(format!(
+                "runtime state: time = {} must be finite and >= startTime = {}",
+                rt.time, rt.start_time
+            ));
+        }
+        if let Some(stop) = rt.stop_time {
+            if !(stop.is_finite() && stop >= rt.start_time) {
+                return Err(format!(
+                    "runtime state: stopTime = {stop} must be finite and >= startTime = {}",
+                    rt.start_time
+                ));
+            }
+        }
+        if !(fmi2Status_fmi2OK..=fmi2Status_fmi2Error).contains(&rt.last_step_status) {
+            return Err(format!(
+                "runtime state: last fmi2DoStep status {} is not one fmi2DoStep returns",
+                rt.last_step_status
+            ));
+        }
+        check_reals(&self.model).map_err(|e| format!("variables: {e}"))?;
+        let initialized = matches!(rt.phase, Phase::StepComplete | Phase::StepFailed | Phase::StepCanceled);
+        self.model.validate_state(initialized)
     }
 }
 

@@ -2,13 +2,12 @@
 //! state-machine check, panic containment, and mapping of failures to a logged message, a status and
 //! (for model failures) the `Error` state.
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
-
-use fmi_sys::fmi2::{fmi2Component, fmi2Status, fmi2Status_fmi2Error, fmi2Status_fmi2Fatal};
+use fmi_sys::fmi2::{fmi2Component, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error, fmi2Status_fmi2Fatal};
 
 use super::instance::Instance;
 use super::live;
 use super::model::CoSimModel;
+use super::panic::contain;
 use super::state::{Func, Phase};
 
 /// Why an entry point failed.
@@ -18,6 +17,9 @@ pub enum Failure {
     Usage(String),
     /// The model failed (or broke the runtime's guarantees): logged, `fmi2Error`, state `Error`.
     Model(String),
+    /// The FMU cannot provide what was asked (e.g. a status kind it does not support): logged under
+    /// `logStatusDiscard`, `fmi2Discard` returned, the instance is left unchanged.
+    Discard(String),
 }
 
 /// What an entry point body returns.
@@ -51,24 +53,13 @@ pub unsafe fn instance_ptr<M: CoSimModel>(c: fmi2Component) -> Option<*mut Insta
     }
 }
 
-/// The text of a panic payload.
-pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "(non-string panic payload)".to_owned()
-    }
-}
-
 /// Runs `body` on the instance behind `c` for entry point `func`.
 ///
 /// - NULL or foreign `c` → `fmi2Error` (nothing can be logged: there is no logger to log to).
 /// - `trace` is logged under `logCalls` (built only when that category is on).
 /// - A call not allowed in the current state → logged error naming the state, `fmi2Error`, no change.
-/// - A panic → state `Error` (or stays `Fatal` if the body had entered it), logged, `fmi2Error`
-///   (`fmi2Fatal`); it never unwinds into the master.
+/// - A panic → state `Error` (or stays `Fatal` if the body had entered it), logged with its location,
+///   `fmi2Error` (`fmi2Fatal`); it never unwinds into the master and prints nothing ([`contain`]).
 ///
 /// # Safety
 /// As for [`instance_ptr`]; `body` receives the only live reference to the instance.
@@ -82,7 +73,7 @@ pub unsafe fn with_instance<M: CoSimModel>(
     let Some(ptr) = (unsafe { instance_ptr::<M>(c) }) else {
         return fmi2Status_fmi2Error;
     };
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    let result = contain(|| {
         // SAFETY: `ptr` is a live instance and the master does not call into one instance
         // concurrently (spec 2.1.5: an instance is not thread-safe).
         let inst = unsafe { &mut *ptr };
@@ -95,7 +86,7 @@ pub unsafe fn with_instance<M: CoSimModel>(
             ));
         }
         body(inst)
-    }));
+    });
     // SAFETY: the closure above has returned or unwound; no other reference is alive.
     let inst = unsafe { &mut *ptr };
     let name = func.name();
@@ -116,17 +107,16 @@ pub unsafe fn with_instance<M: CoSimModel>(
             ));
             fmi2Status_fmi2Error
         }
-        Err(payload) => contain_panic(inst, name, payload.as_ref()),
+        Ok(Err(Failure::Discard(msg))) => {
+            inst.logger.discard(&format!("{name}: {msg} [instance unchanged]"));
+            fmi2Status_fmi2Discard
+        }
+        Err(panic) => contain_panic(inst, name, &panic),
     }
 }
 
 /// Moves the instance to `Error` (or keeps `Fatal`) after a panic and logs it.
-fn contain_panic<M: CoSimModel>(
-    inst: &mut Instance<M>,
-    name: &str,
-    payload: &(dyn std::any::Any + Send),
-) -> fmi2Status {
-    let msg = panic_message(payload);
+fn contain_panic<M: CoSimModel>(inst: &mut Instance<M>, name: &str, msg: &str) -> fmi2Status {
     if inst.rt.phase == Phase::Fatal {
         inst.logger.fatal(&format!(
             "{name}: internal error (panic: {msg}); the instance is unusable, call fmi2FreeInstance"
@@ -141,33 +131,56 @@ fn contain_panic<M: CoSimModel>(
     fmi2Status_fmi2Error
 }
 
-/// `nvr` elements at `ptr` as a slice; NULL is accepted only when `n == 0`.
+/// Checks what `std::slice::from_raw_parts` requires of `(ptr, n)` and no caller can promise for
+/// absurd arguments: non-NULL unless `n == 0`, aligned, and `n` elements spanning at most
+/// `isize::MAX` bytes without wrapping around the address space. `false` for `n == 0` (no slice
+/// needs building); every violation is a usage error naming `what`.
+fn check_array<T>(ptr: *const T, n: usize, what: &str) -> Result<bool, Failure> {
+    if n == 0 {
+        return Ok(false);
+    }
+    if ptr.is_null() {
+        return usage(format!("{what} is NULL but {n} elements were announced"));
+    }
+    let size = std::mem::size_of::<T>().max(1);
+    let fits = n
+        .checked_mul(size)
+        .filter(|bytes| *bytes <= isize::MAX as usize)
+        .and_then(|bytes| (ptr as usize).checked_add(bytes))
+        .is_some();
+    if !fits {
+        return usage(format!(
+            "{what}: {n} elements of {size} bytes were announced, more than any address space holds"
+        ));
+    }
+    if (ptr as usize) % std::mem::align_of::<T>() != 0 {
+        return usage(format!("{what} = {ptr:?} is not aligned for its element type"));
+    }
+    Ok(true)
+}
+
+/// `n` elements at `ptr` as a slice, after [`check_array`]; NULL is accepted only when `n == 0`.
 ///
 /// # Safety
 /// A non-null `ptr` must point to `n` readable, initialised elements for the returned lifetime.
 pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
-    if n == 0 {
+    if !check_array(ptr, n, what)? {
         return Ok(&[]);
     }
-    if ptr.is_null() {
-        return usage(format!("{what} is NULL but {n} elements were announced"));
-    }
-    // SAFETY: forwarded contract.
+    // SAFETY: `check_array` established what the caller cannot: non-NULL, aligned, size within
+    // `isize::MAX`; readability of the `n` elements is the forwarded contract.
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
 }
 
-/// `n` writable elements at `ptr`; NULL is accepted only when `n == 0`.
+/// `n` writable elements at `ptr`, after [`check_array`]; NULL is accepted only when `n == 0`.
 ///
 /// # Safety
 /// A non-null `ptr` must point to `n` writable elements for the returned lifetime.
 pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Failure> {
-    if n == 0 {
+    if !check_array(ptr, n, what)? {
         return Ok(&mut []);
     }
-    if ptr.is_null() {
-        return usage(format!("{what} is NULL but {n} elements were announced"));
-    }
-    // SAFETY: forwarded contract.
+    // SAFETY: as in `slice`; writability of the `n` elements is the forwarded contract.
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
 }
 

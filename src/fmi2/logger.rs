@@ -9,9 +9,10 @@
 //! - `logCalls` (a trace of every FMI call with its arguments) is on only when `loggingOn` is true.
 //!
 //! The message is handed to the logger as its *format* string with no further arguments (masters such
-//! as fmpy pass it to `vsnprintf`), so every `%` is escaped as `%%`; interior NUL bytes are replaced.
+//! as fmpy pass it to `vsnprintf`), so every `%` in it is escaped as `%%`. The instance name and the
+//! category are plain strings, passed as they are. Interior NUL bytes are replaced in all three.
 
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
 
 use fmi_sys::fmi2::{
     fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error,
@@ -51,6 +52,17 @@ impl Category {
             Category::Error => "logStatusError",
             Category::Fatal => "logStatusFatal",
             Category::Calls => "logCalls",
+        }
+    }
+
+    /// [`Category::name`] as the C string handed to the master's logger.
+    const fn c_name(self) -> &'static CStr {
+        match self {
+            Category::Warning => c"logStatusWarning",
+            Category::Discard => c"logStatusDiscard",
+            Category::Error => c"logStatusError",
+            Category::Fatal => c"logStatusFatal",
+            Category::Calls => c"logCalls",
         }
     }
 
@@ -110,11 +122,15 @@ pub fn parse_category(name: &str) -> Option<Vec<Category>> {
     Category::ALL.iter().find(|c| c.name() == name).map(|c| vec![*c])
 }
 
+/// `text` as a C string, with interior NUL bytes shown as `\0`.
+fn c_string(text: &str) -> CString {
+    // Cannot fail: every NUL byte is replaced.
+    CString::new(text.replace('\0', "\\0")).unwrap_or_default()
+}
+
 /// Makes `message` safe to pass as a printf format string with no arguments.
 pub fn escape_message(message: &str) -> CString {
-    let escaped = message.replace('%', "%%").replace('\0', "\\0");
-    // Cannot fail: every NUL byte was replaced above.
-    CString::new(escaped).unwrap_or_default()
+    c_string(&message.replace('%', "%%"))
 }
 
 /// The master's logger callback plus this instance's identity and category switches.
@@ -139,7 +155,7 @@ impl Logger {
         Logger {
             callback,
             environment,
-            instance_name: escape_message(instance_name),
+            instance_name: c_string(instance_name),
             enabled,
         }
     }
@@ -168,7 +184,6 @@ impl Logger {
         let Some(callback) = self.callback else {
             return;
         };
-        let category = escape_message(category.name());
         let message = escape_message(message);
         // SAFETY: the callback was provided by the master for exactly this use; every string is a
         // valid NUL-terminated C string that outlives the call, and the message contains no
@@ -178,7 +193,7 @@ impl Logger {
                 self.environment,
                 self.instance_name.as_ptr(),
                 status,
-                category.as_ptr(),
+                category.c_name().as_ptr(),
                 message.as_ptr(),
             );
         }
@@ -219,6 +234,9 @@ mod tests {
     #[test]
     fn percent_is_escaped_and_nul_replaced() {
         assert_eq!(escape_message("100% %s\0x").to_str().ok(), Some("100%% %%s\\0x"));
+        // The instance name is not a format string: passed as it is.
+        let l = Logger::new(None, std::ptr::null_mut(), "%s%s%n", false);
+        assert_eq!(l.instance_name(), "%s%s%n");
     }
 
     #[test]
@@ -226,6 +244,9 @@ mod tests {
         assert_eq!(parse_category("logAll").map(|v| v.len()), Some(5));
         assert_eq!(parse_category("logCalls"), Some(vec![Category::Calls]));
         assert_eq!(parse_category("logNonsense"), None);
+        for c in Category::ALL {
+            assert_eq!(c.c_name().to_str().ok(), Some(c.name()));
+        }
     }
 
     #[test]

@@ -9,7 +9,8 @@
 //! | [`model`] | the contract: `CoSimModel`, the variable table types |
 //! | [`ffi`] | generic bodies of every `fmi2…` entry point |
 //! | `export` | the `export_fmi2!` macro emitting the `extern "C"` symbols |
-//! | `guard` | null/tag check, state check, panic containment, failure → status + log |
+//! | `guard` | null/tag check, state check, array-argument checks, failure → status + log |
+//! | `panic` | panic containment: a panic hook that prints nothing, its message routed to the logger |
 //! | [`instance`] | one instance: model, logger, runtime state |
 //! | `live` | registry of the live instance and FMU-state pointers (stale/foreign pointers are rejected unread) |
 //! | [`state`] | the FMI 2.0 CS state machine (which call is allowed when) |
@@ -22,6 +23,7 @@
 //! | [`description`] | `modelDescription.xml` generation |
 //!
 //! Status mapping, in short: bad arguments or call order → `fmi2Error`, logged, instance unchanged;
+//! something the FMU cannot provide (a status kind) → `fmi2Discard`, logged, instance unchanged;
 //! model errors, panics and non-finite outputs → `fmi2Error` and state `Error`; a discarded step →
 //! `fmi2Discard` and state `StepFailed` (recoverable with `fmi2SetFMUstate`).
 
@@ -35,6 +37,7 @@ mod guard;
 pub mod instance;
 mod live;
 pub mod logger;
+mod panic;
 mod reals;
 pub mod rules;
 pub mod state;

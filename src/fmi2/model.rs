@@ -127,9 +127,11 @@ pub type Warnings = Vec<String>;
 /// 3. Whenever the outputs are stale — after initialisation, after a step, after setting a parameter,
 ///    or an input if the model has direct feedthrough — the runtime calls `update_outputs` before the
 ///    next `fmi2Get*` or `fmi2DoStep`, and checks that every Real output is finite.
-/// 4. `do_step(t, h)` advances the model over `[t, t+h)`; the outputs are current when it is called.
+/// 4. `check_step(t, h)` may refuse a step up front; `do_step(t, h)` advances the model over `[t, t+h)`,
+///    with the outputs current when it is called.
 ///
-/// The whole value is the FMU state: `fmi2GetFMUstate` clones it, `fmi2SerializeFMUstate` serialises it.
+/// The whole value is the FMU state: `fmi2GetFMUstate` clones it, `fmi2SerializeFMUstate` serialises it,
+/// and `fmi2DeSerializeFMUstate` accepts a decoded one only after `validate_state`.
 pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 'static {
     /// `modelIdentifier`: the shared library's name and the FMU's name.
     const MODEL_IDENTIFIER: &'static str;
@@ -174,10 +176,22 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     /// direct-feedthrough model may use them (e.g. the torque it applies over the step) as they are.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError>;
 
-    /// Advice about the step `[t, t + h)` before it is taken (e.g. a step size the model handles
-    /// only with reduced accuracy). Each warning is logged and the step, if it succeeds, returns
-    /// `fmi2Warning`. Keep it rare (say, once per run): masters log every one. Default: none.
-    fn step_warnings(&self, _t: f64, _h: f64) -> Warnings {
-        Vec::new()
+    /// Checks the step `[t, t + h)` before anything is computed. `Err` rejects it as a usage error
+    /// (`fmi2Error`, instance unchanged): e.g. a step that would need more internal work than the
+    /// model's documented cap, so that no `fmi2DoStep` runs unboundedly long. `Ok` may carry advice
+    /// (e.g. a step size the model handles only with reduced accuracy): each warning is logged and
+    /// the step, if it succeeds, returns `fmi2Warning`. Keep warnings rare (say, once per run):
+    /// masters log every one. Default: every step accepted, no advice.
+    fn check_step(&self, _t: f64, _h: f64) -> Result<Warnings, String> {
+        Ok(Vec::new())
     }
+
+    /// Checks a model value that did not come from this process — decoded by
+    /// `fmi2DeSerializeFMUstate` — before it may replace anything: every invariant the model's own
+    /// construction guarantees (internal states finite and in range, every size and derived
+    /// quantity exactly what the parameters imply). `initialized` says whether the saved runtime
+    /// state is past initialisation (so the model's internal states must exist). The runtime has
+    /// already checked that every Real variable of the table is finite and within its bounds.
+    /// `Err` names the offending field; the blob is then rejected and nothing changes.
+    fn validate_state(&self, initialized: bool) -> Result<(), String>;
 }

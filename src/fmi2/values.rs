@@ -255,7 +255,47 @@ pub fn set_all<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
     Ok(parameter)
 }
 
-/// The message of a rejected `fmi2Set*`: every offending (value reference, value) pair and why.
+/// At most this many problems are spelled out in one message; the rest are counted, so that a call
+/// with millions of bad value references still builds a message of bounded size.
+pub const MAX_LISTED: usize = 8;
+
+/// How many `items` there are, and the first [`MAX_LISTED`] joined with "; " (plus "; … and N more").
+#[cold]
+pub fn list_bounded(items: impl Iterator<Item = String>) -> (usize, String) {
+    let mut shown = Vec::new();
+    let mut count = 0;
+    for item in items {
+        if count < MAX_LISTED {
+            shown.push(item);
+        }
+        count += 1;
+    }
+    let mut text = shown.join("; ");
+    if count > MAX_LISTED {
+        text.push_str(&format!("; ... and {} more", count - MAX_LISTED));
+    }
+    (count, text)
+}
+
+/// `Err` naming the Real variables of `model` that are not finite or outside their declared
+/// bounds: what no accepted `fmi2SetReal` and no successful update can leave behind, checked on a
+/// model value decoded from outside (`fmi2DeSerializeFMUstate`).
+pub fn check_reals<M: CoSimModel>(model: &M) -> Result<(), String> {
+    let (count, text) = list_bounded(M::variables().iter().filter_map(|var| match var.access {
+        Access::Real { get, .. } => {
+            let x = get(model);
+            check_real(var, x).err().map(|r| r.message(var, x))
+        }
+        _ => None,
+    }));
+    if count == 0 {
+        Ok(())
+    } else {
+        Err(text)
+    }
+}
+
+/// The message of a rejected `fmi2Set*`: the offending (value reference, value) pairs and why.
 #[cold]
 fn rejected<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
     index: &VarIndex,
@@ -265,24 +305,14 @@ fn rejected<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
     values: &[T],
     setter: &impl Fn(&'static Variable<M>, T) -> Checked<M, S>,
 ) -> String {
-    let errors: Vec<String> = vrs
-        .iter()
-        .zip(values)
-        .enumerate()
-        .filter_map(|(k, (&vr, &value))| {
-            let checked = resolve::<M>(index, ty, vr).and_then(|var| {
-                check_settable(var, phase)?;
-                setter(var, value).map(|_| ()).map_err(|r| r.message(var, value))
-            });
-            checked.err().map(|e| format!("vr[{k}] = {vr}, value {value:?}: {e}"))
-        })
-        .collect();
-    format!(
-        "{} of {} values rejected, none applied: {}",
-        errors.len(),
-        vrs.len(),
-        errors.join("; ")
-    )
+    let (count, text) = list_bounded(vrs.iter().zip(values).enumerate().filter_map(|(k, (&vr, &value))| {
+        let checked = resolve::<M>(index, ty, vr).and_then(|var| {
+            check_settable(var, phase)?;
+            setter(var, value).map(|_| ()).map_err(|r| r.message(var, value))
+        });
+        checked.err().map(|e| format!("vr[{k}] = {vr}, value {value:?}: {e}"))
+    }));
+    format!("{count} of {} values rejected, none applied: {text}", vrs.len())
 }
 
 /// `Err` naming every value reference of `vrs` that is not a `ty` variable, and why.
@@ -291,16 +321,12 @@ pub fn check_known<M: CoSimModel>(index: &VarIndex, ty: VarType, vrs: &[u32]) ->
     if index.all_known(ty, vrs) {
         return Ok(());
     }
-    let errors: Vec<String> = vrs
-        .iter()
-        .enumerate()
-        .filter_map(|(k, &vr)| {
-            resolve::<M>(index, ty, vr)
-                .err()
-                .map(|e| format!("vr[{k}] = {vr}: {e}"))
-        })
-        .collect();
-    Err(errors.join("; "))
+    let (_, text) = list_bounded(vrs.iter().enumerate().filter_map(|(k, &vr)| {
+        resolve::<M>(index, ty, vr)
+            .err()
+            .map(|e| format!("vr[{k}] = {vr}: {e}"))
+    }));
+    Err(text)
 }
 
 /// Reads the `ty` values of `vrs` into `out`. Call [`check_known`] first (before computing anything):

@@ -1,8 +1,9 @@
 //! Adapter of the `QuadrotorAttitude` FMU: the rigid-body attitude plant of eq. (1).
 //!
 //! Inputs M (control torque) and D (disturbance torque) are held over each communication step;
-//! `fmi2DoStep(t, h)` integrates exactly to t + h with RK4 substeps no longer than `h_max`.
-//! Outputs are the states Θ and Ω: no direct feedthrough.
+//! `fmi2DoStep(t, h)` integrates exactly to t + h with RK4 substeps no longer than `h_max`, at most
+//! [`MAX_SUBSTEPS`](crate::model::plant::MAX_SUBSTEPS) of them per step (so h ≤ 100 s at the default h_max = 1 ms; a longer step is refused
+//! with fmi2Error before anything changes). Outputs are the states Θ and Ω: no direct feedthrough.
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -10,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::table::{bounded, input, output, parameter};
 use crate::fmi2::model::{CoSimModel, ModelError, Unit, Variable, Warnings};
 use crate::model::kinematics::THETA_LIMIT;
-use crate::model::plant::{AttitudePlant, AttitudeState, PlantError};
+use crate::model::plant::{AttitudePlant, AttitudeState, PlantError, MIN_SUBSTEP};
 
 /// Parameters, inputs and the plant state of the `QuadrotorAttitude` FMU.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -261,11 +262,11 @@ static VARIABLES: [Variable<Q>; 25] = [
             120,
             1e-3,
             Some(Unit::S),
-            "Largest internal RK4 substep; a communication step h is split into ceil(h/h_max) equal substeps",
+            "Largest internal RK4 substep (at least 1e-6 s); a communication step h is split into ceil(h/h_max) equal substeps, at most 100000 per step (so h <= 100000*h_max)",
             |m| m.h_max,
             |m, v| m.h_max = v,
         ),
-        Some(0.0),
+        Some(MIN_SUBSTEP),
         None,
     ),
 ];
@@ -308,6 +309,24 @@ impl CoSimModel for QuadrotorAttitude {
             None => self.initial_state(),
         };
         Ok(())
+    }
+
+    /// Refuses a step that would need more than [`MAX_SUBSTEPS`](crate::model::plant::MAX_SUBSTEPS) RK4 substeps.
+    fn check_step(&self, _t: f64, h: f64) -> Result<Warnings, String> {
+        match &self.plant {
+            Some(plant) => plant.substeps(h).map(|_| Vec::new()).map_err(|e| e.to_string()),
+            None => Ok(Vec::new()),
+        }
+    }
+
+    fn validate_state(&self, initialized: bool) -> Result<(), String> {
+        match &self.plant {
+            Some(plant) => plant
+                .check_restored(self.inertia_matrix(), self.h_max)
+                .map_err(|e| format!("plant: {e}")),
+            None if initialized => Err("plant: missing in a state past initialisation".into()),
+            None => Ok(()),
+        }
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), ModelError> {

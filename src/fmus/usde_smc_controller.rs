@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::table::{bounded, input, integer_parameter, output, parameter};
 use crate::fmi2::model::{CoSimModel, ModelError, Unit, Variable, Warnings};
 use crate::model::controller::{Controller, ControllerKind};
+use crate::model::params;
 use crate::model::plant::AttitudeState;
 use crate::model::reaching_law::ReachingLaw;
 use crate::model::smc::{Command, ControlError, ControlOutput, GainUnits, SmcParams};
@@ -69,6 +70,18 @@ impl UsdeSmcController {
             k: self.k,
             inertia_nominal: Matrix3::from_diagonal(&Vector3::from(self.inertia_nominal)),
             units,
+        })
+    }
+
+    fn kind(&self) -> Result<ControllerKind, ModelError> {
+        ControllerKind::from_code(self.controller).ok_or_else(|| {
+            ModelError::Error(format!(
+                "invalid parameter: controller = {} must be one of {}",
+                self.controller,
+                ControllerKind::ALL
+                    .map(|k| format!("{} ({})", k.code(), k.name()))
+                    .join(", ")
+            ))
         })
     }
 
@@ -186,15 +199,7 @@ impl CoSimModel for UsdeSmcController {
 
     fn exit_initialization(&mut self) -> Result<Warnings, ModelError> {
         let params = self.params()?;
-        let kind = ControllerKind::from_code(self.controller).ok_or_else(|| {
-            ModelError::Error(format!(
-                "invalid parameter: controller = {} must be one of {}",
-                self.controller,
-                ControllerKind::ALL
-                    .map(|k| format!("{} ({})", k.code(), k.name()))
-                    .join(", ")
-            ))
-        })?;
+        let kind = self.kind()?;
         let (ctrl, warnings) = Controller::new(kind, params, &self.measurement())
             .map_err(|e| ModelError::Error(format!("invalid parameter: {e}")))?;
         self.ctrl = Some(ctrl);
@@ -232,14 +237,40 @@ impl CoSimModel for UsdeSmcController {
         Ok(())
     }
 
+    fn validate_state(&self, initialized: bool) -> Result<(), String> {
+        let out = &self.out;
+        for (name, v) in [
+            ("M", out.m),
+            ("tau", out.tau),
+            ("s", out.s),
+            ("e", out.e),
+            ("G_hat", out.g_hat),
+            ("x2", out.x2),
+        ] {
+            params::restored::finite(&format!("output {name}"), v.iter())?;
+        }
+        let Some(ctrl) = &self.ctrl else {
+            return if initialized {
+                Err("controller: missing in a state past initialisation".into())
+            } else {
+                Ok(())
+            };
+        };
+        let kind = self.kind().map_err(|e| e.to_string())?;
+        let params = self.params().map_err(|e| e.to_string())?;
+        let (expected, _) =
+            Controller::new(kind, params, &self.measurement()).map_err(|e| format!("invalid parameter: {e}"))?;
+        ctrl.check_restored(&expected).map_err(|e| format!("controller: {e}"))
+    }
+
     /// A communication step longer than the USDE filter constant k is warned about (once, at the
     /// first step). The exact discretisation e^(-h/k) of eq. (5) is stable for every h, so this is
     /// advice, not an error: the estimate G_hat then moves most of the way to the disturbance within
     /// one sample and acts as a one-step-delayed difference quotient rather than the low-pass filter
     /// of eq. (5) (the paper's Euler form would even need h < 2k). The design range, k = 0.05 s with
     /// h in [0.1 ms, 10 ms], gives h/k <= 0.2.
-    fn step_warnings(&self, _t: f64, h: f64) -> Warnings {
-        if !self.primed && h > self.k {
+    fn check_step(&self, _t: f64, h: f64) -> Result<Warnings, String> {
+        Ok(if !self.primed && h > self.k {
             vec![format!(
                 "communication step h = {h} s is longer than the USDE filter constant k = {} s: the disturbance \
                  estimate G_hat degrades to a one-step-delayed difference quotient (stable, but less robust; \
@@ -248,7 +279,7 @@ impl CoSimModel for UsdeSmcController {
             )]
         } else {
             Vec::new()
-        }
+        })
     }
 
     /// Advances the filters over [t, t + h) with the torque `out` holds: the runtime has evaluated

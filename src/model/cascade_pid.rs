@@ -69,6 +69,13 @@ pub struct CascadePid {
 }
 
 impl CascadePid {
+    /// Checks a controller restored from outside against `expected`, the one its parameters build.
+    pub fn check_restored(&self, expected: &Self) -> Result<(), String> {
+        params::restored::same("cascade PID parameters", &self.params, &expected.params)?;
+        params::restored::finite("rate integrator", self.integral.iter())?;
+        params::restored::previous("previous sample", &self.previous)
+    }
+
     pub fn new(params: CascadePidParams) -> Result<Self, ParamError> {
         params.validate()?;
         Ok(Self {

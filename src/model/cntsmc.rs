@@ -130,6 +130,13 @@ impl Cntsmc {
         Ok(c)
     }
 
+    /// Checks a controller restored from outside against `expected`, the one its parameters build.
+    pub fn check_restored(&self, expected: &Self) -> Result<(), String> {
+        params::restored::same("CNTSMC parameters", &self.params, &expected.params)?;
+        params::restored::finite("observer estimate z", self.z.iter())?;
+        params::restored::finite("super-twisting state w", self.w.iter())
+    }
+
     pub fn reset(&mut self, meas: &AttitudeState) {
         self.z = kinematics::initial_euler_rates(meas);
         self.w = Vector3::zeros();

@@ -142,6 +142,20 @@ impl Controller {
         }
     }
 
+    /// Checks a controller restored from outside (a decoded FMU state) against `expected`, the one
+    /// [`Controller::new`] builds from the FMU's parameters: same kind, same parameters and derived
+    /// structure, finite internal states of the implied sizes. `Err` names the field.
+    pub fn check_restored(&self, expected: &Controller) -> Result<(), String> {
+        match (self, expected) {
+            (Controller::UsdeSmc(c), Controller::UsdeSmc(e)) => c.check_restored(e),
+            (Controller::Cntsmc(c), Controller::Cntsmc(e)) => c.check_restored(e),
+            (Controller::NnSmc(c), Controller::NnSmc(e)) => c.check_restored(e),
+            (Controller::CascadePid(c), Controller::CascadePid(e)) => c.check_restored(e),
+            (Controller::Indi(c), Controller::Indi(e)) => c.check_restored(e),
+            _ => Err("the controller kind does not match the 'controller' parameter".into()),
+        }
+    }
+
     /// Re-initialises the internal states at a measurement (first communication point).
     pub fn reset(&mut self, meas: &AttitudeState) {
         match self {

@@ -61,6 +61,14 @@ pub struct Indi {
 }
 
 impl Indi {
+    /// Checks a controller restored from outside against `expected`, the one its parameters build.
+    pub fn check_restored(&self, expected: &Self) -> Result<(), String> {
+        params::restored::same("INDI parameters", &self.params, &expected.params)?;
+        params::restored::finite("filtered angular acceleration", self.omega_dot_f.iter())?;
+        params::restored::finite("filtered torque", self.m_f.iter())?;
+        params::restored::previous("previous sample", &self.previous)
+    }
+
     pub fn new(params: IndiParams, initial: &AttitudeState) -> Result<Self, ParamError> {
         params.validate()?;
         let mut c = Self {

@@ -82,6 +82,42 @@ pub fn inertia(name: &str, i: &Matrix3<f64>) -> Result<(), ParamError> {
     i.cholesky().map(|_| ()).ok_or_else(bad)
 }
 
+/// Checks of a model value restored from outside (a decoded FMU state): what its own construction
+/// guarantees must hold before it is used. Each `Err` names the field.
+pub mod restored {
+    /// Every value finite.
+    pub fn finite<'a>(name: &str, values: impl IntoIterator<Item = &'a f64>) -> Result<(), String> {
+        match values.into_iter().find(|x| !x.is_finite()) {
+            Some(x) => Err(format!("{name} holds the non-finite value {x}")),
+            None => Ok(()),
+        }
+    }
+
+    /// `restored` equal to `expected`, what the parameters imply.
+    pub fn same<T: PartialEq>(name: &str, restored: &T, expected: &T) -> Result<(), String> {
+        if restored == expected {
+            Ok(())
+        } else {
+            Err(format!("{name} do not match what the FMU's parameters imply"))
+        }
+    }
+
+    /// An optional previous sample (body rates, step length): finite rates, step > 0.
+    pub fn previous(name: &str, previous: &Option<(nalgebra::Vector3<f64>, f64)>) -> Result<(), String> {
+        match previous {
+            Some((rates, h)) => {
+                finite(name, rates.iter())?;
+                if h.is_finite() && *h > 0.0 {
+                    Ok(())
+                } else {
+                    Err(format!("{name}: step length {h} must be finite and > 0"))
+                }
+            }
+            None => Ok(()),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -12,6 +12,15 @@ use thiserror::Error;
 use super::kinematics::{self, THETA_LIMIT};
 use super::params::{self, ParamError};
 
+/// The most RK4 substeps one [`AttitudePlant::step`] takes: the work of a step is bounded, so a step
+/// length passed in the wrong unit (nanoseconds, say) is refused at once instead of running for hours.
+/// With the default substep of 1 ms a single step may be up to 100 s long.
+pub const MAX_SUBSTEPS: u32 = 100_000;
+
+/// The smallest accepted largest-substep `max_substep` (h_max) [s]: 1 µs, far below every time
+/// constant of the attitude dynamics, so finer substeps only cost time and rounding.
+pub const MIN_SUBSTEP: f64 = 1e-6;
+
 /// Attitude Θ = [φ, θ, ψ] [rad] and body rates Ω = [p, q, r] [rad/s].
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct AttitudeState {
@@ -30,6 +39,12 @@ pub enum PlantError {
     NotFinite { name: &'static str },
     #[error("step size h = {h} s must be > 0 and finite")]
     InvalidStep { h: f64 },
+    /// The step needs more substeps than [`MAX_SUBSTEPS`].
+    #[error("step h = {h} s would need {substeps:e} RK4 substeps of at most h_max = {max_substep} s, more than the cap of {cap} per step: take steps of at most {longest} s or raise h_max (times are in seconds)", cap = MAX_SUBSTEPS, longest = longest_step(*max_substep))]
+    TooManySubsteps { h: f64, max_substep: f64, substeps: f64 },
+    /// The largest substep is below [`MIN_SUBSTEP`].
+    #[error("h_max = {max_substep} s is below the smallest substep of {MIN_SUBSTEP} s")]
+    SubstepTooSmall { max_substep: f64 },
     #[error(transparent)]
     Param(#[from] ParamError),
 }
@@ -49,6 +64,9 @@ impl AttitudePlant {
     pub fn new(inertia: Matrix3<f64>, state: AttitudeState, max_substep: f64) -> Result<Self, PlantError> {
         params::inertia("I", &inertia)?;
         params::positive("h_max", max_substep)?;
+        if max_substep < MIN_SUBSTEP {
+            return Err(PlantError::SubstepTooSmall { max_substep });
+        }
         let inertia_inv = inertia
             .try_inverse()
             .ok_or(ParamError::InertiaNotPositiveDefinite { name: "I".into() })?;
@@ -65,6 +83,24 @@ impl AttitudePlant {
         &self.inertia
     }
 
+    /// Checks a plant that was restored from outside (a decoded FMU state) against its parameters:
+    /// it must be exactly the plant `AttitudePlant::new(inertia, state, max_substep)` builds for its
+    /// own state (derived quantities included), and that state must be valid.
+    pub fn check_restored(&self, inertia: Matrix3<f64>, max_substep: f64) -> Result<(), String> {
+        let expected = Self::new(inertia, self.state, max_substep).map_err(|e| e.to_string())?;
+        let differs = |field: &str| Err(format!("{field} does not match what the parameters imply"));
+        if self.inertia != expected.inertia {
+            return differs("the inertia I");
+        }
+        if self.inertia_inv != expected.inertia_inv {
+            return differs("the inverse inertia");
+        }
+        if self.max_substep != expected.max_substep {
+            return differs(&format!("the largest substep {}", self.max_substep));
+        }
+        Ok(())
+    }
+
     /// Body angular acceleration Ω̇ = I⁻¹·(−Ω × I·Ω + M + D) of eq. (1).
     pub fn omega_dot(&self, omega: &Vector3<f64>, torque: &Vector3<f64>) -> Vector3<f64> {
         self.inertia_inv * (-omega.cross(&(self.inertia * omega)) + torque)
@@ -79,18 +115,33 @@ impl AttitudePlant {
         })
     }
 
-    /// Advances exactly to t + h with M and D held constant (classical RK4, equal substeps ≤ max_substep).
-    ///
-    /// On error the state is left unchanged.
-    pub fn step(&mut self, h: f64, m: &Vector3<f64>, d: &Vector3<f64>) -> Result<(), PlantError> {
+    /// The number of equal RK4 substeps ≤ max_substep a step of `h` takes: ceil(h / max_substep),
+    /// at least 1 and at most [`MAX_SUBSTEPS`].
+    pub fn substeps(&self, h: f64) -> Result<u32, PlantError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(PlantError::InvalidStep { h });
         }
+        let n = (h / self.max_substep).ceil().max(1.0);
+        if n > MAX_SUBSTEPS as f64 {
+            return Err(PlantError::TooManySubsteps {
+                h,
+                max_substep: self.max_substep,
+                substeps: n,
+            });
+        }
+        Ok(n as u32)
+    }
+
+    /// Advances exactly to t + h with M and D held constant (classical RK4, equal substeps ≤ max_substep,
+    /// see [`AttitudePlant::substeps`]).
+    ///
+    /// On error the state is left unchanged.
+    pub fn step(&mut self, h: f64, m: &Vector3<f64>, d: &Vector3<f64>) -> Result<(), PlantError> {
+        let n = self.substeps(h)?;
         if m.iter().chain(d.iter()).any(|x| !x.is_finite()) {
             return Err(PlantError::NotFinite { name: "torque input" });
         }
         let torque = m + d;
-        let n = (h / self.max_substep).ceil().max(1.0) as usize;
         let dt = h / n as f64;
         let mut s = self.state;
         for _ in 0..n {
@@ -135,6 +186,11 @@ impl AttitudePlant {
             .ok_or(ParamError::InertiaNotPositiveDefinite { name: "I_nom".into() })?;
         Ok(x2_dot - w * inv_nom * m)
     }
+}
+
+/// The longest step [`MAX_SUBSTEPS`] substeps of `max_substep` cover, rounded to 1 ns for messages.
+fn longest_step(max_substep: f64) -> f64 {
+    (MAX_SUBSTEPS as f64 * max_substep * 1e9).round() / 1e9
 }
 
 fn check_gimbal(theta: f64) -> Result<(), PlantError> {

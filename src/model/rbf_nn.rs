@@ -105,6 +105,35 @@ impl NnSmc {
         Ok((Self { smc, nn, weights }, warnings))
     }
 
+    /// Checks a controller restored from outside against `expected`, the one its parameters build:
+    /// the node grid exactly as constructed (so its size cannot be inflated) and one finite weight
+    /// per node and axis.
+    pub fn check_restored(&self, expected: &Self) -> Result<(), String> {
+        let grid = |nn: &RbfParams| (nn.centres_e.len(), nn.centres_e_dot.len());
+        if grid(&self.nn) != grid(&expected.nn) {
+            let ((e, d), (ee, ed)) = (grid(&self.nn), grid(&expected.nn));
+            return Err(format!("RBF node grid is {e}x{d}, the parameters imply {ee}x{ed}"));
+        }
+        params::restored::same("RBF network parameters", &self.nn, &expected.nn)?;
+        params::restored::same(
+            "controller parameters (gains, k, I*, gain units)",
+            &self.smc,
+            &expected.smc,
+        )?;
+        for (i, w) in self.weights.iter().enumerate() {
+            if w.len() != expected.nn.nodes() {
+                return Err(format!(
+                    "RBF weights of axis {} number {}, the grid has {} nodes",
+                    i + 1,
+                    w.len(),
+                    expected.nn.nodes()
+                ));
+            }
+            params::restored::finite("RBF weights", w.iter())?;
+        }
+        Ok(())
+    }
+
     pub fn reset(&mut self) {
         for w in &mut self.weights {
             w.iter_mut().for_each(|x| *x = 0.0);

@@ -252,6 +252,16 @@ impl UsdeSmc {
         self.usde.update(&out.x2, &out.tau, ts)
     }
 
+    /// Checks a controller restored from outside against `expected`, the one its parameters build.
+    pub fn check_restored(&self, expected: &Self) -> Result<(), String> {
+        params::restored::same(
+            "controller parameters (gains, k, I*, gain units)",
+            &self.params,
+            &expected.params,
+        )?;
+        self.usde.check_restored(&expected.usde)
+    }
+
     /// Re-initialises the USDE at a measurement (e.g. after an FMI reset).
     pub fn reset(&mut self, meas: &AttitudeState) {
         self.usde.reset(kinematics::initial_euler_rates(meas));

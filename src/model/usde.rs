@@ -88,6 +88,22 @@ impl Usde {
         self.k_d = self.k;
     }
 
+    /// Checks a USDE restored from outside against `expected` (same k): finite filter states and a
+    /// positive, finite discrete filter constant k_d.
+    pub fn check_restored(&self, expected: &Self) -> Result<(), String> {
+        params::restored::same("USDE filter constant k", &self.k, &expected.k)?;
+        params::restored::finite("USDE filter state x2f", self.x2f.iter())?;
+        params::restored::finite("USDE filter state tau_f", self.tau_f.iter())?;
+        if self.k_d.is_finite() && self.k_d > 0.0 {
+            Ok(())
+        } else {
+            Err(format!(
+                "USDE discrete filter constant k_d = {} must be finite and > 0",
+                self.k_d
+            ))
+        }
+    }
+
     /// The estimate Ĝ of eq. (9) from the current filter states and the current x₂ = Θ̇.
     pub fn estimate(&self, x2: &Vector3<f64>) -> Vector3<f64> {
         (x2 - self.x2f) / self.k_d - self.tau_f

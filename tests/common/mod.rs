@@ -10,8 +10,10 @@
 //!   every message into a per-instance-name buffer ([`logs_of`], [`last_error`]).
 //! - [`Var`] rows come from the committed `modelDescription/<Name>.xml` (the interface contract).
 //! - [`Op`] + [`run_ops`]: the random call sequences of the property tests and the fuzz target, with
-//!   the invariants every sequence must keep.
+//!   the invariants every sequence must keep; [`state_tree`] crafts structure-aware FMU states.
 #![allow(dead_code)]
+
+pub mod state_tree;
 
 use std::collections::HashMap;
 use std::ffi::{c_void, CString};
@@ -447,9 +449,14 @@ impl Fmu {
 
     /// A new instance with the given `loggingOn` and `fmuResourceLocation` (None → NULL).
     pub fn with(fmu: &str, logging_on: bool, resources: Option<&str>) -> Fmu {
+        Self::named(fmu, &unique_name(fmu), logging_on, resources)
+    }
+
+    /// A new instance called `name` (which must be unique in the process, its logs are keyed by it).
+    pub fn named(fmu: &str, name: &str, logging_on: bool, resources: Option<&str>) -> Fmu {
         capture();
         let api = api(fmu);
-        let name = unique_name(fmu);
+        let name = name.to_owned();
         let (n, g) = (cstr(&name), cstr(&api.guid));
         let r = resources.map(cstr);
         // SAFETY: valid strings and callbacks that outlive the instance.
@@ -756,6 +763,13 @@ pub enum Op {
     Unsupported {
         which: u8,
     },
+    /// A structure-aware crafted FMU state ([`state_tree`]): a saved (or the current) state,
+    /// decoded, mutated in 1–3 places chosen by `seed`, re-encoded with a valid checksum, then
+    /// deserialized; if accepted, it is restored and used, then the instance is put back.
+    CraftState {
+        slot: u8,
+        seed: u64,
+    },
 }
 
 /// Decodes a byte string into ops (the fuzz target's input format; never fails).
@@ -810,10 +824,14 @@ pub fn decode_ops(data: &[u8]) -> Vec<Op> {
                 on: r.bool(),
                 which: r.u8(),
             },
-            _ => match r.u8() % 3 {
+            _ => match r.u8() % 4 {
                 0 => Op::Status { kind: r.u8() },
                 1 => Op::NullArrays { which: r.u8() },
-                _ => Op::Unsupported { which: r.u8() },
+                2 => Op::Unsupported { which: r.u8() },
+                _ => Op::CraftState {
+                    slot: r.u8(),
+                    seed: u64::from(r.u16()) << 16 | u64::from(r.u16()),
+                },
             },
         };
         ops.push(op);
@@ -887,7 +905,40 @@ fn snapshot_bytes(inst: &Fmu) -> Vec<fmi2Byte> {
 enum Expect {
     Ok,
     Error,
+    Discard,
     Any,
+}
+
+/// Uses an FMU state the FMU accepted from a crafted blob: it must restore, every Real output read
+/// with fmi2OK must be finite, and a step from its time must return a valid status (and return at
+/// all: the work of every call is bounded).
+fn use_crafted(inst: &Fmu, crafted: fmi2FMUstate) -> Result<(), String> {
+    let s = inst.set_state(crafted);
+    if s != OK {
+        return Err(format!(
+            "an accepted FMU state could not be restored ({}): {:?}",
+            status_name(s),
+            inst.errors().last()
+        ));
+    }
+    let outputs = inst.api.real_outputs();
+    let finite = |when: &str| {
+        let (s, v) = inst.get_reals(&outputs);
+        if s == OK && v.iter().any(|x| !x.is_finite()) {
+            Err(format!(
+                "accepted crafted state: outputs {when} returned fmi2OK with {v:?}"
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    finite("after restoring")?;
+    let (_, t) = inst.time();
+    let s = inst.step(t, 1e-3);
+    if !is_valid_status(s) || s == PENDING || s == FATAL {
+        return Err(format!("accepted crafted state: fmi2DoStep returned {s}"));
+    }
+    finite("after a step")
 }
 
 /// Runs `ops` on a fresh instance of `fmu`, checking after every call:
@@ -1027,6 +1078,9 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(fmi2FMUstate, Shadow)>) -> Res
             Op::DoStep { h, dt, no_set_prior } => {
                 let t = before.time + dt;
                 let s = inst.step_with(t, *h, *no_set_prior);
+                // A step the model refuses up front (more substeps than its cap) is a usage error
+                // that changes nothing; a model failure moves the instance to Error.
+                let refused = s == ERROR && snapshot_bytes(inst) == blob_before;
                 let args_ok = h.is_finite() && *h > 0.0 && *dt == 0.0;
                 let past_stop = before
                     .stop
@@ -1035,7 +1089,7 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(fmi2FMUstate, Shadow)>) -> Res
                 match s {
                     OK | WARNING if legal => sh.time = t + h,
                     DISCARD if legal => sh.phase = Phase::StepFailed,
-                    ERROR if legal => {
+                    ERROR if legal && !refused => {
                         sh.phase = Phase::Error;
                         may_enter_error = true;
                     }
@@ -1157,7 +1211,13 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(fmi2FMUstate, Shadow)>) -> Res
                     before.phase,
                     Phase::StepComplete | Phase::StepFailed | Phase::Terminated
                 );
-                (s, if kind < 3 && allowed { Ok_ } else { Err_ })
+                // A status kind the FMU does not provide: fmi2Discard (FMI 2.0, 4.2.3).
+                let expect = match (allowed, kind < 3) {
+                    (false, _) => Err_,
+                    (true, true) => Ok_,
+                    (true, false) => Expect::Discard,
+                };
+                (s, expect)
             }
             Op::NullArrays { which } => {
                 let vr = 0u32;
@@ -1172,6 +1232,35 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(fmi2FMUstate, Shadow)>) -> Res
                     }
                 };
                 (s, Err_)
+            }
+            Op::CraftState { slot, seed } => {
+                let base = if saved.is_empty() {
+                    blob_before.clone()
+                } else {
+                    inst.serialize(saved[*slot as usize % saved.len()].0)
+                };
+                let mut tree = state_tree::to_tree(api.name, &base);
+                let mut mix = state_tree::Mix(*seed);
+                for _ in 0..1 + mix.below(3) {
+                    state_tree::mutate(&mut tree, &mut mix, 3000);
+                }
+                let Some(blob) = state_tree::from_tree(api.name, &tree) else {
+                    continue; // the mutation changed a type: nothing to deserialize
+                };
+                let (s, crafted) = inst.deserialize(&blob);
+                if s == OK {
+                    let back = inst.state();
+                    let used = use_crafted(inst, crafted);
+                    inst.free_state(crafted);
+                    if inst.set_state(back) != OK {
+                        return Err(ctx("cannot restore the instance after using a crafted state"));
+                    }
+                    inst.free_state(back);
+                    used.map_err(|e| ctx(&e))?;
+                } else if !crafted.is_null() {
+                    return Err(ctx("a rejected blob returned an FMU state"));
+                }
+                (s, Any)
             }
             Op::Unsupported { which } => {
                 let mut out = 0.0;
@@ -1202,6 +1291,9 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(fmi2FMUstate, Shadow)>) -> Res
             }
             Expect::Error if status != ERROR => {
                 return Err(ctx(&format!("expected fmi2Error, got {}", status_name(status))))
+            }
+            Expect::Discard if status != DISCARD => {
+                return Err(ctx(&format!("expected fmi2Discard, got {}", status_name(status))))
             }
             _ => {}
         }

@@ -28,8 +28,9 @@ fn tolerance(t: f64) -> f64 {
 /// `fmi2DoStep`: advances the model over `[t, t + h)`.
 ///
 /// - `h` must be finite and > 0, `t` must equal the FMU's time (see [`COMM_POINT_REL_TOLERANCE`]),
-///   and `t + h` must not pass a defined `stopTime` (usage errors, instance unchanged).
-/// - warnings of `CoSimModel::step_warnings` are logged and a successful step returns `fmi2Warning`.
+///   `t + h` must be finite and must not pass a defined `stopTime`, and the model's
+///   `CoSimModel::check_step` must accept the step (usage errors, instance unchanged).
+/// - warnings of `CoSimModel::check_step` are logged and a successful step returns `fmi2Warning`.
 /// - `ModelError::Discard` → `fmi2Discard`, state `StepFailed`, time not advanced.
 /// - `ModelError::Error`, a panic, or a non-finite Real output afterwards (as far as the step decides
 ///   it, see [`crate::fmi2::instance::Instance::outputs_after_step`]) → `fmi2Error`, state `Error`.
@@ -63,6 +64,12 @@ pub unsafe fn do_step<M: CoSimModel>(
                         tolerance(now)
                     ));
                 }
+                if !(t + h).is_finite() {
+                    return usage(format!(
+                        "step from {t} with h = {h} ends at {}, which is not a finite time",
+                        t + h
+                    ));
+                }
                 if let Some(stop) = inst.rt.stop_time {
                     if t + h > stop + tolerance(stop) {
                         return usage(format!(
@@ -71,7 +78,10 @@ pub unsafe fn do_step<M: CoSimModel>(
                         ));
                     }
                 }
-                let warnings = inst.model.step_warnings(t, h);
+                let warnings = inst
+                    .model
+                    .check_step(t, h)
+                    .map_err(|e| Failure::Usage(format!("step from {t} with h = {h} refused: {e}")))?;
                 // Outputs stale since the last set are computed first: the step uses them (e.g. a
                 // controller's torque), `CoSimModel::do_step` may rely on them being current, and
                 // their failure is reported here.
@@ -142,8 +152,12 @@ fn kind_name(s: fmi2StatusKind) -> String {
     .map_or_else(|| format!("unknown status kind {s}"), |(_, n)| (*n).to_owned())
 }
 
+/// FMI 2.0 (section 4.2.3): a status kind the FMU cannot provide yields `fmi2Discard`.
 fn unsupported_kind<T>(s: fmi2StatusKind, supported: &str) -> Result<T, Failure> {
-    usage(format!("{} is not provided here ({supported})", kind_name(s)))
+    Err(Failure::Discard(format!(
+        "{} is not provided here ({supported})",
+        kind_name(s)
+    )))
 }
 
 /// `fmi2GetStatus`: `fmi2DoStepStatus` → the status the last `fmi2DoStep` returned.

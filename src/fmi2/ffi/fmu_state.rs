@@ -12,12 +12,13 @@ use std::ptr::null_mut;
 
 use fmi_sys::fmi2::{fmi2Byte, fmi2Component, fmi2FMUstate, fmi2Status, fmi2Status_fmi2OK};
 
-use super::super::fmu_state::Snapshot;
+use super::super::fmu_state::{Snapshot, MAX_SERIALIZED_SIZE};
 use super::super::guard::{out, slice, slice_mut, usage, with_instance, Failure};
 use super::super::instance::Instance;
 use super::super::live;
 use super::super::model::CoSimModel;
-use super::super::state::{Func, Phase};
+use super::super::state::Func;
+use super::c_ptr;
 
 /// The snapshot behind `state`, rejecting NULL, foreign, freed and double-freed pointers through
 /// the registry of live pointers, without dereferencing them (the tag is a second check).
@@ -31,7 +32,8 @@ unsafe fn snapshot<'a, M: CoSimModel>(state: fmi2FMUstate) -> Result<&'a mut Sna
     let p = state.cast::<Snapshot<M>>();
     let not_ours = || {
         usage(format!(
-            "FMUstate {state:?} is not an FMU state of '{}' (or was already freed)",
+            "FMUstate {} is not an FMU state of '{}' (or was already freed)",
+            c_ptr(state),
             M::MODEL_IDENTIFIER
         ))
     };
@@ -95,7 +97,7 @@ pub unsafe fn get_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: *mut fmi
         with_instance::<M>(
             c,
             Func::GetFMUstate,
-            || format!("FMUstate={fmu_state:?}"),
+            || format!("FMUstate={}", c_ptr(fmu_state)),
             |inst| {
                 let slot = out(fmu_state, "FMUstate")?;
                 store(slot, Snapshot::new(inst.rt.clone(), inst.model.clone()), owner_of(inst))?;
@@ -115,7 +117,7 @@ pub unsafe fn set_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: fmi2FMUs
         with_instance::<M>(
             c,
             Func::SetFMUstate,
-            || format!("FMUstate={fmu_state:?}"),
+            || format!("FMUstate={}", c_ptr(fmu_state)),
             |inst| {
                 let snap = snapshot::<M>(fmu_state)?;
                 let from = inst.rt.phase;
@@ -143,7 +145,7 @@ pub unsafe fn free_fmu_state<M: CoSimModel>(c: fmi2Component, fmu_state: *mut fm
         with_instance::<M>(
             c,
             Func::FreeFMUstate,
-            || format!("FMUstate={fmu_state:?}"),
+            || format!("FMUstate={}", c_ptr(fmu_state)),
             |_inst| {
                 let slot = out(fmu_state, "FMUstate")?;
                 if slot.is_null() {
@@ -175,7 +177,7 @@ pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
         with_instance::<M>(
             c,
             Func::SerializedFMUstateSize,
-            || format!("FMUstate={fmu_state:?}"),
+            || format!("FMUstate={}", c_ptr(fmu_state)),
             |_inst| {
                 let size = out(size, "size")?;
                 let bytes = snapshot::<M>(fmu_state)?.encode().map_err(Failure::Usage)?;
@@ -201,7 +203,7 @@ pub unsafe fn serialize_fmu_state<M: CoSimModel>(
         with_instance::<M>(
             c,
             Func::SerializeFMUstate,
-            || format!("FMUstate={fmu_state:?}, size={size}"),
+            || format!("FMUstate={}, size={size}", c_ptr(fmu_state)),
             |_inst| {
                 let bytes = snapshot::<M>(fmu_state)?.encode().map_err(Failure::Usage)?;
                 if size != bytes.len() {
@@ -220,8 +222,9 @@ pub unsafe fn serialize_fmu_state<M: CoSimModel>(
     }
 }
 
-/// `fmi2DeSerializeFMUstate`: rebuilds an FMU state from bytes (rejecting truncated, corrupted or
-/// foreign blobs); reuses `*FMUstate` if it is not NULL. The instance itself is not touched.
+/// `fmi2DeSerializeFMUstate`: rebuilds an FMU state from bytes, rejecting oversized, truncated,
+/// corrupted, foreign and invalid blobs ([`Snapshot::validate`]); reuses `*FMUstate` if it is not
+/// NULL. The instance itself is not touched; a rejected blob changes nothing.
 ///
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
@@ -236,16 +239,20 @@ pub unsafe fn de_serialize_fmu_state<M: CoSimModel>(
         with_instance::<M>(
             c,
             Func::DeSerializeFMUstate,
-            || format!("size={size}, FMUstate={fmu_state:?}"),
+            || format!("size={size}, FMUstate={}", c_ptr(fmu_state)),
             |inst| {
+                if size > MAX_SERIALIZED_SIZE {
+                    return usage(format!(
+                        "cannot deserialize: size = {size} bytes exceeds the largest FMU state this FMU accepts ({MAX_SERIALIZED_SIZE} bytes)"
+                    ));
+                }
+                let slot = out(fmu_state, "FMUstate")?;
                 let src = slice(serialized_state, size, "serializedState")?;
                 let bytes: Vec<u8> = src.iter().map(|b| *b as u8).collect();
                 let snap =
                     Snapshot::<M>::decode(&bytes).map_err(|e| Failure::Usage(format!("cannot deserialize: {e}")))?;
-                if snap.rt.phase == Phase::Fatal || !snap.rt.time.is_finite() {
-                    return usage("cannot deserialize: the blob describes an unusable state");
-                }
-                let slot = out(fmu_state, "FMUstate")?;
+                snap.validate()
+                    .map_err(|e| Failure::Usage(format!("cannot deserialize: invalid FMU state: {e}")))?;
                 store(slot, snap, owner_of(inst))?;
                 Ok(fmi2Status_fmi2OK)
             },

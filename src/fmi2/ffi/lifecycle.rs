@@ -2,7 +2,6 @@
 //! initialization, terminate, reset.
 
 use std::os::raw::c_char;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr::null_mut;
 
 use fmi_sys::fmi2::{
@@ -10,14 +9,15 @@ use fmi_sys::fmi2::{
     fmi2String, fmi2Type, fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange, fmi2TypesPlatform, fmi2Version,
 };
 
-use super::super::guard::{instance_ptr, panic_message, slice, usage, with_instance, Failure};
+use super::super::guard::{instance_ptr, slice, usage, with_instance, Failure};
 use super::super::instance::Instance;
 use super::super::live;
 use super::super::logger::{declared_categories, parse_category, Category, Logger};
 use super::super::model::{CoSimModel, ModelError};
+use super::super::panic::contain;
 use super::super::state::{Func, Phase};
 use super::super::validate::validate_model;
-use super::c_str;
+use super::{c_ptr, c_quoted, c_str};
 
 /// `fmi2GetTypesPlatform`: `"default"`.
 pub fn get_types_platform<M: CoSimModel>() -> *const c_char {
@@ -56,11 +56,11 @@ pub unsafe fn instantiate<M: CoSimModel>(
     let name = unsafe { c_str(instance_name, "instanceName") };
     let shown_name = name.as_ref().map_or("(invalid instanceName)", |s| s);
     let logger = Logger::new(f.logger, f.componentEnvironment, shown_name, logging_on != 0);
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    let result = contain(|| {
         // SAFETY: forwarded contract.
         unsafe {
             try_instantiate::<M>(
-                name,
+                (instance_name, name),
                 fmu_type,
                 fmu_guid,
                 fmu_resource_location,
@@ -70,17 +70,16 @@ pub unsafe fn instantiate<M: CoSimModel>(
                 &logger,
             )
         }
-    }));
+    });
     match result {
         Ok(Ok(c)) => c,
-        Ok(Err(Failure::Usage(msg) | Failure::Model(msg))) => {
+        Ok(Err(Failure::Usage(msg) | Failure::Model(msg) | Failure::Discard(msg))) => {
             logger.error(&format!("fmi2Instantiate: {msg}; returning NULL"));
             null_mut()
         }
-        Err(payload) => {
+        Err(panic) => {
             logger.error(&format!(
-                "fmi2Instantiate: internal error (panic: {}); returning NULL",
-                panic_message(payload.as_ref())
+                "fmi2Instantiate: internal error (panic: {panic}); returning NULL"
             ));
             null_mut()
         }
@@ -90,7 +89,7 @@ pub unsafe fn instantiate<M: CoSimModel>(
 /// The checks and construction of [`instantiate`] once a logger exists.
 #[allow(clippy::too_many_arguments)]
 unsafe fn try_instantiate<M: CoSimModel>(
-    name: Result<&str, Failure>,
+    (instance_name, name): (fmi2String, Result<&str, Failure>),
     fmu_type: fmi2Type,
     fmu_guid: fmi2String,
     fmu_resource_location: fmi2String,
@@ -112,15 +111,25 @@ unsafe fn try_instantiate<M: CoSimModel>(
         .filter(|s| !s.is_empty())
     };
     logger.call(|| {
+        // SAFETY: forwarded contract (NULL or NUL-terminated strings).
+        let (name, guid, resources) = unsafe {
+            (
+                c_quoted(instance_name),
+                c_quoted(fmu_guid),
+                c_quoted(fmu_resource_location),
+            )
+        };
         format!(
-            "fmi2Instantiate(instanceName={:?}, fmuType={fmu_type}, fmuGUID={:?}, fmuResourceLocation={resources:?}, visible={visible}, loggingOn={logging_on})",
-            name.as_ref().ok(),
-            guid.as_ref().ok()
+            "fmi2Instantiate(instanceName={name}, fmuType={}, fmuGUID={guid}, fmuResourceLocation={resources}, functions={}, visible={visible}, loggingOn={logging_on})",
+            type_name(fmu_type),
+            c_ptr(f as *const fmi2CallbackFunctions)
         )
     });
     let name = name?;
-    if name.is_empty() {
-        return usage("instanceName is empty");
+    if name.trim().is_empty() {
+        return usage(format!(
+            "instanceName {name:?} has no non-white-space character (FMI 2.0 requires at least one)"
+        ));
     }
     if f.allocateMemory.is_none() || f.freeMemory.is_none() {
         return usage(
@@ -140,7 +149,9 @@ unsafe fn try_instantiate<M: CoSimModel>(
         ));
     }
     let guid = guid.map_err(|e| match e {
-        Failure::Usage(m) | Failure::Model(m) => Failure::Usage(format!("{m} (expected GUID {})", M::GUID)),
+        Failure::Usage(m) | Failure::Model(m) | Failure::Discard(m) => {
+            Failure::Usage(format!("{m} (expected GUID {})", M::GUID))
+        }
     })?;
     if guid != M::GUID {
         return usage(format!(
@@ -170,7 +181,7 @@ pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
     if !live::remove(ptr, Instance::<M>::TAG) {
         return;
     }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
+    let _ = contain(|| {
         // SAFETY: `ptr` came from `Box::into_raw` in `instantiate`; it was just removed from the
         // registry, so it is freed exactly once here.
         unsafe {
@@ -179,11 +190,13 @@ pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
             (*ptr).invalidate();
             drop(Box::from_raw(ptr));
         }
-    }));
+    });
 }
 
-/// `fmi2SetDebugLogging`: switches the named categories (all if `nCategories == 0`) on or off.
-/// Unknown names are rejected and nothing is changed.
+/// `fmi2SetDebugLogging`: with `nCategories == 0`, switches every category on or off; with a list
+/// and `loggingOn = fmi2True`, exactly the listed categories are logged from now on (all others are
+/// switched off); with a list and `loggingOn = fmi2False`, the listed ones are switched off. The
+/// always-on error categories stay on in every case. Unknown names are rejected, nothing changed.
 ///
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
@@ -198,7 +211,12 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
         with_instance::<M>(
             c,
             Func::SetDebugLogging,
-            || format!("loggingOn={logging_on}, nCategories={n_categories}"),
+            || {
+                format!(
+                    "loggingOn={logging_on}, nCategories={n_categories}, categories={}",
+                    c_ptr(categories)
+                )
+            },
             |inst| {
                 let names = slice(categories, n_categories, "categories")?;
                 let mut selected = Vec::new();
@@ -218,12 +236,29 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
                         }
                     }
                 }
+                let on = logging_on != 0;
+                if on && !names.is_empty() {
+                    for cat in Category::ALL {
+                        inst.logger.set_enabled(cat, false);
+                    }
+                }
                 for cat in selected {
-                    inst.logger.set_enabled(cat, logging_on != 0);
+                    inst.logger.set_enabled(cat, on);
                 }
                 Ok(fmi2Status_fmi2OK)
             },
         )
+    }
+}
+
+/// The name of an `fmi2Type` value for call traces.
+fn type_name(t: fmi2Type) -> String {
+    if t == fmi2Type_fmi2CoSimulation {
+        "fmi2CoSimulation".to_owned()
+    } else if t == fmi2Type_fmi2ModelExchange {
+        "fmi2ModelExchange".to_owned()
+    } else {
+        t.to_string()
     }
 }
 

@@ -51,22 +51,45 @@ pub(crate) unsafe fn c_str<'a>(p: fmi2String, what: &str) -> Result<&'a str, Fai
     }
 }
 
-/// Formats up to 16 elements of a C array for call traces (`NULL` if the pointer is NULL).
+/// Formats up to 16 elements of a C array for call traces as a C programmer writes them,
+/// `{1, 0.5, 3}` (`NULL` if the pointer is NULL).
 ///
 /// # Safety
 /// A non-null `p` must point to `n` readable elements.
-pub(crate) unsafe fn show<T: std::fmt::Debug>(p: *const T, n: usize) -> String {
+pub(crate) unsafe fn show<T: std::fmt::Display>(p: *const T, n: usize) -> String {
     if n == 0 {
-        return "[]".to_owned();
+        return "{}".to_owned();
     }
     if p.is_null() {
         return "NULL".to_owned();
     }
-    // SAFETY: forwarded contract.
+    // SAFETY: forwarded contract (only the first 16 elements are read).
     let s = unsafe { std::slice::from_raw_parts(p, n.min(16)) };
+    let items: Vec<String> = s.iter().map(ToString::to_string).collect();
     if n > 16 {
-        format!("{s:?}… ({n} elements)")
+        format!("{{{}, ...}} ({n} elements)", items.join(", "))
     } else {
-        format!("{s:?}")
+        format!("{{{}}}", items.join(", "))
     }
+}
+
+/// A pointer for call traces: `NULL` or `0x…`.
+pub(crate) fn c_ptr<T>(p: *const T) -> String {
+    if p.is_null() {
+        "NULL".to_owned()
+    } else {
+        format!("{p:p}")
+    }
+}
+
+/// A C string argument for call traces: `NULL`, or its text in double quotes (lossy UTF-8).
+///
+/// # Safety
+/// A non-null `p` must point to a NUL-terminated string.
+pub(crate) unsafe fn c_quoted(p: fmi2String) -> String {
+    if p.is_null() {
+        return "NULL".to_owned();
+    }
+    // SAFETY: forwarded contract.
+    format!("\"{}\"", unsafe { CStr::from_ptr(p) }.to_string_lossy())
 }

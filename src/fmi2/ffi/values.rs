@@ -15,7 +15,9 @@ use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
 use super::super::instance::Instance;
 use super::super::model::{Access, CoSimModel, Variable};
 use super::super::state::Func;
-use super::super::values::{check_known, check_real, get_all, resolve, set_all, Checked, Rejection, VarType};
+use super::super::values::{
+    check_known, check_real, get_all, list_bounded, resolve, set_all, Checked, Rejection, VarType,
+};
 use super::{c_str, show};
 
 /// The dense fast path of a value type: Real has one ([`crate::fmi2::reals`]); Integer and Boolean
@@ -51,7 +53,7 @@ impl<M: CoSimModel> FastPath<M> for fmi2Integer {}
 ///
 /// # Safety
 /// Pointer arguments must be valid for `nvr` elements (or NULL with `nvr == 0`).
-unsafe fn get_typed<M: CoSimModel, T: Copy + std::fmt::Debug + FastPath<M>>(
+unsafe fn get_typed<M: CoSimModel, T: Copy + std::fmt::Display + FastPath<M>>(
     c: fmi2Component,
     func: Func,
     ty: VarType,
@@ -217,14 +219,15 @@ pub unsafe fn get_string<M: CoSimModel>(
             |inst| {
                 let vrs = slice(vr, nvr, "vr")?;
                 slice_mut(value, nvr, "value")?;
-                let errors: Vec<String> = vrs
-                    .iter()
-                    .filter_map(|vr| resolve::<M>(&inst.index, VarType::String, *vr).err())
-                    .collect();
-                if errors.is_empty() {
+                let (count, text) = list_bounded(vrs.iter().enumerate().filter_map(|(k, vr)| {
+                    resolve::<M>(&inst.index, VarType::String, *vr)
+                        .err()
+                        .map(|e| format!("vr[{k}] = {vr}: {e}"))
+                }));
+                if count == 0 {
                     Ok(fmi2Status_fmi2OK)
                 } else {
-                    usage(errors.join("; "))
+                    usage(text)
                 }
             },
         )
@@ -315,19 +318,21 @@ pub unsafe fn set_string<M: CoSimModel>(
             |inst| {
                 let vrs = slice(vr, nvr, "vr")?;
                 let values = slice(value, nvr, "value")?;
-                let mut errors = Vec::new();
-                for (k, (vr, p)) in vrs.iter().zip(values).enumerate() {
-                    if let Err(Failure::Usage(e) | Failure::Model(e)) = c_str(*p, &format!("value[{k}]")) {
-                        errors.push(e);
-                    }
-                    if let Err(e) = resolve::<M>(&inst.index, VarType::String, *vr) {
-                        errors.push(format!("vr[{k}] = {vr}: {e}"));
-                    }
-                }
-                if errors.is_empty() {
+                let problems = vrs.iter().zip(values).enumerate().flat_map(|(k, (vr, p))| {
+                    let value = match c_str(*p, &format!("value[{k}]")) {
+                        Err(Failure::Usage(e) | Failure::Model(e) | Failure::Discard(e)) => Some(e),
+                        Ok(_) => None,
+                    };
+                    let reference = resolve::<M>(&inst.index, VarType::String, *vr)
+                        .err()
+                        .map(|e| format!("vr[{k}] = {vr}: {e}"));
+                    value.into_iter().chain(reference)
+                });
+                let (count, text) = list_bounded(problems);
+                if count == 0 {
                     Ok(fmi2Status_fmi2OK)
                 } else {
-                    usage(format!("nothing applied: {}", errors.join("; ")))
+                    usage(format!("nothing applied: {text}"))
                 }
             },
         )

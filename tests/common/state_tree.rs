@@ -1,0 +1,189 @@
+//! Structure-aware FMU-state crafting (issue #11): a serialized FMU state is decoded with the
+//! runtime's own format into its typed value, turned into a generic tree (CBOR values: maps with
+//! the field names, arrays, floats, integers, variant names), mutated there, and encoded back with a
+//! valid header and checksum. So the mutations reach the model's invariants (finite states, node
+//! grid sizes, substep lengths, phases) instead of stopping at the CRC, which random bit flips
+//! never get past.
+
+use ciborium::Value;
+use fmi_sys::fmi2::fmi2Byte;
+use quadrotor_fmu::fmi2::fmu_state::Snapshot;
+use quadrotor_fmu::fmi2::instance::RuntimeState;
+use quadrotor_fmu::fmi2::model::CoSimModel;
+use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
+
+use super::{CONTROLLER, PLANT};
+
+fn bytes(blob: &[fmi2Byte]) -> Vec<u8> {
+    blob.iter().map(|b| *b as u8).collect()
+}
+
+fn c_bytes(blob: Vec<u8>) -> Vec<fmi2Byte> {
+    blob.into_iter().map(|b| b as fmi2Byte).collect()
+}
+
+fn to_tree_of<M: CoSimModel>(blob: &[u8]) -> Result<Value, String> {
+    let snap = Snapshot::<M>::decode(blob)?;
+    Value::serialized(&(&snap.rt, &snap.model)).map_err(|e| e.to_string())
+}
+
+fn from_tree_of<M: CoSimModel>(tree: &Value) -> Option<Vec<u8>> {
+    let (rt, model): (RuntimeState, M) = tree.deserialized().ok()?;
+    Snapshot::new(rt, model).encode().ok()
+}
+
+/// The tree `[runtime state, model]` of a blob serialized by FMU `fmu`.
+pub fn to_tree(fmu: &str, blob: &[fmi2Byte]) -> Value {
+    let b = bytes(blob);
+    match fmu {
+        PLANT => to_tree_of::<QuadrotorAttitude>(&b),
+        CONTROLLER => to_tree_of::<UsdeSmcController>(&b),
+        other => Err(format!("unknown FMU {other}")),
+    }
+    .unwrap_or_else(|e| panic!("{fmu}: cannot decode its own FMU state: {e}"))
+}
+
+/// A blob with a valid header and checksum for `tree`, or `None` if the tree no longer fits the
+/// model's types (a mutation that changed a type, not a value).
+pub fn from_tree(fmu: &str, tree: &Value) -> Option<Vec<fmi2Byte>> {
+    match fmu {
+        PLANT => from_tree_of::<QuadrotorAttitude>(tree),
+        CONTROLLER => from_tree_of::<UsdeSmcController>(tree),
+        _ => None,
+    }
+    .map(c_bytes)
+}
+
+/// The value at `path` (map keys or array indices as text), e.g. `["1", "plant", "max_substep"]`.
+pub fn at<'a>(tree: &'a mut Value, path: &[&str]) -> &'a mut Value {
+    let mut v = tree;
+    for key in path {
+        v = match v {
+            Value::Map(entries) => entries
+                .iter_mut()
+                .find(|(k, _)| k.as_text() == Some(key))
+                .map(|(_, v)| v)
+                .unwrap_or_else(|| panic!("no field {key:?} at {path:?}")),
+            Value::Array(items) => {
+                let i: usize = key.parse().unwrap_or_else(|_| panic!("{key:?} is not an index"));
+                &mut items[i]
+            }
+            other => panic!("{key:?} of a leaf {other:?} at {path:?}"),
+        };
+    }
+    v
+}
+
+/// A small deterministic generator for the mutations (SplitMix64).
+pub struct Mix(pub u64);
+
+impl Mix {
+    pub fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+/// Every node of `tree`, depth first, as paths of child indices.
+fn nodes(tree: &Value, path: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+    out.push(path.clone());
+    let children: Vec<&Value> = match tree {
+        Value::Map(entries) => entries.iter().map(|(_, v)| v).collect(),
+        Value::Array(items) => items.iter().collect(),
+        _ => Vec::new(),
+    };
+    for (i, child) in children.into_iter().enumerate() {
+        path.push(i);
+        nodes(child, path, out);
+        path.pop();
+    }
+}
+
+fn node_mut<'a>(tree: &'a mut Value, path: &[usize]) -> &'a mut Value {
+    let mut v = tree;
+    for &i in path {
+        v = match v {
+            Value::Map(entries) => &mut entries[i].1,
+            Value::Array(items) => &mut items[i],
+            _ => unreachable!("paths come from `nodes`"),
+        };
+    }
+    v
+}
+
+/// Variant names that occur in the models' trees (phases, controller kinds, gain units, laws).
+const NAMES: [&str; 14] = [
+    "Instantiated",
+    "InitializationMode",
+    "StepComplete",
+    "StepFailed",
+    "StepCanceled",
+    "Terminated",
+    "Error",
+    "Fatal",
+    "UsdeSmc",
+    "NnSmc",
+    "Cntsmc",
+    "Indi",
+    "Rad",
+    "Deg",
+];
+
+/// Mutates one node of `tree`, chosen by `mix`: a float becomes NaN, ±Inf, 0, a denormal or a huge
+/// value; an integer an extreme; a boolean flips; a variant name changes; an array of numbers is
+/// emptied, truncated or inflated (up to `max_len` elements, e.g. an RBF grid of 3000 nodes);
+/// an absent option becomes present.
+pub fn mutate(tree: &mut Value, mix: &mut Mix, max_len: usize) {
+    let mut all = Vec::new();
+    nodes(tree, &mut Vec::new(), &mut all);
+    let path = &all[mix.below(all.len())];
+    let node = node_mut(tree, path);
+    const FLOATS: [f64; 12] = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        0.0,
+        -0.0,
+        -1.0,
+        1e308,
+        -1e308,
+        5e-324,
+        1e-12,
+        1.6,
+        1e9,
+    ];
+    let mutated = match &mut *node {
+        Value::Float(_) => Value::Float(FLOATS[mix.below(FLOATS.len())]),
+        Value::Integer(_) => {
+            let choices: [i128; 7] = [0, 1, 2, 3, 5, -1, u32::MAX as i128];
+            let x = choices[mix.below(choices.len())];
+            Value::Integer(x.try_into().expect("fits"))
+        }
+        Value::Bool(b) => Value::Bool(!*b),
+        Value::Text(_) => Value::Text(NAMES[mix.below(NAMES.len())].to_owned()),
+        Value::Null => Value::Float(FLOATS[mix.below(FLOATS.len())]),
+        Value::Array(items) => {
+            let mut items = std::mem::take(items);
+            match mix.below(3) {
+                0 => items.clear(),
+                1 => items.truncate(items.len() / 2),
+                _ => {
+                    if let Some(first) = items.first().cloned() {
+                        let n = 1 + mix.below(max_len);
+                        items.resize(n, first);
+                    }
+                }
+            }
+            Value::Array(items)
+        }
+        other => other.clone(),
+    };
+    *node = mutated;
+}
