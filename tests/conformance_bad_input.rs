@@ -382,7 +382,7 @@ fn arguments(c: &mut Catalogue) {
             fmu,
             Prep::Ready,
             "fmi2GetRealStatus(fmi2PendingStatus)",
-            ERROR,
+            DISCARD,
             &["fmi2PendingStatus is not provided"],
             true,
             |i| {
@@ -750,7 +750,7 @@ fn instantiate_arguments(c: &mut Catalogue, fmu: &'static str) {
             fmi2Type_fmi2CoSimulation,
             Some(api.guid.clone()),
             &f,
-            "instanceName is empty",
+            "has no non-white-space character",
         ),
         (
             "instanceName = NULL",
@@ -1040,14 +1040,11 @@ fn plant_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Init,
-        "h_max = 0 at fmi2ExitInitializationMode",
+        "h_max = 0 (below the 1 us floor of the substep)",
         ERROR,
-        &["h_max = 0 must be > 0"],
-        false,
-        |i| {
-            assert_eq!(i.set_real("h_max", 0.0), OK);
-            i.exit_init()
-        },
+        &["'h_max' = 0 rejected: below min 0.000001"],
+        true,
+        |i| i.set_real("h_max", 0.0),
     );
     c.case(
         fmu,

@@ -1137,17 +1137,27 @@ fn strings_and_unsupported_functions_fail_with_a_reason() {
         fmu.last_error(&["maxOutputDerivativeOrder"]);
         assert_eq!(fmi2CancelStep(fmu.c), ERROR);
         fmu.last_error(&["fmi2CancelStep", "asynchronous"]);
+        // Status kinds the FMU cannot provide: fmi2Discard, with the reason under logStatusDiscard.
         let mut i = 0;
         assert_eq!(
             fmi2GetIntegerStatus(fmu.c, fmi2StatusKind_fmi2DoStepStatus, &mut i),
-            ERROR
+            DISCARD
         );
         assert_eq!(
             fmi2GetStringStatus(fmu.c, fmi2StatusKind_fmi2PendingStatus, &mut out),
-            ERROR
+            DISCARD
         );
-        fmu.last_error(&["fmi2PendingStatus"]);
-        assert_eq!(fmi2GetRealStatus(fmu.c, fmi2StatusKind_fmi2DoStepStatus, &mut d), ERROR);
+        let last = logs_of(&fmu.name).last().cloned().expect("a message");
+        assert_eq!(last.0, log::Level::Trace, "{last:?}");
+        assert!(
+            last.1
+                .contains("fmi2GetStringStatus: fmi2PendingStatus is not provided"),
+            "{last:?}"
+        );
+        assert_eq!(
+            fmi2GetRealStatus(fmu.c, fmi2StatusKind_fmi2DoStepStatus, &mut d),
+            DISCARD
+        );
     }
     assert_eq!(fmu.step(0.0, 0.1), OK, "the instance is unaffected");
 }

@@ -25,7 +25,13 @@ Inputs are held constant over each step [t, t+h). The canonical closed-loop step
 get the plant outputs &rarr; set the controller inputs (measurement and command at t) &rarr; get the controller torque M \
 &rarr; set the plant inputs M and D(t) &rarr; <code>fmi2DoStep</code> both over [t, t+h).</p>\
 <p><b>QuadrotorAttitude</b> integrates eq. (1) exactly to t+h (classical RK4, substeps no longer than <code>h_max</code>); \
-its outputs have no direct feedthrough. It returns <code>fmi2Discard</code> when the pitch angle reaches &plusmn;89&deg; (gimbal lock).</p>\
+its outputs have no direct feedthrough. It returns <code>fmi2Discard</code> when the pitch angle reaches &plusmn;89&deg; (gimbal lock). \
+The work of one step is capped at 100&nbsp;000 substeps, so h &le; 100&nbsp;000&middot;<code>h_max</code> (100 s at the default \
+h_max = 1 ms; h_max &ge; 1 &micro;s): a longer step, e.g. one given in nanoseconds by mistake, is refused with <code>fmi2Error</code> \
+naming h, h_max and the cap, and the instance is left unchanged.</p>\
+<p>Both FMUs accept a serialized FMU state (<code>fmi2DeSerializeFMUstate</code>, at most 1 MiB) only if it passes the same checks \
+as parameters and initial values (finite, within bounds, every size and derived quantity what the parameters imply); \
+otherwise <code>fmi2Error</code> with a message naming the field, and nothing changes.</p>\
 <p><b>UsdeSmcController</b>: M is a direct-feedthrough function of the current inputs and the USDE filter states (read M after \
 setting the inputs at t, no extra delay); <code>fmi2DoStep(t, h)</code> advances the USDE filters (5) over [t, t+h) with those \
 inputs and that M, discretised exactly (e<sup>&minus;h/k</sup>). Works for any h in [0.1 ms, 10 ms]. \

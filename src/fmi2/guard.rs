@@ -153,7 +153,7 @@ fn check_array<T>(ptr: *const T, n: usize, what: &str) -> Result<bool, Failure> 
             "{what}: {n} elements of {size} bytes were announced, more than any address space holds"
         ));
     }
-    if (ptr as usize) % std::mem::align_of::<T>() != 0 {
+    if !ptr.is_aligned() {
         return usage(format!("{what} = {ptr:?} is not aligned for its element type"));
     }
     Ok(true)
