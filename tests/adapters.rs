@@ -3,7 +3,7 @@
 
 use quadrotor_fmu::fmi2::fmu_state::Snapshot;
 use quadrotor_fmu::fmi2::instance::{fresh_model, RuntimeState};
-use quadrotor_fmu::fmi2::model::{Access, CoSimModel};
+use quadrotor_fmu::fmi2::model::{Access, CoSimModel, Environment};
 use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
 use quadrotor_fmu::model::closed_loop::{run, Scenario};
 use quadrotor_fmu::model::reference::{command_at, value_at};
@@ -60,8 +60,8 @@ fn adapters_reproduce_the_library_closed_loop_bit_for_bit() {
         let mut plant: QuadrotorAttitude = instantiate();
         let mut ctrl: UsdeSmcController = instantiate();
         set_integer(&mut ctrl, "gain_units", code);
-        assert!(plant.exit_initialization().unwrap().is_empty());
-        assert!(ctrl.exit_initialization().unwrap().is_empty());
+        assert!(plant.exit_initialization(&Environment::default()).unwrap().is_empty());
+        assert!(ctrl.exit_initialization(&Environment::default()).unwrap().is_empty());
         let h = scn.step;
         for (n, sample) in reference.samples.iter().enumerate() {
             let t = n as f64 * h;
@@ -96,26 +96,33 @@ fn adapters_reproduce_the_library_closed_loop_bit_for_bit() {
 fn invalid_parameters_fail_initialisation_with_a_message_naming_them() {
     let mut ctrl: UsdeSmcController = instantiate();
     set_real(&mut ctrl, "k", 0.0);
-    let err = ctrl.exit_initialization().unwrap_err().to_string();
+    let err = ctrl
+        .exit_initialization(&Environment::default())
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("k = 0"), "{err}");
 
     let mut ctrl: UsdeSmcController = instantiate();
     set_integer(&mut ctrl, "gain_units", 7);
     assert!(ctrl
-        .exit_initialization()
+        .exit_initialization(&Environment::default())
         .unwrap_err()
         .to_string()
         .contains("gain_units"));
 
     let mut ctrl: UsdeSmcController = instantiate();
     set_real(&mut ctrl, "k3_2", 0.3);
-    let warnings = ctrl.exit_initialization().unwrap();
+    let warnings = ctrl.exit_initialization(&Environment::default()).unwrap();
     assert_eq!(warnings.len(), 1);
     assert!(warnings[0].contains("k3_2"), "{warnings:?}");
 
     let mut plant: QuadrotorAttitude = instantiate();
     set_real(&mut plant, "I_yy", -0.1);
-    assert!(plant.exit_initialization().unwrap_err().to_string().contains("inertia"));
+    assert!(plant
+        .exit_initialization(&Environment::default())
+        .unwrap_err()
+        .to_string()
+        .contains("inertia"));
 }
 
 #[test]
@@ -123,7 +130,7 @@ fn plant_reports_gimbal_lock_as_discard() {
     let mut plant: QuadrotorAttitude = instantiate();
     set_real(&mut plant, "theta_0", 88f64.to_radians());
     set_real(&mut plant, "q_0", 1.0);
-    plant.exit_initialization().unwrap();
+    plant.exit_initialization(&Environment::default()).unwrap();
     let err = plant.do_step(0.0, 0.1).unwrap_err();
     assert!(
         matches!(err, quadrotor_fmu::fmi2::model::ModelError::Discard(_)),
@@ -142,7 +149,7 @@ fn bytes<M: CoSimModel>(m: &M) -> Vec<u8> {
 #[test]
 fn controller_reports_singular_measurement_and_changes_nothing() {
     let mut ctrl: UsdeSmcController = instantiate();
-    ctrl.exit_initialization().unwrap();
+    ctrl.exit_initialization(&Environment::default()).unwrap();
     for primed in [false, true] {
         if primed {
             set_real(&mut ctrl, "theta", 0.1);

@@ -163,7 +163,9 @@ fn crafted_controller_states_are_rejected() {
         |t| *at(t, &["1", "controller"]) = Value::Integer(4.into()),
         &["controller: the controller kind does not match the 'controller' parameter"],
     );
-    // A diagnostic output that is not in the table (x2) but feeds the next step.
+    // A diagnostic output that is not in the table (x2) but feeds the next step, once the outputs
+    // are current (read): stale ones are recomputed before anyone sees them.
+    let _ = i.outputs();
     assert_crafted_rejected(
         &i,
         |t| *at(t, &["1", "out", "x2", "0"]) = Value::Float(f64::NAN),
@@ -253,6 +255,28 @@ fn crafted_runtime_states_are_rejected() {
             &["last fmi2DoStep status 9 is not one fmi2DoStep returns"],
         );
     }
+}
+
+/// Found by the structure-aware fuzzer: a state saved after a failed initialisation holds the
+/// non-finite outputs of that attempt, marked stale; it is a state the FMU really was in, so it must
+/// round-trip, and reading its outputs must fail rather than hand out the NaN.
+#[test]
+fn a_state_with_stale_non_finite_outputs_round_trips() {
+    let i = Fmu::new(CONTROLLER);
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.enter_init(), OK);
+    // A body rate of 1e300 rad/s: the DHRL's cosh(b*s) overflows.
+    assert_eq!(i.set_real("p", 1e300), OK);
+    assert_eq!(i.exit_init(), ERROR);
+    i.assert_error(&["non-finite outputs"]);
+    let b = blob(&i);
+    let (s, st) = i.deserialize(&b);
+    assert_eq!(s, OK, "{:?}", i.errors().last());
+    assert_eq!(i.serialize(st), b);
+    assert_eq!(i.set_state(st), OK);
+    let (s, _) = i.get_reals(&i.api.real_outputs());
+    assert_eq!(s, ERROR, "stale non-finite outputs are never handed out");
+    i.free_state(st);
 }
 
 #[test]

@@ -14,7 +14,8 @@ use serde::{Deserialize, Serialize};
 
 use quadrotor_fmu::fmi2::ffi::sys::*;
 use quadrotor_fmu::fmi2::model::{
-    Access, Causality, CoSimModel, Initial, ModelError, Start, Unit, Variability, Variable, Warnings,
+    file_uri_path, Access, Causality, CoSimModel, Environment, Initial, ModelError, Restored, Start, Unit, Variability,
+    Variable, Warnings, MAX_STRING_LEN,
 };
 use quadrotor_fmu::fmi2::{model_description, validate_model, validate_variables};
 
@@ -45,6 +46,11 @@ struct Toy {
     steps: i32,
     warn: bool,
     settled: bool,
+    /// A file name (String parameter) and where the environment resolves it at initialisation.
+    file: String,
+    resolved: String,
+    /// The start time the environment reported at initialisation.
+    t0: f64,
 }
 
 const VR_TAU: u32 = 0;
@@ -57,6 +63,10 @@ const VR_MODE: u32 = 0;
 const VR_STEPS: u32 = 1;
 const VR_WARN: u32 = 0;
 const VR_SETTLED: u32 = 1;
+const VR_FILE: u32 = 0;
+const VR_RESOLVED: u32 = 1;
+const VR_T0: u32 = 6;
+const FILE0: &str = "data/table.csv";
 
 const GUID: &str = "{5c0e1d2a-0000-4000-8000-70792d746f79}";
 const TAU0: f64 = 1.0;
@@ -93,7 +103,7 @@ const fn real(
     }
 }
 
-static TOY_VARIABLES: [Variable<Toy>; 10] = [
+static TOY_VARIABLES: [Variable<Toy>; 13] = [
     Variable {
         min: Some(1e-3),
         max: Some(100.0),
@@ -226,6 +236,48 @@ static TOY_VARIABLES: [Variable<Toy>; 10] = [
             set: None,
         },
     },
+    Variable {
+        name: "file",
+        value_reference: VR_FILE,
+        description: "a file, absolute or relative to the resources folder",
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: None,
+        start: Some(Start::String(FILE0)),
+        unit: None,
+        min: None,
+        max: None,
+        access: Access::String {
+            get: |m| &m.file,
+            set: Some(|m, x| m.file = x.to_owned()),
+        },
+    },
+    Variable {
+        name: "resolved",
+        value_reference: VR_RESOLVED,
+        description: "where the file is read from",
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        initial: None,
+        start: None,
+        unit: None,
+        min: None,
+        max: None,
+        access: Access::String {
+            get: |m| &m.resolved,
+            set: None,
+        },
+    },
+    real(
+        "t0",
+        VR_T0,
+        Causality::Output,
+        Variability::Discrete,
+        None,
+        Some(Unit::S),
+        |m| m.t0,
+        None,
+    ),
 ];
 
 /// The warning text of `warn = true`; full of printf conversions that must survive the logger.
@@ -243,7 +295,9 @@ impl CoSimModel for Toy {
         &TOY_VARIABLES
     }
 
-    fn exit_initialization(&mut self) -> Result<Warnings, ModelError> {
+    fn exit_initialization(&mut self, env: &Environment) -> Result<Warnings, ModelError> {
+        self.resolved = env.resolve(&self.file).display().to_string();
+        self.t0 = env.start_time;
         self.y = self.y0;
         self.steps = 0;
         Ok(if self.warn {
@@ -285,7 +339,7 @@ impl CoSimModel for Toy {
     }
 
     /// Everything of the toy is a table variable (checked by the runtime) except the step count.
-    fn validate_state(&self, _initialized: bool) -> Result<(), String> {
+    fn validate_state(&self, _restored: Restored) -> Result<(), String> {
         if self.steps < 0 {
             return Err(format!("steps = {} is negative", self.steps));
         }
@@ -444,12 +498,20 @@ impl Fmu {
     }
 
     fn with_logging(name: &str, logging_on: bool) -> Fmu {
+        Self::instantiate(name, logging_on, "file:///tmp/toy/resources")
+    }
+
+    fn with_resources(name: &str, resources: &str) -> Fmu {
+        Self::instantiate(name, false, resources)
+    }
+
+    fn instantiate(name: &str, logging_on: bool, resources: &str) -> Fmu {
         let f = callbacks();
         let c = instantiate_raw(
             name,
             fmi2Type_fmi2CoSimulation,
             Some(GUID),
-            Some("file:///tmp/toy/resources"),
+            Some(resources),
             Some(&f),
             logging_on,
         );
@@ -1119,12 +1181,12 @@ fn strings_and_unsupported_functions_fail_with_a_reason() {
     assert_eq!(fmu.init(), OK);
     unsafe {
         let mut out: fmi2String = null();
-        assert_eq!(fmi2GetString(fmu.c, &0, 1, &mut out), ERROR);
-        fmu.last_error(&["no String variables"]);
+        assert_eq!(fmi2GetString(fmu.c, &99, 1, &mut out), ERROR);
+        fmu.last_error(&["unknown String value reference 99"]);
         let invalid = [0xffu8 as std::os::raw::c_char, 0];
         let values = [invalid.as_ptr()];
-        assert_eq!(fmi2SetString(fmu.c, &0, 1, values.as_ptr()), ERROR);
-        fmu.last_error(&["not valid UTF-8", "no String variables"]);
+        assert_eq!(fmi2SetString(fmu.c, &99, 1, values.as_ptr()), ERROR);
+        fmu.last_error(&["not valid UTF-8", "unknown String value reference 99"]);
         let mut d = 0.0;
         assert_eq!(
             fmi2GetDirectionalDerivative(fmu.c, &VR_Y, 1, &VR_U, 1, &1.0, &mut d),
@@ -1160,6 +1222,91 @@ fn strings_and_unsupported_functions_fail_with_a_reason() {
         );
     }
     assert_eq!(fmu.step(0.0, 0.1), OK, "the instance is unaffected");
+}
+
+/// Issue #14's runtime part: String variables get, set (validated, all-or-nothing), start values,
+/// XML; the model's initialisation sees the start time and the resources folder.
+#[test]
+fn string_variables_and_the_initialisation_environment() {
+    let get = |fmu: &Fmu, vrs: &[u32]| -> (fmi2Status, Vec<String>) {
+        let mut out = vec![null(); vrs.len()];
+        // SAFETY: live instance, `out` has one slot per value reference.
+        let s = unsafe { fmi2GetString(fmu.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        let texts = out
+            .iter()
+            .map(|p| {
+                if p.is_null() {
+                    String::new()
+                } else {
+                    // SAFETY: the FMU hands out NUL-terminated strings valid until the next call.
+                    unsafe { std::ffi::CStr::from_ptr(*p) }.to_string_lossy().into_owned()
+                }
+            })
+            .collect();
+        (s, texts)
+    };
+    let set = |fmu: &Fmu, vrs: &[u32], texts: &[&[u8]]| -> fmi2Status {
+        let owned: Vec<Vec<u8>> = texts.iter().map(|t| [*t, b"\0"].concat()).collect();
+        let ptrs: Vec<fmi2String> = owned.iter().map(|t| t.as_ptr().cast()).collect();
+        // SAFETY: live instance, one NUL-terminated string per value reference.
+        unsafe { fmi2SetString(fmu.c, vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) }
+    };
+    let xml = model_description::<Toy>();
+    assert!(xml.contains(r#"<String start="data/table.csv"/>"#), "{xml}");
+
+    let resources = "file:///tmp/toy%20resources/";
+    let fmu = Fmu::with_resources("strings", resources);
+    assert_eq!(unsafe { fmi2SetupExperiment(fmu.c, 0, 0.0, 2.5, 0, 0.0) }, OK);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(fmu.c) }, OK);
+    assert_eq!(get(&fmu, &[VR_FILE]), (OK, vec![FILE0.to_owned()]), "start value");
+    // All-or-nothing: an output, an unknown reference, invalid UTF-8 and an overlong value.
+    let long = vec![b'x'; MAX_STRING_LEN + 1];
+    assert_eq!(set(&fmu, &[VR_FILE, VR_RESOLVED], &[b"a.csv", b"b"]), ERROR);
+    assert_last_error(
+        &fmu.name,
+        &["vr[1] = 1", "'resolved'", "cannot be set", "nothing applied"],
+    );
+    assert_eq!(set(&fmu, &[VR_FILE, 77], &[b"a.csv", b"\xff"]), ERROR);
+    assert_last_error(
+        &fmu.name,
+        &["unknown String value reference 77", "value[1] is not valid UTF-8"],
+    );
+    assert_eq!(set(&fmu, &[VR_FILE], &[&long]), ERROR);
+    assert_last_error(&fmu.name, &["value[0] has 4097 bytes, more than the 4096"]);
+    assert_eq!(get(&fmu, &[VR_FILE]).1, vec![FILE0.to_owned()], "nothing applied");
+    // A fixed parameter, set during initialisation; the environment resolves it at its end.
+    assert_eq!(set(&fmu, &[VR_FILE], &["wind/gust ü.csv".as_bytes()]), OK);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, OK);
+    let (s, texts) = get(&fmu, &[VR_RESOLVED, VR_FILE]);
+    assert_eq!(s, OK);
+    assert_eq!(texts, ["/tmp/toy resources/wind/gust ü.csv", "wind/gust ü.csv"]);
+    assert_eq!(fmu.real(VR_T0), 2.5, "the model saw startTime");
+    assert_eq!(
+        set(&fmu, &[VR_FILE], &[b"late.csv"]),
+        ERROR,
+        "fixed after initialisation"
+    );
+    assert_last_error(&fmu.name, &["cannot be set in state StepComplete"]);
+
+    // Absolute paths stay as they are; no resources folder → relative to the working directory.
+    let env = Environment {
+        start_time: 0.0,
+        resources: file_uri_path(resources),
+    };
+    assert_eq!(env.resolve("/abs/x.csv"), std::path::PathBuf::from("/abs/x.csv"));
+    assert_eq!(
+        Environment::default().resolve("x.csv"),
+        std::path::PathBuf::from("x.csv")
+    );
+    for (uri, path) in [
+        ("file:///C:/dir%2Fx/", Some("C:/dir/x/")),
+        ("file://localhost/opt/r", Some("/opt/r")),
+        ("file:/opt/r", Some("/opt/r")),
+        ("http://host/r", None),
+        ("file:///bad%zz", None),
+    ] {
+        assert_eq!(file_uri_path(uri), path.map(std::path::PathBuf::from), "{uri}");
+    }
 }
 
 #[test]
@@ -1200,7 +1347,11 @@ fn generated_xml_has_the_expected_content() {
     }
     let initial = &xml[xml.find("<InitialUnknowns>").expect("InitialUnknowns")..];
     let unknowns: Vec<&str> = initial.lines().filter(|l| l.contains("<Unknown")).collect();
-    assert_eq!(unknowns.len(), 4, "outputs y, z, steps, settled: {unknowns:?}");
+    assert_eq!(
+        unknowns.len(),
+        6,
+        "outputs y, z, steps, settled, resolved, t0: {unknowns:?}"
+    );
     assert_eq!(xml, model_description::<Toy>(), "deterministic");
 }
 
@@ -1219,7 +1370,11 @@ fn generated_xml_parses_with_the_strict_fmi2_schema() {
     let u = md.model_variable_by_name("u").expect("u");
     assert_eq!(u.causality, C::Input);
     assert!(matches!(&u.elem, ScalarVariableElement::Real(r) if r.start == Some(0.0)));
-    assert_eq!(md.model_structure.outputs.unknowns.len(), 4);
+    assert_eq!(
+        md.model_structure.outputs.unknowns.len(),
+        6,
+        "y, z, steps, settled, resolved, t0"
+    );
     assert_eq!(md.model_structure.outputs.unknowns[0].dependencies, vec![4]);
     let units = md.unit_definitions.as_ref().expect("units");
     assert_eq!(units.units.len(), 3);
@@ -1238,6 +1393,7 @@ fn toy_table_is_valid_and_broken_tables_are_rejected_with_names() {
                     Access::Real { get, set } => Access::Real { get, set },
                     Access::Integer { get, set } => Access::Integer { get, set },
                     Access::Boolean { get, set } => Access::Boolean { get, set },
+                    Access::String { get, set } => Access::String { get, set },
                 },
                 ..*v
             })
@@ -1307,7 +1463,7 @@ fn xml_generation_panics_on_an_invalid_table() {
         fn variables() -> &'static [Variable<Self>] {
             &BAD
         }
-        fn exit_initialization(&mut self) -> Result<Warnings, ModelError> {
+        fn exit_initialization(&mut self, _env: &Environment) -> Result<Warnings, ModelError> {
             Ok(Vec::new())
         }
         type Outputs = ();
@@ -1319,7 +1475,7 @@ fn xml_generation_panics_on_an_invalid_table() {
         fn do_step(&mut self, _: f64, _: f64) -> Result<(), ModelError> {
             Ok(())
         }
-        fn validate_state(&self, _: bool) -> Result<(), String> {
+        fn validate_state(&self, _: Restored) -> Result<(), String> {
             Ok(())
         }
     }

@@ -17,6 +17,7 @@ fn start_text(s: Option<Start>) -> String {
         Some(Start::Real(v)) => format!("{v}"),
         Some(Start::Integer(v)) => format!("{v}"),
         Some(Start::Boolean(v)) => format!("{v}"),
+        Some(Start::String(v)) => format!("{v:?}"),
     }
 }
 

@@ -276,11 +276,13 @@ fn write_type_element<M>(x: &mut Xml, v: &Variable<M>) {
         }
         Access::Integer { .. } => "Integer",
         Access::Boolean { .. } => "Boolean",
+        Access::String { .. } => "String",
     };
     match v.start {
         Some(Start::Real(s)) => owned.push(("start", real(s))),
         Some(Start::Integer(s)) => owned.push(("start", s.to_string())),
         Some(Start::Boolean(s)) => owned.push(("start", s.to_string())),
+        Some(Start::String(s)) => owned.push(("start", s.to_owned())),
         None => {}
     }
     let attrs: Vec<(&str, &str)> = owned.iter().map(|(k, s)| (*k, s.as_str())).collect();

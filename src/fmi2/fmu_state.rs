@@ -22,9 +22,9 @@
 use fmi_sys::fmi2::{fmi2Status_fmi2Error, fmi2Status_fmi2OK};
 
 use super::instance::{fnv1a, RuntimeState};
-use super::model::CoSimModel;
+use super::model::{CoSimModel, Restored};
 use super::state::Phase;
-use super::values::check_reals;
+use super::values::check_values;
 
 /// The largest serialized FMU state `fmi2DeSerializeFMUstate` accepts (1 MiB). This runtime's
 /// states are a few kilobytes; the cap bounds what a blob can make the FMU allocate.
@@ -138,8 +138,8 @@ impl<M: CoSimModel> Snapshot<M> {
     }
 
     /// Checks a decoded snapshot before it may replace anything: the runtime state is one this
-    /// runtime can be in (not `Fatal`, finite times in order, a valid step status), every Real
-    /// variable of the table is finite and within its bounds, and the model accepts its own value
+    /// runtime can be in (not `Fatal`, finite times in order, a valid step status), every variable of
+    /// the table holds what a master could have set ([`check_values`]), and the model accepts its own value
     /// ([`CoSimModel::validate_state`]). `Err` names the offending field.
     pub fn validate(&self) -> Result<(), String> {
         let rt = &self.rt;
@@ -169,9 +169,12 @@ impl<M: CoSimModel> Snapshot<M> {
                 rt.last_step_status
             ));
         }
-        check_reals(&self.model).map_err(|e| format!("variables: {e}"))?;
-        let initialized = matches!(rt.phase, Phase::StepComplete | Phase::StepFailed | Phase::StepCanceled);
-        self.model.validate_state(initialized)
+        let restored = Restored {
+            initialized: matches!(rt.phase, Phase::StepComplete | Phase::StepFailed | Phase::StepCanceled),
+            outputs_current: !rt.outputs_stale,
+        };
+        check_values(&self.model, restored.outputs_current).map_err(|e| format!("variables: {e}"))?;
+        self.model.validate_state(restored)
     }
 }
 

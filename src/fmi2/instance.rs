@@ -81,6 +81,8 @@ pub struct Instance<M: CoSimModel> {
     real_outputs: Box<[RealGetter<M>]>,
     /// The hot path of `fmi2GetReal` / `fmi2SetReal`.
     pub(crate) reals: RealSlots<M>,
+    /// The texts the last `fmi2GetString` handed out (they must outlive the call).
+    pub(crate) strings: Vec<std::ffi::CString>,
     /// `fmuResourceLocation` as given (NULL or empty → `None`).
     pub resource_location: Option<String>,
     /// `visible` as given (this FMU has no GUI; recorded for completeness).
@@ -108,6 +110,7 @@ impl<M: CoSimModel> Instance<M> {
                 })
                 .collect(),
             reals: RealSlots::build(M::variables()),
+            strings: Vec::new(),
             resource_location,
             visible,
         }
@@ -201,6 +204,7 @@ pub fn fresh_model<M: CoSimModel>() -> M {
             (Access::Real { set: Some(set), .. }, Some(Start::Real(x))) => set(&mut model, x),
             (Access::Integer { set: Some(set), .. }, Some(Start::Integer(x))) => set(&mut model, x),
             (Access::Boolean { set: Some(set), .. }, Some(Start::Boolean(x))) => set(&mut model, x),
+            (Access::String { set: Some(set), .. }, Some(Start::String(x))) => set(&mut model, x),
             // No setter (outputs with initial=exact, constants): the model's Default provides the
             // value; type mismatches are rejected by table validation before any instance exists.
             _ => {}

@@ -123,14 +123,14 @@ pub fn parse_category(name: &str) -> Option<Vec<Category>> {
 }
 
 /// `text` as a C string, with interior NUL bytes shown as `\0`.
-fn c_string(text: &str) -> CString {
+pub fn c_text(text: &str) -> CString {
     // Cannot fail: every NUL byte is replaced.
     CString::new(text.replace('\0', "\\0")).unwrap_or_default()
 }
 
 /// Makes `message` safe to pass as a printf format string with no arguments.
 pub fn escape_message(message: &str) -> CString {
-    c_string(&message.replace('%', "%%"))
+    c_text(&message.replace('%', "%%"))
 }
 
 /// The master's logger callback plus this instance's identity and category switches.
@@ -155,7 +155,7 @@ impl Logger {
         Logger {
             callback,
             environment,
-            instance_name: c_string(instance_name),
+            instance_name: c_text(instance_name),
             enabled,
         }
     }

@@ -5,6 +5,8 @@
 //! drives `fmi2Get*`/`fmi2Set*` through its accessors, applies its start values on instantiation and
 //! reset, and generates `modelDescription.xml` from it. Nothing here knows what the model computes.
 
+use std::path::PathBuf;
+
 use serde::{de::DeserializeOwned, Serialize};
 
 /// FMI 2.0 causality of a variable (spec 2.2.7).
@@ -50,7 +52,17 @@ pub enum Access<M> {
         get: fn(&M) -> bool,
         set: Option<fn(&mut M, bool)>,
     },
+    /// A String variable (e.g. a file name). Values a master sets are valid UTF-8 of at most
+    /// [`MAX_STRING_LEN`] bytes; the getter's text is handed out as a C string that stays valid
+    /// until the next call on the instance.
+    String {
+        get: fn(&M) -> &str,
+        set: Option<fn(&mut M, &str)>,
+    },
 }
+
+/// The longest String value `fmi2SetString` accepts, in bytes (bounds what one call can allocate).
+pub const MAX_STRING_LEN: usize = 4096;
 
 /// A start value, typed like the variable.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,6 +70,7 @@ pub enum Start {
     Real(f64),
     Integer(i32),
     Boolean(bool),
+    String(&'static str),
 }
 
 /// Units a Real variable may declare; each maps to a `<UnitDefinitions>` entry with SI base units.
@@ -115,6 +128,71 @@ impl std::fmt::Display for ModelError {
     }
 }
 
+/// What the master told the instance that a model's initialisation may need.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Environment {
+    /// `startTime` of `fmi2SetupExperiment` (0 if it was not called): the first communication point.
+    pub start_time: f64,
+    /// The FMU's resources folder, from `fmuResourceLocation` (a `file:` URI), if one was given.
+    pub resources: Option<PathBuf>,
+}
+
+impl Environment {
+    /// `file` resolved as a model should read it: absolute paths as they are, relative ones inside
+    /// the resources folder (or the working directory when there is none).
+    pub fn resolve(&self, file: &str) -> PathBuf {
+        let path = std::path::Path::new(file);
+        match &self.resources {
+            Some(dir) if path.is_relative() => dir.join(path),
+            _ => path.to_path_buf(),
+        }
+    }
+}
+
+/// The local path of a `file:` URI (`file:///C:/x`, `file:///home/x`, `file://localhost/x`,
+/// `file:/x`), percent-decoded; `None` for other schemes or invalid escapes.
+pub fn file_uri_path(uri: &str) -> Option<PathBuf> {
+    let rest = uri.strip_prefix("file:")?;
+    let rest = match rest.strip_prefix("//") {
+        Some(r) => r.strip_prefix("localhost").unwrap_or(r),
+        None => rest,
+    };
+    if !rest.starts_with('/') {
+        return None;
+    }
+    let bytes = rest.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    let mut path = String::from_utf8(out).ok()?;
+    // `/C:/dir` is a Windows drive path.
+    if path.len() > 2 && path.as_bytes()[2] == b':' {
+        path.remove(0);
+    }
+    Some(PathBuf::from(path))
+}
+
+/// What the runtime part of a decoded FMU state implies for the model value beside it
+/// ([`CoSimModel::validate_state`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Restored {
+    /// The state is past initialisation: the model's internal states must exist.
+    pub initialized: bool,
+    /// The outputs are current and would be handed out as they are; otherwise they are recomputed
+    /// (and checked) before anyone reads them, so they may hold anything (e.g. after a failed
+    /// initialisation).
+    pub outputs_current: bool,
+}
+
 /// What a model reports back besides success: warnings the runtime forwards to the master's logger
 /// with status `fmi2Warning` (e.g. "k3_1 = 0.4 violates Theorem 3's k3_i > 0.5").
 pub type Warnings = Vec<String>;
@@ -149,8 +227,9 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     /// The variable table (single source of truth for XML and get/set).
     fn variables() -> &'static [Variable<Self>];
 
-    /// Validate parameters and initialise internal states from parameters and current inputs.
-    fn exit_initialization(&mut self) -> Result<Warnings, ModelError>;
+    /// Validate parameters and initialise internal states from parameters, current inputs and the
+    /// environment (start time, resources folder).
+    fn exit_initialization(&mut self, env: &Environment) -> Result<Warnings, ModelError>;
 
     /// What [`CoSimModel::update_outputs`] writes: the outputs (and anything cached with them).
     type Outputs: Copy;
@@ -189,9 +268,9 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     /// Checks a model value that did not come from this process — decoded by
     /// `fmi2DeSerializeFMUstate` — before it may replace anything: every invariant the model's own
     /// construction guarantees (internal states finite and in range, every size and derived
-    /// quantity exactly what the parameters imply). `initialized` says whether the saved runtime
-    /// state is past initialisation (so the model's internal states must exist). The runtime has
-    /// already checked that every Real variable of the table is finite and within its bounds.
+    /// quantity exactly what the parameters imply); `restored` says what the runtime part of the
+    /// state implies for it. The runtime has
+    /// already checked every variable of the table (Reals finite and within bounds, Strings not too long).
     /// `Err` names the offending field; the blob is then rejected and nothing changes.
-    fn validate_state(&self, initialized: bool) -> Result<(), String>;
+    fn validate_state(&self, restored: Restored) -> Result<(), String>;
 }

@@ -82,6 +82,7 @@ pub const fn type_name<M>(access: &Access<M>) -> &'static str {
         Access::Real { .. } => "Real",
         Access::Integer { .. } => "Integer",
         Access::Boolean { .. } => "Boolean",
+        Access::String { .. } => "String",
     }
 }
 
@@ -91,6 +92,7 @@ pub const fn has_setter<M>(access: &Access<M>) -> bool {
         Access::Real { set, .. } => set.is_some(),
         Access::Integer { set, .. } => set.is_some(),
         Access::Boolean { set, .. } => set.is_some(),
+        Access::String { set, .. } => set.is_some(),
     }
 }
 
@@ -100,6 +102,7 @@ pub const fn start_type_name(start: &Start) -> &'static str {
         Start::Real(_) => "Real",
         Start::Integer(_) => "Integer",
         Start::Boolean(_) => "Boolean",
+        Start::String(_) => "String",
     }
 }
 

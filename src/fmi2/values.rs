@@ -4,7 +4,7 @@
 //! validated first — known value reference of the right type, settable in the current state, value
 //! finite and within `[min, max]` — and only then applied.
 
-use super::model::{Access, Causality, CoSimModel, Variability, Variable};
+use super::model::{Access, Causality, CoSimModel, Variability, Variable, MAX_STRING_LEN};
 use super::rules::{causality_name, type_name, variability_name};
 use super::state::Phase;
 
@@ -33,6 +33,7 @@ impl VarType {
             Access::Real { .. } => VarType::Real,
             Access::Integer { .. } => VarType::Integer,
             Access::Boolean { .. } => VarType::Boolean,
+            Access::String { .. } => VarType::String,
         }
     }
 }
@@ -123,7 +124,7 @@ fn unresolved<M: CoSimModel>(index: &VarIndex, ty: VarType, vr: u32) -> String {
         .others(ty, vr)
         .map(|i| format!("{} variable '{}'", type_name(&vars[i].access), vars[i].name))
         .collect();
-    let none = if ty == VarType::String {
+    let none = if ty == VarType::String && !vars.iter().any(|v| matches!(v.access, Access::String { .. })) {
         " (this FMU has no String variables)"
     } else {
         ""
@@ -277,17 +278,28 @@ pub fn list_bounded(items: impl Iterator<Item = String>) -> (usize, String) {
     (count, text)
 }
 
-/// `Err` naming the Real variables of `model` that are not finite or outside their declared
-/// bounds: what no accepted `fmi2SetReal` and no successful update can leave behind, checked on a
-/// model value decoded from outside (`fmi2DeSerializeFMUstate`).
-pub fn check_reals<M: CoSimModel>(model: &M) -> Result<(), String> {
-    let (count, text) = list_bounded(M::variables().iter().filter_map(|var| match var.access {
-        Access::Real { get, .. } => {
-            let x = get(model);
-            check_real(var, x).err().map(|r| r.message(var, x))
-        }
-        _ => None,
-    }));
+/// `Err` naming the variables of `model` that no accepted `fmi2Set*` and no successful update can
+/// leave behind — Reals not finite or outside their declared bounds, Strings longer than
+/// [`MAX_STRING_LEN`] — checked on a model value decoded from outside (`fmi2DeSerializeFMUstate`).
+/// Outputs are checked only if `outputs` (they are current and would be handed out as they are).
+pub fn check_values<M: CoSimModel>(model: &M, outputs: bool) -> Result<(), String> {
+    let checked = |var: &&Variable<M>| outputs || var.causality != Causality::Output;
+    let (count, text) = list_bounded(
+        M::variables()
+            .iter()
+            .filter(checked)
+            .filter_map(|var| match var.access {
+                Access::Real { get, .. } => {
+                    let x = get(model);
+                    check_real(var, x).err().map(|r| r.message(var, x))
+                }
+                Access::String { get, .. } => {
+                    let n = get(model).len();
+                    (n > MAX_STRING_LEN).then(|| format!("'{}' has {n} bytes, more than {MAX_STRING_LEN}", var.name))
+                }
+                _ => None,
+            }),
+    );
     if count == 0 {
         Ok(())
     } else {

@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::table::{bounded, input, output, parameter};
-use crate::fmi2::model::{CoSimModel, ModelError, Unit, Variable, Warnings};
+use crate::fmi2::model::{CoSimModel, Environment, ModelError, Restored, Unit, Variable, Warnings};
 use crate::model::kinematics::THETA_LIMIT;
 use crate::model::plant::{AttitudePlant, AttitudeState, PlantError, MIN_SUBSTEP};
 
@@ -282,7 +282,7 @@ impl CoSimModel for QuadrotorAttitude {
         &VARIABLES
     }
 
-    fn exit_initialization(&mut self) -> Result<Warnings, ModelError> {
+    fn exit_initialization(&mut self, _env: &Environment) -> Result<Warnings, ModelError> {
         let plant =
             AttitudePlant::new(self.inertia_matrix(), self.initial_state(), self.h_max).map_err(|e| match e {
                 PlantError::Param(p) => ModelError::Error(format!("invalid parameter: {p}")),
@@ -319,12 +319,12 @@ impl CoSimModel for QuadrotorAttitude {
         }
     }
 
-    fn validate_state(&self, initialized: bool) -> Result<(), String> {
+    fn validate_state(&self, restored: Restored) -> Result<(), String> {
         match &self.plant {
             Some(plant) => plant
                 .check_restored(self.inertia_matrix(), self.h_max)
                 .map_err(|e| format!("plant: {e}")),
-            None if initialized => Err("plant: missing in a state past initialisation".into()),
+            None if restored.initialized => Err("plant: missing in a state past initialisation".into()),
             None => Ok(()),
         }
     }

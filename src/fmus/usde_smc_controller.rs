@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::table::{bounded, input, integer_parameter, output, parameter};
-use crate::fmi2::model::{CoSimModel, ModelError, Unit, Variable, Warnings};
+use crate::fmi2::model::{CoSimModel, Environment, ModelError, Restored, Unit, Variable, Warnings};
 use crate::model::controller::{Controller, ControllerKind};
 use crate::model::params;
 use crate::model::plant::AttitudeState;
@@ -197,7 +197,7 @@ impl CoSimModel for UsdeSmcController {
         &VARIABLES
     }
 
-    fn exit_initialization(&mut self) -> Result<Warnings, ModelError> {
+    fn exit_initialization(&mut self, _env: &Environment) -> Result<Warnings, ModelError> {
         let params = self.params()?;
         let kind = self.kind()?;
         let (ctrl, warnings) = Controller::new(kind, params, &self.measurement())
@@ -237,20 +237,22 @@ impl CoSimModel for UsdeSmcController {
         Ok(())
     }
 
-    fn validate_state(&self, initialized: bool) -> Result<(), String> {
-        let out = &self.out;
-        for (name, v) in [
-            ("M", out.m),
-            ("tau", out.tau),
-            ("s", out.s),
-            ("e", out.e),
-            ("G_hat", out.g_hat),
-            ("x2", out.x2),
-        ] {
-            params::restored::finite(&format!("output {name}"), v.iter())?;
+    fn validate_state(&self, restored: Restored) -> Result<(), String> {
+        if restored.outputs_current {
+            let out = &self.out;
+            for (name, v) in [
+                ("M", out.m),
+                ("tau", out.tau),
+                ("s", out.s),
+                ("e", out.e),
+                ("G_hat", out.g_hat),
+                ("x2", out.x2),
+            ] {
+                params::restored::finite(&format!("output {name}"), v.iter())?;
+            }
         }
         let Some(ctrl) = &self.ctrl else {
-            return if initialized {
+            return if restored.initialized {
                 Err("controller: missing in a state past initialisation".into())
             } else {
                 Ok(())

@@ -13,7 +13,7 @@ use super::super::guard::{instance_ptr, slice, usage, with_instance, Failure};
 use super::super::instance::Instance;
 use super::super::live;
 use super::super::logger::{declared_categories, parse_category, Category, Logger};
-use super::super::model::{CoSimModel, ModelError};
+use super::super::model::{file_uri_path, CoSimModel, Environment, ModelError};
 use super::super::panic::contain;
 use super::super::state::{Func, Phase};
 use super::super::validate::validate_model;
@@ -330,7 +330,11 @@ pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2S
     // SAFETY: forwarded contract.
     unsafe {
         with_instance::<M>(c, Func::ExitInitializationMode, String::new, |inst| {
-            let warnings = match inst.model.exit_initialization() {
+            let env = Environment {
+                start_time: inst.rt.start_time,
+                resources: inst.resource_location.as_deref().and_then(file_uri_path),
+            };
+            let warnings = match inst.model.exit_initialization(&env) {
                 Ok(w) => w,
                 Err(ModelError::Error(m)) => return Err(Failure::Model(format!("initialization failed: {m}"))),
                 Err(ModelError::Discard(m)) => {

@@ -13,10 +13,11 @@ use fmi_sys::fmi2::{
 
 use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
 use super::super::instance::Instance;
-use super::super::model::{Access, CoSimModel, Variable};
+use super::super::logger::c_text;
+use super::super::model::{Access, Causality, CoSimModel, Variable, MAX_STRING_LEN};
 use super::super::state::Func;
 use super::super::values::{
-    check_known, check_real, get_all, list_bounded, resolve, set_all, Checked, Rejection, VarType,
+    check_known, check_real, check_settable, get_all, list_bounded, resolve, set_all, Checked, Rejection, VarType,
 };
 use super::{c_str, show};
 
@@ -199,8 +200,8 @@ pub unsafe fn get_boolean<M: CoSimModel>(
     }
 }
 
-/// `fmi2GetString`: this runtime's tables have no String variables, so any value reference is an
-/// error (`nvr == 0` is fine).
+/// `fmi2GetString`: the texts of String variables, as C strings owned by the instance that stay valid
+/// until the next `fmi2GetString` on it (the standard asks for "until the next call").
 ///
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
@@ -218,17 +219,23 @@ pub unsafe fn get_string<M: CoSimModel>(
             || format!("nvr={nvr}, vr={}", show(vr, nvr)),
             |inst| {
                 let vrs = slice(vr, nvr, "vr")?;
-                slice_mut(value, nvr, "value")?;
-                let (count, text) = list_bounded(vrs.iter().enumerate().filter_map(|(k, vr)| {
-                    resolve::<M>(&inst.index, VarType::String, *vr)
-                        .err()
-                        .map(|e| format!("vr[{k}] = {vr}: {e}"))
-                }));
-                if count == 0 {
-                    Ok(fmi2Status_fmi2OK)
-                } else {
-                    usage(text)
+                let out = slice_mut(value, nvr, "value")?;
+                if nvr == 0 {
+                    return Ok(fmi2Status_fmi2OK);
                 }
+                check_known::<M>(&inst.index, VarType::String, vrs).map_err(Failure::Usage)?;
+                let vars = M::variables();
+                inst.strings.clear();
+                for &vr in vrs {
+                    let row = inst.index.find(VarType::String, vr).expect("checked above");
+                    if let Access::String { get, .. } = vars[row].access {
+                        inst.strings.push(c_text(get(&inst.model)));
+                    }
+                }
+                for (slot, text) in out.iter_mut().zip(&inst.strings) {
+                    *slot = text.as_ptr();
+                }
+                Ok(fmi2Status_fmi2OK)
             },
         )
     }
@@ -298,8 +305,9 @@ pub unsafe fn set_boolean<M: CoSimModel>(
     }
 }
 
-/// `fmi2SetString`: no String variables exist, so any value reference is an error. Values are still
-/// checked (non-NULL, UTF-8) so the message says everything that is wrong.
+/// `fmi2SetString`: all-or-nothing like the other setters. Every value must be a non-NULL, valid
+/// UTF-8 string of at most [`MAX_STRING_LEN`] bytes, for a String variable settable in the current
+/// state; otherwise nothing is applied and the message names every offending pair.
 ///
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
@@ -318,22 +326,44 @@ pub unsafe fn set_string<M: CoSimModel>(
             |inst| {
                 let vrs = slice(vr, nvr, "vr")?;
                 let values = slice(value, nvr, "value")?;
-                let problems = vrs.iter().zip(values).enumerate().flat_map(|(k, (vr, p))| {
-                    let value = match c_str(*p, &format!("value[{k}]")) {
-                        Err(Failure::Usage(e) | Failure::Model(e) | Failure::Discard(e)) => Some(e),
-                        Ok(_) => None,
-                    };
-                    let reference = resolve::<M>(&inst.index, VarType::String, *vr)
-                        .err()
-                        .map(|e| format!("vr[{k}] = {vr}: {e}"));
-                    value.into_iter().chain(reference)
+                let phase = inst.rt.phase;
+                // The variable's problem and the value's, each reported (both, if both are wrong).
+                let variable = |vr: u32| -> Result<&'static Variable<M>, String> {
+                    let var = resolve::<M>(&inst.index, VarType::String, vr)?;
+                    check_settable(var, phase)?;
+                    Ok(var)
+                };
+                let text = |k: usize, p: fmi2String| -> Result<&str, String> {
+                    let text = c_str(p, &format!("value[{k}]")).map_err(|e| match e {
+                        Failure::Usage(m) | Failure::Model(m) | Failure::Discard(m) => m,
+                    })?;
+                    if text.len() > MAX_STRING_LEN {
+                        return Err(format!(
+                            "value[{k}] has {} bytes, more than the {MAX_STRING_LEN} a String value may have",
+                            text.len()
+                        ));
+                    }
+                    Ok(text)
+                };
+                let problems = vrs.iter().zip(values).enumerate().flat_map(|(k, (&vr, &p))| {
+                    let var = variable(vr).err().map(|e| format!("vr[{k}] = {vr}: {e}"));
+                    var.into_iter().chain(text(k, p).err())
                 });
-                let (count, text) = list_bounded(problems);
-                if count == 0 {
-                    Ok(fmi2Status_fmi2OK)
-                } else {
-                    usage(format!("nothing applied: {text}"))
+                let (count, listed) = list_bounded(problems);
+                if count > 0 {
+                    return usage(format!("nothing applied: {listed}"));
                 }
+                let mut parameter = false;
+                for (k, (&vr, &p)) in vrs.iter().zip(values).enumerate() {
+                    let var = variable(vr).map_err(Failure::Usage)?;
+                    let value = text(k, p).map_err(Failure::Usage)?;
+                    if let Access::String { set: Some(set), .. } = var.access {
+                        set(&mut inst.model, value);
+                    }
+                    parameter |= var.causality == Causality::Parameter;
+                }
+                inst.values_set(parameter);
+                Ok(fmi2Status_fmi2OK)
             },
         )
     }
