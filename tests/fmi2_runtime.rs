@@ -338,6 +338,18 @@ impl CoSimModel for Toy {
         Ok(())
     }
 
+    /// The tunable `gain`: above 50 refused, above 10 accepted with a warning.
+    fn tuned(&mut self) -> Result<Warnings, String> {
+        if self.gain > 50.0 {
+            return Err(format!("gain = {} is above 50", self.gain));
+        }
+        Ok(if self.gain > 10.0 {
+            vec![format!("gain = {} is high", self.gain)]
+        } else {
+            Vec::new()
+        })
+    }
+
     /// Everything of the toy is a table variable (checked by the runtime) except the step count.
     fn validate_state(&self, _restored: Restored) -> Result<(), String> {
         if self.steps < 0 {
@@ -1307,6 +1319,39 @@ fn string_variables_and_the_initialisation_environment() {
     ] {
         assert_eq!(file_uri_path(uri), path.map(std::path::PathBuf::from), "{uri}");
     }
+}
+
+/// Issue #15's runtime part: a tunable parameter set while the model runs goes through the model's
+/// `tuned` hook; a refusal restores the previous values (fmi2Error, instance unchanged), warnings
+/// come back as fmi2Warning, an accepted value acts from the next step.
+#[test]
+fn tunable_parameters_go_through_the_models_hook() {
+    let fmu = Fmu::new("tuning");
+    assert_eq!(fmu.init(), OK);
+    assert_eq!(fmu.set_real(VR_U, 1.0), OK);
+    assert_eq!(fmu.real(VR_Z), GAIN0, "z = gain * u");
+    let serialized = |fmu: &Fmu| {
+        let st = fmu.get_state();
+        let b = fmu.serialize(st);
+        fmu.free_state(st);
+        b
+    };
+    let saved = serialized(&fmu);
+    assert_eq!(fmu.set_real(VR_GAIN, 60.0), ERROR);
+    fmu.last_error(&["fmi2SetReal: tunable parameters rejected, previous values kept: gain = 60 is above 50"]);
+    assert_eq!(fmu.real(VR_GAIN), GAIN0);
+    assert_eq!(serialized(&fmu), saved, "the refused call changed nothing");
+    assert_eq!(fmu.set_real(VR_GAIN, 20.0), WARNING);
+    assert!(logs_of(&fmu.name)
+        .iter()
+        .any(|(_, m)| m == "fmi2SetReal: gain = 20 is high"));
+    assert_eq!(fmu.set_real(VR_GAIN, 3.0), OK);
+    assert_eq!(fmu.real(VR_Z), 3.0, "effective at once for the outputs");
+    assert_eq!(fmu.step(0.0, 0.1), OK);
+    // An input in the same call as a refused parameter is not applied either.
+    let (vrs, values) = ([VR_U, VR_GAIN], [2.0, 99.0]);
+    assert_eq!(unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 2, values.as_ptr()) }, ERROR);
+    assert_eq!(fmu.real(VR_U), 1.0);
 }
 
 #[test]

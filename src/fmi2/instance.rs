@@ -176,6 +176,50 @@ impl<M: CoSimModel> Instance<M> {
         }
     }
 
+    /// Runs `set` (which writes values and says whether a parameter was among them), then, if that
+    /// happened after initialisation, the model's [`CoSimModel::tuned`] hook. A refusal there puts
+    /// the model and the staleness flag back as they were and becomes the returned `Err`; warnings
+    /// are logged (`fmi2Warning` is then the status). `tunable` says whether the values may include
+    /// parameters settable now (only then is a backup taken).
+    pub fn set_values(
+        &mut self,
+        func: &str,
+        tunable: bool,
+        set: impl FnOnce(&mut Self) -> Result<bool, String>,
+    ) -> Result<fmi_sys::fmi2::fmi2Status, String> {
+        let backup =
+            (tunable && self.rt.phase == Phase::StepComplete).then(|| (self.model.clone(), self.rt.outputs_stale));
+        let parameter = set(self)?;
+        self.values_set(parameter);
+        let (Some((model, stale)), true) = (backup, parameter) else {
+            return Ok(fmi_sys::fmi2::fmi2Status_fmi2OK);
+        };
+        match self.model.tuned() {
+            Ok(warnings) if warnings.is_empty() => Ok(fmi_sys::fmi2::fmi2Status_fmi2OK),
+            Ok(warnings) => {
+                for w in &warnings {
+                    self.logger.warning(&format!("{func}: {w}"));
+                }
+                Ok(fmi_sys::fmi2::fmi2Status_fmi2Warning)
+            }
+            Err(e) => {
+                self.model = model;
+                self.rt.outputs_stale = stale;
+                Err(format!("tunable parameters rejected, previous values kept: {e}"))
+            }
+        }
+    }
+
+    /// Whether any of `vrs` names a `ty` parameter (whose setting after initialisation is tuning).
+    pub fn any_parameter(&self, ty: super::values::VarType, vrs: &[u32]) -> bool {
+        let vars = M::variables();
+        vrs.iter().any(|&vr| {
+            self.index
+                .find(ty, vr)
+                .is_some_and(|row| vars[row].causality == Causality::Parameter)
+        })
+    }
+
     /// Setting values marks the outputs stale when they may depend on them: parameters always,
     /// inputs only for a model with direct feedthrough.
     pub fn values_set(&mut self, parameter: bool) {

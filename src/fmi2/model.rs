@@ -255,6 +255,15 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     /// direct-feedthrough model may use them (e.g. the torque it applies over the step) as they are.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError>;
 
+    /// Called after a master set tunable parameters while the model runs (state `StepComplete`,
+    /// the values already written): validate them and apply them — rebuild whatever is derived from
+    /// them — so that they act from the next step on. `Err` rejects the call: the runtime puts the
+    /// previous values back (`fmi2Error`, instance unchanged). `Ok` may carry warnings, logged and
+    /// returned as `fmi2Warning`. Default: accepted as set, nothing derived.
+    fn tuned(&mut self) -> Result<Warnings, String> {
+        Ok(Vec::new())
+    }
+
     /// Checks the step `[t, t + h)` before anything is computed. `Err` rejects it as a usage error
     /// (`fmi2Error`, instance unchanged): e.g. a step that would need more internal work than the
     /// model's documented cap, so that no `fmi2DoStep` runs unboundedly long. `Ok` may carry advice

@@ -15,7 +15,7 @@ use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
 use super::super::instance::Instance;
 use super::super::logger::c_text;
 use super::super::model::{Access, Causality, CoSimModel, Variable, MAX_STRING_LEN};
-use super::super::state::Func;
+use super::super::state::{Func, Phase};
 use super::super::values::{
     check_known, check_real, check_settable, get_all, list_bounded, resolve, set_all, Checked, Rejection, VarType,
 };
@@ -122,14 +122,12 @@ unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display
                     return Ok(fmi2Status_fmi2OK);
                 }
                 let phase = inst.rt.phase;
-                let parameter = match T::write(inst, vrs, values) {
-                    Some(parameter) => parameter,
-                    None => {
-                        set_all(&mut inst.model, &inst.index, phase, ty, vrs, values, setter).map_err(Failure::Usage)?
-                    }
-                };
-                inst.values_set(parameter);
-                Ok(fmi2Status_fmi2OK)
+                let tunable = phase == Phase::StepComplete && inst.any_parameter(ty, vrs);
+                inst.set_values(func.name(), tunable, |inst| match T::write(inst, vrs, values) {
+                    Some(parameter) => Ok(parameter),
+                    None => set_all(&mut inst.model, &inst.index, phase, ty, vrs, values, setter),
+                })
+                .map_err(Failure::Usage)
             },
         )
     }
@@ -353,17 +351,25 @@ pub unsafe fn set_string<M: CoSimModel>(
                 if count > 0 {
                     return usage(format!("nothing applied: {listed}"));
                 }
-                let mut parameter = false;
-                for (k, (&vr, &p)) in vrs.iter().zip(values).enumerate() {
-                    let var = variable(vr).map_err(Failure::Usage)?;
-                    let value = text(k, p).map_err(Failure::Usage)?;
-                    if let Access::String { set: Some(set), .. } = var.access {
-                        set(&mut inst.model, value);
+                let applied: Vec<_> = vrs
+                    .iter()
+                    .zip(values)
+                    .enumerate()
+                    .map(|(k, (&vr, &p))| Ok((variable(vr)?, text(k, p)?)))
+                    .collect::<Result<_, String>>()
+                    .map_err(Failure::Usage)?;
+                let tunable = phase == Phase::StepComplete && inst.any_parameter(VarType::String, vrs);
+                inst.set_values(Func::SetString.name(), tunable, |inst| {
+                    let mut parameter = false;
+                    for (var, value) in applied {
+                        if let Access::String { set: Some(set), .. } = var.access {
+                            set(&mut inst.model, value);
+                        }
+                        parameter |= var.causality == Causality::Parameter;
                     }
-                    parameter |= var.causality == Causality::Parameter;
-                }
-                inst.values_set(parameter);
-                Ok(fmi2Status_fmi2OK)
+                    Ok(parameter)
+                })
+                .map_err(Failure::Usage)
             },
         )
     }
