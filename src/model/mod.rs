@@ -8,6 +8,7 @@
 //! - [`smc`]: the USDE-based sliding mode control law, eqs. (18) and (20), M = I*·W⁻¹·τ.
 //! - [`params`]: parameter validation errors and Theorem 3 warnings.
 //! - [`reference`], [`disturbance`]: attitude commands and disturbance torques of Section IV.
+//! - [`command_generator`], [`wind`]: the models of the `AttitudeReference` and `WindDisturbance` FMUs.
 //! - [`metrics`]: the indices of Table 2.
 //! - baselines: [`cntsmc`] (CNTSMC with SMO / super-twisting observers), [`rbf_nn`] (RBF-NN estimator),
 //!   [`cascade_pid`] (PX4-style cascade), [`indi`]; [`controller`] puts every scheme behind one interface.
@@ -18,6 +19,7 @@ pub mod attitude_error;
 pub mod cascade_pid;
 pub mod closed_loop;
 pub mod cntsmc;
+pub mod command_generator;
 pub mod controller;
 pub mod disturbance;
 pub mod indi;
@@ -30,6 +32,7 @@ pub mod reaching_law;
 pub mod reference;
 pub mod smc;
 pub mod usde;
+pub mod wind;
 
 pub use nalgebra::{Matrix3, Vector3};
 
