@@ -12,12 +12,11 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, BatchSize, Criterion, Throughput};
-use quadrotor_fmu::cosim::master::Master;
-use quadrotor_fmu::cosim::scenario::{build_master, externals, GainUnitsSpec, Scenario as CosimScenario};
+use quadrotor_fmu::cosim::scenario::{build_master, LoopWiring, ScenarioFile};
 use quadrotor_fmu::cosim::slave::Slave;
 use quadrotor_fmu::model::closed_loop::{self, Scenario};
 use quadrotor_fmu::model::plant::AttitudePlant;
-use quadrotor_fmu::model::reference::{command_at, value_at};
+use quadrotor_fmu::model::reference::command_at;
 use quadrotor_fmu::model::smc::{GainUnits, UsdeSmc};
 
 fn root() -> PathBuf {
@@ -37,8 +36,11 @@ fn fmu_dir() -> PathBuf {
     dir
 }
 
-fn paper_scenario() -> CosimScenario {
-    CosimScenario::load(&root().join("scenarios/paper-simulation.toml")).expect("paper scenario loads")
+/// The paper scenario as the main command reads it (gains in rad).
+fn paper_scenario() -> Scenario {
+    ScenarioFile::load(&root().join("scenarios/paper-simulation.toml"))
+        .expect("paper scenario loads")
+        .with_units(GainUnits::Rad)
 }
 
 /// The floor: the closed loop of `closed_loop::run` without recording anything (and without the
@@ -50,7 +52,7 @@ fn bare_loop(scn: &Scenario) -> f64 {
     for i in 0..scn.n_steps() {
         let t = i as f64 * scn.step;
         let out = ctrl.output(&plant.state, &command_at(&scn.command, t)).unwrap();
-        plant.step(scn.step, &out.m, &value_at(&scn.disturbance, t)).unwrap();
+        plant.step(scn.step, &out.m, &scn.disturbance.at(t)).unwrap();
         ctrl.advance(&out, scn.step).unwrap();
         acc += out.m.x;
     }
@@ -59,23 +61,18 @@ fn bare_loop(scn: &Scenario) -> f64 {
 
 /// Runs a built master over the scenario; returns the master so that dropping it (unloading the FMUs)
 /// happens outside the timed region when the caller wants that.
-fn run_master(mut m: Master, scn: &CosimScenario) -> (Master, usize) {
-    let command = scn.command_signals();
-    let disturbance = scn.disturbance().unwrap();
-    let rec = m
-        .run(
-            0.0,
-            scn.step(),
-            scn.n_steps(),
-            externals(&command, &disturbance),
-            |_| {},
-        )
-        .unwrap();
+fn run_master(mut m: LoopWiring, scn: &Scenario) -> (LoopWiring, usize) {
+    let rec = m.run(scn, 1.0, |_| {}).unwrap();
     (m, rec.rows())
 }
 
-fn master(scn: &CosimScenario, dir: &Path) -> Master {
-    build_master(scn, dir, GainUnitsSpec::Rad).unwrap()
+fn master(scn: &Scenario, dir: &Path) -> LoopWiring {
+    build_master(
+        scn,
+        &dir.join("QuadrotorAttitude.fmu"),
+        &dir.join("UsdeSmcController.fmu"),
+    )
+    .unwrap()
 }
 
 fn closed_loop_benches(c: &mut Criterion) {
@@ -126,7 +123,7 @@ fn fmu_step_benches(c: &mut Criterion, dir: &Path, lib: &Scenario) {
     };
     let cmd = command_at(&lib.command, 0.0);
     let out = ctrl.output(&plant.state, &cmd).unwrap();
-    let d = value_at(&lib.disturbance, 0.0);
+    let d = lib.disturbance.at(0.0);
 
     // Controller: set 15 inputs, get 3 torques, doStep — what the master does each step.
     let mut s = Slave::load(&dir.join("UsdeSmcController.fmu"), "controller").unwrap();
@@ -223,7 +220,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// Interleaved medians: the ratio of the issue, measured in this run.
-fn summary(dir: &Path, cosim: &CosimScenario, lib: &Scenario) {
+fn summary(dir: &Path, cosim: &Scenario, lib: &Scenario) {
     const ROUNDS: usize = 15;
     let n = lib.n_steps() as f64;
     let (mut bare, mut traced, mut fmu_run, mut fmu_whole, mut load) = (vec![], vec![], vec![], vec![], vec![]);

@@ -10,7 +10,7 @@ use std::time::Duration;
 use criterion::{criterion_group, Criterion, Throughput};
 use quadrotor_fmu::model::closed_loop::{self, Scenario};
 use quadrotor_fmu::model::plant::AttitudePlant;
-use quadrotor_fmu::model::reference::{command_at, value_at};
+use quadrotor_fmu::model::reference::command_at;
 use quadrotor_fmu::model::smc::{GainUnits, UsdeSmc};
 
 /// The plant, controller and scenario after 10 s of the paper run.
@@ -21,7 +21,7 @@ fn mid_run() -> (Scenario, AttitudePlant, UsdeSmc) {
     for n in 0..10_000 {
         let t = n as f64 * scn.step;
         let out = ctrl.output(&plant.state, &command_at(&scn.command, t)).unwrap();
-        plant.step(scn.step, &out.m, &value_at(&scn.disturbance, t)).unwrap();
+        plant.step(scn.step, &out.m, &scn.disturbance.at(t)).unwrap();
         ctrl.advance(&out, scn.step).unwrap();
     }
     scn.duration = 10.0;
@@ -32,7 +32,7 @@ fn steps(c: &mut Criterion) {
     let (scn, plant, ctrl) = mid_run();
     let t = scn.duration;
     let cmd = command_at(&scn.command, t);
-    let d = value_at(&scn.disturbance, t);
+    let d = scn.disturbance.at(t);
     let out = ctrl.output(&plant.state, &cmd).unwrap();
 
     let mut g = c.benchmark_group("step");
@@ -79,7 +79,7 @@ fn steps(c: &mut Criterion) {
 fn profile(what: &str, n: usize) {
     let (scn, plant, ctrl) = mid_run();
     let cmd = command_at(&scn.command, scn.duration);
-    let d = value_at(&scn.disturbance, scn.duration);
+    let d = scn.disturbance.at(scn.duration);
     let out = ctrl.output(&plant.state, &cmd).unwrap();
     match what {
         "controller" => {

@@ -8,12 +8,11 @@ use std::time::{Instant, SystemTime};
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use plotters::style::RGBColor;
-
-use quadrotor_fmu::cosim::output::{plot, write_csv, Panel, Series};
+use quadrotor_fmu::cosim::output::{plot, write_csv, Panel, Series, BLUE, GREEN, RED};
 use quadrotor_fmu::cosim::run::{run, RunResult};
-use quadrotor_fmu::cosim::scenario::{GainUnitsSpec, Scenario};
+use quadrotor_fmu::cosim::scenario::ScenarioFile;
 use quadrotor_fmu::model::metrics::format_table2;
+use quadrotor_fmu::model::smc::GainUnits;
 
 #[derive(Parser)]
 #[command(
@@ -32,7 +31,7 @@ struct Cli {
     out: PathBuf,
     /// Gain-unit convention(s) to run, overriding the scenario's list.
     #[arg(long, value_parser = parse_units)]
-    units: Vec<GainUnitsSpec>,
+    units: Vec<GainUnits>,
     /// Turn on the scenario's measurement noise.
     #[arg(long)]
     noise: bool,
@@ -44,12 +43,8 @@ struct Cli {
     no_build: bool,
 }
 
-fn parse_units(s: &str) -> Result<GainUnitsSpec, String> {
-    match s {
-        "rad" => Ok(GainUnitsSpec::Rad),
-        "deg" => Ok(GainUnitsSpec::Deg),
-        _ => Err(format!("{s:?}: expected rad or deg")),
-    }
+fn parse_units(s: &str) -> Result<GainUnits, String> {
+    GainUnits::parse(s)
 }
 
 /// Newest modification time of the files the FMUs are built from.
@@ -103,17 +98,14 @@ fn ensure_fmus(fmu_dir: &Path) -> Result<(), String> {
     }
 }
 
-const BLUE: RGBColor = RGBColor(31, 119, 180);
-const RED: RGBColor = RGBColor(214, 39, 40);
-const GREEN: RGBColor = RGBColor(44, 160, 44);
-
 fn col(r: &RunResult, name: &str) -> Vec<f64> {
     r.recording.column(name).unwrap_or_default()
 }
 
-fn write_outputs(dir: &Path, scn: &Scenario, r: &RunResult, plots: bool) -> Result<(), String> {
-    let label = r.units.label();
-    let g: [Vec<f64>; 3] = std::array::from_fn(|i| r.g_true.iter().map(|g| g[i]).collect());
+fn write_outputs(dir: &Path, r: &RunResult, plots: bool) -> Result<(), String> {
+    let (scn, label) = (&r.scenario, r.units().label());
+    let g_true = r.g_true().map_err(|e| e.to_string())?;
+    let g: [Vec<f64>; 3] = std::array::from_fn(|i| g_true.iter().map(|g| g[i]).collect());
     let extra = [("G_1", g[0].clone()), ("G_2", g[1].clone()), ("G_3", g[2].clone())];
     let csv = dir.join(format!("{}-{label}.csv", scn.name));
     write_csv(&csv, &r.recording, &extra).map_err(|e| e.to_string())?;
@@ -210,18 +202,16 @@ fn write_outputs(dir: &Path, scn: &Scenario, r: &RunResult, plots: bool) -> Resu
 }
 
 fn main_inner(cli: Cli) -> Result<(), String> {
-    let mut scn = Scenario::load(&cli.scenario).map_err(|e| e.to_string())?;
+    let mut file = ScenarioFile::load(&cli.scenario).map_err(|e| e.to_string())?;
     if cli.noise {
-        match scn.noise.as_mut() {
-            Some(n) => n.enabled = true,
-            None => return Err(format!("{} has no [noise] section", cli.scenario.display())),
-        }
+        file.enable_noise().map_err(|e| e.to_string())?;
     }
+    let scn = &file.scenario;
     if !cli.no_build {
         ensure_fmus(&cli.fmu_dir)?;
     }
     let units = if cli.units.is_empty() {
-        scn.gain_units.clone()
+        file.gain_units.clone()
     } else {
         cli.units.clone()
     };
@@ -237,7 +227,7 @@ fn main_inner(cli: Cli) -> Result<(), String> {
                 .progress_chars("=> "),
         );
         let started = Instant::now();
-        let r = run(&scn, &cli.fmu_dir, u, |k| {
+        let r = run(&file, &cli.fmu_dir, u, |k| {
             if k % 1000 == 0 || k == n {
                 bar.set_position(k as u64);
             }
@@ -253,7 +243,7 @@ fn main_inner(cli: Cli) -> Result<(), String> {
         );
         results.push(r);
     }
-    let labels: Vec<String> = results.iter().map(|r| format!("FMU ({})", r.units.label())).collect();
+    let labels: Vec<String> = results.iter().map(|r| format!("FMU ({})", r.units().label())).collect();
     let runs: Vec<(&str, _)> = labels
         .iter()
         .map(String::as_str)
@@ -269,7 +259,7 @@ fn main_inner(cli: Cli) -> Result<(), String> {
             }
         };
     for r in &results {
-        write_outputs(&dir, &scn, r, plots)?;
+        write_outputs(&dir, r, plots)?;
     }
     Ok(())
 }

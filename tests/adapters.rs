@@ -6,7 +6,7 @@ use quadrotor_fmu::fmi2::instance::{fresh_model, RuntimeState};
 use quadrotor_fmu::fmi2::model::{Access, CoSimModel};
 use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
 use quadrotor_fmu::model::closed_loop::{run, Scenario};
-use quadrotor_fmu::model::reference::{command_at, value_at};
+use quadrotor_fmu::model::reference::command_at;
 use quadrotor_fmu::model::smc::GainUnits;
 
 /// What the runtime does on instantiation: Default, then every start value through its setter.
@@ -76,7 +76,7 @@ fn adapters_reproduce_the_library_closed_loop_bit_for_bit() {
                 set_real(&mut ctrl, REFS_DDOT[i], cmd.x_d_ddot[i]);
             }
             ctrl.update_outputs().unwrap();
-            let d = value_at(&scn.disturbance, t);
+            let d = scn.disturbance.at(t);
             for (i, axis) in ["x", "y", "z"].iter().enumerate() {
                 let m = get_real(&ctrl, &format!("M_{axis}"));
                 assert_eq!(m, sample.control.m[i], "{units:?} t={t} M_{axis}");

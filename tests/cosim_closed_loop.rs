@@ -3,9 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
-use quadrotor_fmu::cosim::run::run;
-use quadrotor_fmu::cosim::scenario::{GainUnitsSpec, Scenario};
-use quadrotor_fmu::model::closed_loop::{self, Scenario as LibScenario};
+use quadrotor_fmu::cosim::run::{run, RunResult};
+use quadrotor_fmu::cosim::scenario::validate::parse;
+use quadrotor_fmu::cosim::scenario::ScenarioFile;
+use quadrotor_fmu::model::closed_loop::{self, MeasurementNoise, Scenario as LibScenario, Trace};
 use quadrotor_fmu::model::smc::GainUnits;
 
 fn root() -> PathBuf {
@@ -24,63 +25,75 @@ fn fmu_dir() -> PathBuf {
     dir
 }
 
-fn scenario(name: &str) -> Scenario {
-    Scenario::load(&root().join("scenarios").join(name)).expect("scenario loads")
+fn scenario(name: &str) -> ScenarioFile {
+    ScenarioFile::load(&root().join("scenarios").join(name)).expect("scenario loads")
+}
+
+/// The largest difference between an FMU run and a library run over the states, M, Ĝ, s, e and τ.
+fn worst_difference(fmu: &RunResult, lib: &Trace) -> f64 {
+    assert_eq!(fmu.recording.rows(), lib.samples.len());
+    let names = [
+        "phi", "theta", "psi", "p", "q", "r", "M_x", "M_y", "M_z", "G_hat_1", "G_hat_2", "G_hat_3", "s_1", "s_2",
+        "s_3", "e_1", "e_2", "e_3", "tau_1", "tau_2", "tau_3",
+    ];
+    let cols: Vec<Vec<f64>> = names.iter().map(|c| fmu.recording.column(c).unwrap()).collect();
+    let mut worst: f64 = 0.0;
+    for (n, s) in lib.samples.iter().enumerate() {
+        let c = &s.control;
+        let expected = [s.state.attitude, s.state.omega, c.m, c.g_hat, c.s, c.e, c.tau];
+        for (k, col) in cols.iter().enumerate() {
+            worst = worst.max((col[n] - expected[k / 3][k % 3]).abs());
+        }
+    }
+    worst
 }
 
 /// The FMI path adds no error: the Rust master's closed loop equals the library closed loop to 1e-12.
 #[test]
 fn fmu_closed_loop_equals_library_closed_loop() {
     let mut scn = scenario("paper-simulation.toml");
-    scn.set_duration(20.0);
-    for (spec, units) in [
-        (GainUnitsSpec::Rad, GainUnits::Rad),
-        (GainUnitsSpec::Deg, GainUnits::Deg),
-    ] {
-        let fmu = run(&scn, &fmu_dir(), spec, |_| {}).expect("FMU run");
+    scn.scenario.duration = 20.0;
+    for units in GainUnits::ALL {
+        let fmu = run(&scn, &fmu_dir(), units, |_| {}).expect("FMU run");
         let mut lib_scn = LibScenario::paper_simulation(units);
         lib_scn.duration = 20.0;
         let lib = closed_loop::run(&lib_scn).expect("library run");
-        assert_eq!(fmu.recording.rows(), lib.samples.len());
-        let cols: Vec<Vec<f64>> = [
-            "phi", "theta", "psi", "p", "q", "r", "M_x", "M_y", "M_z", "G_hat_1", "G_hat_2", "G_hat_3", "s_1", "e_2",
-            "tau_3",
-        ]
-        .iter()
-        .map(|c| fmu.recording.column(c).unwrap())
-        .collect();
-        let mut worst: f64 = 0.0;
-        for (n, s) in lib.samples.iter().enumerate() {
-            let expected = [
-                s.state.attitude.x,
-                s.state.attitude.y,
-                s.state.attitude.z,
-                s.state.omega.x,
-                s.state.omega.y,
-                s.state.omega.z,
-                s.control.m.x,
-                s.control.m.y,
-                s.control.m.z,
-                s.control.g_hat.x,
-                s.control.g_hat.y,
-                s.control.g_hat.z,
-                s.control.s.x,
-                s.control.e.y,
-                s.control.tau.z,
-            ];
-            for (c, e) in cols.iter().zip(expected) {
-                worst = worst.max((c[n] - e).abs());
-            }
-        }
-        assert!(worst <= 1e-12, "{spec:?}: FMU vs library differ by up to {worst:e}");
+        let worst = worst_difference(&fmu, &lib);
+        assert!(worst <= 1e-12, "{units:?}: FMU vs library differ by up to {worst:e}");
         // The true lumped disturbance recomputed from the FMU recording matches the library's.
         let g_err = fmu
-            .g_true
+            .g_true()
+            .unwrap()
             .iter()
             .zip(&lib.samples)
-            .map(|(g, s)| (g[1] - s.g.y).abs())
+            .map(|(g, s)| (g - s.g).abs().max())
             .fold(0.0, f64::max);
         assert!(g_err < 1e-9, "G differs by {g_err:e}");
+    }
+}
+
+/// With IMU noise on, both paths draw the same numbers (one generator, one draw order), so the FMU
+/// run still equals the library run of the same typed scenario to 1e-12 — and the noise is really on.
+#[test]
+fn noisy_fmu_closed_loop_equals_noisy_library_closed_loop() {
+    for name in ["paper-simulation.toml", "paper-experiment.toml"] {
+        let mut file = scenario(name);
+        file.declared_noise.get_or_insert(MeasurementNoise {
+            seed: 11,
+            attitude_std: 0.1f64.to_radians(),
+            rate_std: 0.2f64.to_radians(),
+        });
+        file.enable_noise().unwrap();
+        file.scenario.duration = 10.0;
+        for units in GainUnits::ALL {
+            let fmu = run(&file, &fmu_dir(), units, |_| {}).expect("noisy FMU run");
+            let lib = closed_loop::run(&file.with_units(units)).expect("noisy library run");
+            let worst = worst_difference(&fmu, &lib);
+            eprintln!("{name} ({units:?}), noise on: FMU vs library differ by up to {worst:e}");
+            assert!(worst <= 1e-12, "{name} {units:?}: noisy FMU vs library differ by up to {worst:e}");
+            let noise = lib.samples.iter().map(|s| (s.measured.omega - s.state.omega).abs().max()).fold(0.0, f64::max);
+            assert!(noise > 1e-3, "{name}: the measurement noise is off (largest |Ω̃ − Ω| = {noise:e})");
+        }
     }
 }
 
@@ -88,8 +101,8 @@ fn fmu_closed_loop_equals_library_closed_loop() {
 #[test]
 fn experiment_scenario_converges_and_stays_within_1_5_deg() {
     let scn = scenario("paper-experiment.toml");
-    assert_eq!(scn.step(), 0.004);
-    for units in [GainUnitsSpec::Rad, GainUnitsSpec::Deg] {
+    assert_eq!(scn.scenario.step, 0.004);
+    for units in GainUnits::ALL {
         let r = run(&scn, &fmu_dir(), units, |_| {}).expect("experiment runs");
         let t = r.recording.column("time").unwrap();
         for e_name in ["e_1", "e_2", "e_3"] {
@@ -109,13 +122,13 @@ fn experiment_scenario_converges_and_stays_within_1_5_deg() {
 #[test]
 fn noisy_experiment_is_reproducible() {
     let mut scn = scenario("paper-experiment.toml");
-    scn.noise.as_mut().unwrap().enabled = true;
-    scn.set_duration(5.0);
-    let a = run(&scn, &fmu_dir(), GainUnitsSpec::Rad, |_| {}).unwrap();
-    let b = run(&scn, &fmu_dir(), GainUnitsSpec::Rad, |_| {}).unwrap();
+    scn.enable_noise().unwrap();
+    scn.scenario.duration = 5.0;
+    let a = run(&scn, &fmu_dir(), GainUnits::Rad, |_| {}).unwrap();
+    let b = run(&scn, &fmu_dir(), GainUnits::Rad, |_| {}).unwrap();
     assert_eq!(a.recording.data, b.recording.data);
-    scn.noise.as_mut().unwrap().seed += 1;
-    let c = run(&scn, &fmu_dir(), GainUnitsSpec::Rad, |_| {}).unwrap();
+    scn.scenario.noise.as_mut().unwrap().seed += 1;
+    let c = run(&scn, &fmu_dir(), GainUnits::Rad, |_| {}).unwrap();
     assert_ne!(a.recording.data, c.recording.data);
 }
 
@@ -123,21 +136,21 @@ fn noisy_experiment_is_reproducible() {
 fn bad_scenario_files_name_file_line_and_field() {
     let path = Path::new("bad.toml");
     let good = std::fs::read_to_string(root().join("scenarios/paper-simulation.toml")).unwrap();
-    let err = Scenario::parse(&good.replace("step = 0.001", "step = -1.0"), path)
+    let err = parse(&good.replace("step = 0.001", "step = -1.0"), path)
         .unwrap_err()
         .to_string();
     assert!(
         err.contains("bad.toml") && err.contains("line 5") && err.contains("step"),
         "{err}"
     );
-    let err = Scenario::parse(&good.replace("duration = 60.0", "duraton = 60.0"), path)
+    let err = parse(&good.replace("duration = 60.0", "duraton = 60.0"), path)
         .unwrap_err()
         .to_string();
     assert!(
         err.contains("bad.toml") && err.contains("line 4") && err.contains("duraton"),
         "{err}"
     );
-    let err = Scenario::parse(
+    let err = parse(
         &good.replace(
             "kind = \"sine\", amplitude = 10.0",
             "kind = \"sinus\", amplitude = 10.0",
@@ -183,9 +196,9 @@ fn baselines_selected_in_the_fmu_equal_the_library() {
         ControllerKind::Indi,
     ] {
         let mut scn = scenario("paper-simulation.toml");
-        scn.set_duration(5.0);
-        scn.controller.insert("controller".into(), kind.code() as f64);
-        let fmu = run(&scn, &fmu_dir(), GainUnitsSpec::Rad, |_| {}).expect("FMU run");
+        scn.scenario.duration = 5.0;
+        scn.scenario.controller_kind = kind;
+        let fmu = run(&scn, &fmu_dir(), GainUnits::Rad, |_| {}).expect("FMU run");
         let mut lib_scn = LibScenario::paper_simulation(GainUnits::Rad);
         lib_scn.duration = 5.0;
         lib_scn.controller_kind = kind;

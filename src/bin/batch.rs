@@ -17,7 +17,8 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use quadrotor_fmu::cosim::batch::{run_batch, write_rows, Design, Grid};
-use quadrotor_fmu::cosim::scenario::{GainUnitsSpec, Scenario};
+use quadrotor_fmu::cosim::scenario::ScenarioFile;
+use quadrotor_fmu::model::smc::GainUnits;
 
 #[derive(Parser)]
 #[command(about = "Parameter sweeps and seeded Monte Carlo runs of a scenario through the FMUs, in parallel")]
@@ -100,16 +101,15 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: Cli) -> Result<(), String> {
-    let mut scn = Scenario::load(&cli.scenario).map_err(|e| e.to_string())?;
+    let mut file = ScenarioFile::load(&cli.scenario).map_err(|e| e.to_string())?;
     if let Some(d) = cli.duration {
-        scn.set_duration(d);
+        file.scenario.duration = d;
     }
     let units = match cli.gain_units.as_deref() {
-        None => scn.gain_units.first().copied().unwrap_or(GainUnitsSpec::Rad),
-        Some("rad") => GainUnitsSpec::Rad,
-        Some("deg") => GainUnitsSpec::Deg,
-        Some(other) => return Err(format!("--gain-units {other:?}: expected rad or deg")),
+        None => file.gain_units[0],
+        Some(s) => GainUnits::parse(s).map_err(|e| format!("--gain-units {e}"))?,
     };
+    let scn = &file.scenario;
     if let Some(t) = cli.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(t)
@@ -159,11 +159,11 @@ fn run(cli: Cli) -> Result<(), String> {
     bar.set_message(format!(
         "{} ({} s, gains in {})",
         scn.name,
-        scn.duration(),
+        scn.duration,
         units.label()
     ));
     let start = Instant::now();
-    let rows = run_batch(&scn, &fmu_dir, units, &specs, || bar.inc(1));
+    let rows = run_batch(&file, &fmu_dir, units, &specs, || bar.inc(1));
     let wall = start.elapsed().as_secs_f64();
     bar.finish();
     if let Some(dir) = cli.out.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -178,11 +178,11 @@ fn run(cli: Cli) -> Result<(), String> {
         "{} runs ({} failed) of {} s in {:.2} s on {} threads: {:.1} runs/s ({:.0}x real time); median run {:.1} ms; wrote {}",
         rows.len(),
         failed,
-        scn.duration(),
+        scn.duration,
         wall,
         rayon::current_num_threads(),
         rows.len() as f64 / wall,
-        rows.len() as f64 * scn.duration() / wall,
+        rows.len() as f64 * scn.duration / wall,
         median * 1e3,
         cli.out.display()
     );

@@ -16,12 +16,11 @@ use std::time::Instant;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
-use super::scenario::{build_master, externals, GainUnitsSpec, Scenario, PLANT};
+use super::run::run_scenario;
+use super::scenario::ScenarioFile;
 use super::CosimError;
-use crate::model::metrics::{axis_metrics, AxisMetrics};
-
-/// Plant inertia defaults of the `QuadrotorAttitude` FMU (I* + ΔI), used when the scenario sets none.
-const DEFAULT_INERTIA: [(&str, f64); 3] = [("I_xx", 0.262), ("I_yy", 0.178), ("I_zz", 0.486)];
+use crate::model::metrics::AxisMetrics;
+use crate::model::smc::GainUnits;
 
 /// An even grid of `n` points from `lo` to `hi` (just `lo` when n = 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -115,17 +114,18 @@ pub struct RunSummary {
     pub wall: f64,
 }
 
-/// Runs `spec` of `scn` through the FMUs in `fmu_dir` and reduces it to Table 2's metrics.
-pub fn run_one(scn: &Scenario, fmu_dir: &Path, units: GainUnitsSpec, spec: &RunSpec) -> RunSummary {
+/// Runs `spec` of `file` through the FMUs in `fmu_dir` and reduces it to Table 2's metrics.
+pub fn run_one(file: &ScenarioFile, fmu_dir: &Path, units: GainUnits, spec: &RunSpec) -> RunSummary {
     let start = Instant::now();
-    let mut scn = scn.clone();
-    let mut inertia = [0.0; 3];
-    for (k, (name, default)) in DEFAULT_INERTIA.iter().enumerate() {
-        let base = scn.plant.get(*name).copied().unwrap_or(*default);
-        inertia[k] = base * spec.inertia_scale[k];
-        scn.plant.insert((*name).into(), inertia[k]);
+    let mut scn = file.with_units(units);
+    for k in 0..3 {
+        scn.plant_inertia[(k, k)] *= spec.inertia_scale[k];
     }
-    let metrics = metrics_of(&scn, fmu_dir, units, spec.disturbance_scale).map_err(|e| e.to_string());
+    let inertia = std::array::from_fn(|k| scn.plant_inertia[(k, k)]);
+    let (plant, controller) = file.fmu_paths(fmu_dir);
+    let metrics = run_scenario(&scn, (&plant, &controller), spec.disturbance_scale, |_| {})
+        .map(|r| r.metrics)
+        .map_err(|e| e.to_string());
     RunSummary {
         spec: *spec,
         inertia,
@@ -134,46 +134,19 @@ pub fn run_one(scn: &Scenario, fmu_dir: &Path, units: GainUnitsSpec, spec: &RunS
     }
 }
 
-fn metrics_of(
-    scn: &Scenario,
-    fmu_dir: &Path,
-    units: GainUnitsSpec,
-    d_scale: f64,
-) -> Result<[AxisMetrics; 3], CosimError> {
-    let mut master = build_master(scn, fmu_dir, units)?;
-    debug_assert!(master.slave_mut(PLANT).is_ok());
-    let command = scn.command_signals();
-    let disturbance = scn.disturbance()?;
-    let mut ext = externals(&command, &disturbance);
-    // External signals of build_master: 9 command values, then D_x, D_y, D_z.
-    let scaled = |t: f64, out: &mut [f64]| {
-        ext(t, out);
-        out[9..12].iter_mut().for_each(|d| *d *= d_scale);
-    };
-    let rec = master.run(0.0, scn.step(), scn.n_steps(), scaled, |_| {})?;
-    let col = |name: &str| {
-        rec.column(name)
-            .ok_or_else(|| CosimError::Wiring(format!("column {name} not recorded")))
-    };
-    let t = col("time")?;
-    let e = [col("e_1")?, col("e_2")?, col("e_3")?];
-    let m = [col("M_x")?, col("M_y")?, col("M_z")?];
-    Ok(std::array::from_fn(|i| axis_metrics(&t, &e[i], &m[i], scn.step())))
-}
-
 /// Runs every spec in parallel on rayon's global pool; `done()` after each run. Rows come back in
 /// `specs` order.
 pub fn run_batch(
-    scn: &Scenario,
+    file: &ScenarioFile,
     fmu_dir: &Path,
-    units: GainUnitsSpec,
+    units: GainUnits,
     specs: &[RunSpec],
     done: impl Fn() + Sync,
 ) -> Vec<RunSummary> {
     specs
         .par_iter()
         .map(|spec| {
-            let r = run_one(scn, fmu_dir, units, spec);
+            let r = run_one(file, fmu_dir, units, spec);
             done();
             r
         })

@@ -10,11 +10,9 @@
 
 use std::collections::HashMap;
 
-use rand::SeedableRng;
-use rand_distr::{Distribution, Normal};
-
 use super::slave::Slave;
 use super::CosimError;
+use crate::model::noise::Gaussian;
 
 /// Where a connected input gets its value.
 #[derive(Debug, Clone, Copy)]
@@ -30,7 +28,7 @@ struct Link {
     source: Source,
     slave: usize,
     vr: u32,
-    /// Standard deviation of additive Gaussian noise on this connection (0 = none).
+    /// Standard deviation of additive Gaussian noise on this connection (0 = none, no draw).
     noise_std: f64,
 }
 
@@ -68,7 +66,9 @@ pub struct Master {
     reads: Vec<(usize, u32)>,
     columns: Vec<(String, usize)>,
     externals: Vec<String>,
-    rng: Option<rand::rngs::StdRng>,
+    /// The noise of noisy connections: one draw per noisy input per step, in the order the inputs
+    /// were connected (see [`crate::model::noise`]).
+    noise: Option<Gaussian>,
 }
 
 impl Master {
@@ -166,9 +166,9 @@ impl Master {
         Ok(())
     }
 
-    /// Seeds the noise generator of noisy connections.
+    /// Seeds the noise generator of noisy connections (seed 0 if never called).
     pub fn seed(&mut self, seed: u64) {
-        self.rng = Some(rand::rngs::StdRng::seed_from_u64(seed));
+        self.noise = Some(Gaussian::new(seed));
     }
 
     /// Sets up, initialises and runs all slaves for `n_steps` steps of `h` from `t0`.
@@ -201,15 +201,12 @@ impl Master {
             data: Vec::with_capacity(width * n_steps),
         };
         let recorded: Vec<usize> = self.columns.iter().map(|(_, slot)| *slot).collect();
-        let mut noise = Noise {
-            rng: &mut self.rng,
-            unit: Normal::new(0.0, 1.0).expect("unit normal"),
-        };
+        let noise = self.noise.get_or_insert_with(|| Gaussian::new(0));
         for n in 0..n_steps {
             let t = t0 + n as f64 * h;
             externals(t, &mut ext);
             for (slave, sp) in self.slaves.iter_mut().zip(&mut plan.slaves) {
-                sp.early.apply(slave, &ext, &cache, &mut noise, t)?;
+                sp.early.apply(slave, &ext, &cache, noise, t)?;
                 if !sp.read_vrs.is_empty() {
                     slave.get_real(&sp.read_vrs, &mut sp.got, t)?;
                 }
@@ -218,7 +215,7 @@ impl Master {
                 }
             }
             for (slave, sp) in self.slaves.iter_mut().zip(&mut plan.slaves) {
-                sp.late.apply(slave, &ext, &cache, &mut noise, t)?;
+                sp.late.apply(slave, &ext, &cache, noise, t)?;
             }
             rec.data.push(t);
             rec.data.extend(recorded.iter().map(|slot| cache[*slot]));
@@ -231,19 +228,6 @@ impl Master {
             s.terminate()?;
         }
         Ok(rec)
-    }
-}
-
-/// The seeded Gaussian noise of noisy connections.
-struct Noise<'a> {
-    rng: &'a mut Option<rand::rngs::StdRng>,
-    unit: Normal<f64>,
-}
-
-impl Noise<'_> {
-    fn sample(&mut self, std: f64) -> f64 {
-        let rng = self.rng.get_or_insert_with(|| rand::rngs::StdRng::seed_from_u64(0));
-        std * self.unit.sample(rng)
     }
 }
 
@@ -273,20 +257,18 @@ impl InputGroup {
         slave: &mut Slave,
         ext: &[f64],
         cache: &[f64],
-        noise: &mut Noise,
+        noise: &mut Gaussian,
         t: f64,
     ) -> Result<(), CosimError> {
         if self.vrs.is_empty() {
             return Ok(());
         }
         for (v, &(source, noise_std)) in self.values.iter_mut().zip(&self.sources) {
-            *v = match source {
+            let x = match source {
                 Source::Output { slot, .. } => cache[slot],
                 Source::External(i) => ext[i],
             };
-            if noise_std > 0.0 {
-                *v += noise.sample(noise_std);
-            }
+            *v = noise.add_to(x, noise_std);
         }
         slave.set_real(&self.vrs, &self.values, t)
     }

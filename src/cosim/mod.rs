@@ -2,7 +2,8 @@
 //!
 //! - [`slave`]: one loaded `.fmu` instance, with its variables looked up by name.
 //! - [`master`]: slaves wired output → input by name, external signals, the canonical fixed-step loop.
-//! - [`scenario`]: scenario files (TOML) and how they become a master for our two FMUs.
+//! - [`scenario`]: scenario files (TOML) → the model's typed scenario → a master wired for our two FMUs.
+//! - [`run`]: one run through the FMUs and Table 2's indices of it.
 //! - [`output`]: CSV time series and PNG plots of a run.
 //! - [`batch`]: parameter sweeps and seeded Monte Carlo runs in parallel (rayon), one metrics row per run.
 //!

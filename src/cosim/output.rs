@@ -11,6 +11,19 @@ use plotters::style::{register_font, FontStyle};
 use super::master::Recording;
 use super::CosimError;
 
+/// The plots' colours (matplotlib's first four and two more), in the order series are drawn.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(127, 127, 127),
+];
+pub const BLUE: RGBColor = PALETTE[0];
+pub const RED: RGBColor = PALETTE[1];
+pub const GREEN: RGBColor = PALETTE[2];
+
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> CosimError + '_ {
     move |source| CosimError::Io {
         path: path.display().to_string(),

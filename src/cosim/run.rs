@@ -1,115 +1,98 @@
-//! Runs a scenario through the FMUs and derives what the main command reports.
+//! Runs a scenario through the FMUs and derives what the main command, batch runs and the tests report.
 
 use std::path::Path;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use super::master::Recording;
-use super::scenario::{build_master, externals, GainUnitsSpec, Scenario, CONTROLLER, PLANT};
+use super::scenario::{build_master, ScenarioFile};
 use super::CosimError;
 use crate::model::metrics::{axis_metrics, AxisMetrics};
 use crate::model::plant::{AttitudePlant, AttitudeState};
+use crate::model::scenario::Scenario;
+use crate::model::smc::GainUnits;
 
-/// One run of a scenario for one gain-unit convention.
+/// One run of a scenario through the FMUs.
 pub struct RunResult {
-    pub units: GainUnitsSpec,
+    /// The scenario as run (gain units, noise, inertia included).
+    pub scenario: Scenario,
     pub recording: Recording,
     pub metrics: [AxisMetrics; 3],
-    /// The true lumped disturbance G of eq. (2) at each sample (from the recorded states, M and D),
-    /// for comparison with the USDE's Ĝ.
-    pub g_true: Vec<[f64; 3]>,
 }
 
-/// Runs `scn` with gain units `units` through the FMUs in `fmu_dir`; `progress(n)` after each step.
-pub fn run(
+impl RunResult {
+    pub fn units(&self) -> GainUnits {
+        self.scenario.controller.units
+    }
+
+    /// The true lumped disturbance G of eq. (2) at each sample (from the recorded states, M and D and
+    /// the scenario's inertias), for comparison with the USDE's Ĝ.
+    pub fn g_true(&self) -> Result<Vec<Vector3<f64>>, CosimError> {
+        let cols = |names: [&str; 3]| -> Result<[Vec<f64>; 3], CosimError> {
+            let mut out: [Vec<f64>; 3] = Default::default();
+            for (o, n) in out.iter_mut().zip(names) {
+                *o = column(&self.recording, n)?;
+            }
+            Ok(out)
+        };
+        let (att, rates) = (cols(["phi", "theta", "psi"])?, cols(["p", "q", "r"])?);
+        let (m, d) = (cols(["M_x", "M_y", "M_z"])?, cols(["D_x", "D_y", "D_z"])?);
+        let scn = &self.scenario;
+        let mut plant = AttitudePlant::new(scn.plant_inertia, AttitudeState::default(), scn.plant_max_substep)
+            .map_err(|e| CosimError::Wiring(e.to_string()))?;
+        let at = |c: &[Vec<f64>; 3], n: usize| Vector3::new(c[0][n], c[1][n], c[2][n]);
+        Ok((0..self.recording.rows())
+            .map(|n| {
+                plant.state = AttitudeState {
+                    attitude: at(&att, n),
+                    omega: at(&rates, n),
+                };
+                plant
+                    .lumped_disturbance(&at(&m, n), &at(&d, n), &scn.controller.inertia_nominal)
+                    .unwrap_or(Vector3::repeat(f64::NAN))
+            })
+            .collect())
+    }
+}
+
+/// The recorded column `name`.
+pub fn column(rec: &Recording, name: &str) -> Result<Vec<f64>, CosimError> {
+    rec.column(name)
+        .ok_or_else(|| CosimError::Wiring(format!("column {name} not recorded")))
+}
+
+/// Table 2's indices of a recording with sample step `step`.
+pub fn recording_metrics(rec: &Recording, step: f64) -> Result<[AxisMetrics; 3], CosimError> {
+    let t = column(rec, "time")?;
+    let e = [column(rec, "e_1")?, column(rec, "e_2")?, column(rec, "e_3")?];
+    let m = [column(rec, "M_x")?, column(rec, "M_y")?, column(rec, "M_z")?];
+    Ok(std::array::from_fn(|i| axis_metrics(&t, &e[i], &m[i], step)))
+}
+
+/// Runs `scn` through the given FMUs with D scaled by `d_scale`; `progress(n)` after each step.
+pub fn run_scenario(
     scn: &Scenario,
-    fmu_dir: &Path,
-    units: GainUnitsSpec,
+    (plant_fmu, controller_fmu): (&Path, &Path),
+    d_scale: f64,
     progress: impl FnMut(usize),
 ) -> Result<RunResult, CosimError> {
-    let mut master = build_master(scn, fmu_dir, units)?;
-    let command = scn.command_signals();
-    let disturbance = scn.disturbance()?;
-    let recording = master.run(
-        0.0,
-        scn.step(),
-        scn.n_steps(),
-        externals(&command, &disturbance),
-        progress,
-    )?;
-    let col = |name: &str| {
-        recording
-            .column(name)
-            .ok_or_else(|| CosimError::Wiring(format!("column {name} not recorded")))
-    };
-    let t = col("time")?;
-    let metrics = {
-        let e = [col("e_1")?, col("e_2")?, col("e_3")?];
-        let m = [col("M_x")?, col("M_y")?, col("M_z")?];
-        std::array::from_fn(|i| axis_metrics(&t, &e[i], &m[i], scn.step()))
-    };
-    // Inertias as set (or the FMUs' defaults) for the post-hoc G of eq. (2).
-    let param = |m: &mut super::master::Master, inst: &str, name: &str, set: Option<f64>| -> Result<f64, CosimError> {
-        match set {
-            Some(v) => Ok(v),
-            None => m
-                .slave_mut(inst)?
-                .var(name)?
-                .start
-                .ok_or_else(|| CosimError::Wiring(format!("{inst}.{name} has no start value"))),
-        }
-    };
-    let plant_params = scn.plant_parameters();
-    let mut inertia = [0.0; 6];
-    for (k, name) in ["I_xx", "I_yy", "I_zz", "I_xy", "I_xz", "I_yz"].iter().enumerate() {
-        inertia[k] = param(&mut master, PLANT, name, plant_params.get(*name).copied())?;
-    }
-    let mut nominal = [0.0; 3];
-    for (k, name) in ["I_xx_nom", "I_yy_nom", "I_zz_nom"].iter().enumerate() {
-        nominal[k] = param(&mut master, CONTROLLER, name, scn.controller.get(*name).copied())?;
-    }
-    let g_true = lumped_disturbance(&recording, inertia, nominal)?;
+    let mut wiring = build_master(scn, plant_fmu, controller_fmu)?;
+    let recording = wiring.run(scn, d_scale, progress)?;
+    let metrics = recording_metrics(&recording, scn.step)?;
     Ok(RunResult {
-        units,
+        scenario: scn.clone(),
         recording,
         metrics,
-        g_true,
     })
 }
 
-fn lumped_disturbance(rec: &Recording, i: [f64; 6], nominal: [f64; 3]) -> Result<Vec<[f64; 3]>, CosimError> {
-    let inertia = Matrix3::new(i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]);
-    let nominal = Matrix3::from_diagonal(&Vector3::from(nominal));
-    let names = [
-        "phi", "theta", "psi", "p", "q", "r", "M_x", "M_y", "M_z", "D_x", "D_y", "D_z",
-    ];
-    let cols: Vec<usize> = names
-        .iter()
-        .map(|n| {
-            rec.columns
-                .iter()
-                .position(|c| c == n)
-                .ok_or_else(|| CosimError::Wiring(format!("column {n} not recorded")))
-        })
-        .collect::<Result<_, _>>()?;
-    let w = rec.columns.len();
-    let mut plant =
-        AttitudePlant::new(inertia, AttitudeState::default(), 1e-3).map_err(|e| CosimError::Wiring(e.to_string()))?;
-    Ok(rec
-        .data
-        .chunks_exact(w)
-        .map(|row| {
-            let v = |k: usize| row[cols[k]];
-            plant.state = AttitudeState {
-                attitude: Vector3::new(v(0), v(1), v(2)),
-                omega: Vector3::new(v(3), v(4), v(5)),
-            };
-            let m = Vector3::new(v(6), v(7), v(8));
-            let d = Vector3::new(v(9), v(10), v(11));
-            plant
-                .lumped_disturbance(&m, &d, &nominal)
-                .map(|g| [g.x, g.y, g.z])
-                .unwrap_or([f64::NAN; 3])
-        })
-        .collect())
+/// Runs scenario file `file` with gain units `units` through the FMUs in `fmu_dir`.
+pub fn run(
+    file: &ScenarioFile,
+    fmu_dir: &Path,
+    units: GainUnits,
+    progress: impl FnMut(usize),
+) -> Result<RunResult, CosimError> {
+    let (plant, controller) = file.fmu_paths(fmu_dir);
+    run_scenario(&file.with_units(units), (&plant, &controller), 1.0, progress)
 }

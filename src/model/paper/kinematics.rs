@@ -92,7 +92,7 @@ pub fn euler_rates(attitude: &Vector3<f64>, omega: &Vector3<f64>) -> Vector3<f64
 
 /// x₂ = W·Ω at a measurement, for initialising filters and observers (x₂ᶠ(0) = x₂(0)); zero where W
 /// is singular, since the controller then refuses the measurement anyway (Assumption 1).
-pub fn initial_euler_rates(meas: &super::plant::AttitudeState) -> Vector3<f64> {
+pub fn initial_euler_rates(meas: &super::state::AttitudeState) -> Vector3<f64> {
     if cos_theta_ok(meas.attitude.y) {
         euler_rates(&meas.attitude, &meas.omega)
     } else {

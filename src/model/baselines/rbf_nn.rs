@@ -8,9 +8,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::params::{self, ParamError, ParamWarning};
-use super::plant::AttitudeState;
-use super::smc::{tracking, Command, ControlError, ControlOutput, SmcParams};
+use crate::model::params::{self, ParamError, ParamWarning};
+use crate::model::plant::AttitudeState;
+use crate::model::smc::{tracking, Command, ControlError, ControlOutput, SmcParams};
 
 /// The network: node grid, widths and adaptation gains (same for every axis).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -96,7 +96,7 @@ pub struct NnSmc {
 }
 
 impl NnSmc {
-    /// Validates both parameter sets; returns Theorem 3's warnings for the SMC part like [`super::smc::UsdeSmc::new`].
+    /// Validates both parameter sets; returns Theorem 3's warnings for the SMC part like [`crate::model::smc::UsdeSmc::new`].
     pub fn new(smc: SmcParams, nn: RbfParams) -> Result<(Self, Vec<ParamWarning>), ParamError> {
         let warnings = smc.validate()?;
         nn.validate()?;

@@ -7,6 +7,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::defaults;
+
 /// One reaching law with its parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum ReachingLaw {
@@ -27,12 +29,17 @@ pub enum ReachingLaw {
 
 impl ReachingLaw {
     /// Table 1's DHRL for roll and pitch (a = 3, b = 0.1, k1 = 2.5, k2 = 2).
-    pub const TABLE1_ROLL_PITCH: ReachingLaw = ReachingLaw::Dhrl {
-        a: 3.0,
-        b: 0.1,
-        k1: 2.5,
-        k2: 2.0,
-    };
+    pub const TABLE1_ROLL_PITCH: ReachingLaw = ReachingLaw::table1(0);
+
+    /// Table 1's DHRL of axis `i` (0 = roll, 1 = pitch, 2 = yaw), eq. (13).
+    pub const fn table1(i: usize) -> ReachingLaw {
+        ReachingLaw::Dhrl {
+            a: defaults::A,
+            b: defaults::B,
+            k1: defaults::K1[i],
+            k2: defaults::K2[i],
+        }
+    }
     /// Fig. 3's DHRL (a = 0.1, b = 0.05, k1 = k2 = 3).
     pub const FIG3: ReachingLaw = ReachingLaw::Dhrl {
         a: 0.1,

@@ -4,8 +4,8 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use super::kinematics;
-use super::smc::Command;
+use crate::model::kinematics;
+use crate::model::smc::Command;
 
 /// The body-rate setpoint [rad/s] for attitude gain `k_att` [1/s].
 pub fn rate_setpoint(attitude: &Vector3<f64>, cmd: &Command, k_att: &Vector3<f64>) -> Vector3<f64> {

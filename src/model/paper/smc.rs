@@ -15,15 +15,17 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use super::defaults;
 use super::kinematics;
 use super::params::{self, ParamError, ParamWarning};
 use super::plant::AttitudeState;
 use super::reaching_law::ReachingLaw;
 use super::usde::Usde;
-use super::DEG_PER_RAD;
+use crate::model::DEG_PER_RAD;
 
 /// The unit in which the controller gains act on the errors.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
 pub enum GainUnits {
     /// e in rad, s in rad/s (SI).
     #[default]
@@ -38,6 +40,33 @@ impl GainUnits {
         match self {
             GainUnits::Rad => 1.0,
             GainUnits::Deg => DEG_PER_RAD,
+        }
+    }
+
+    /// Both conventions, rad first.
+    pub const ALL: [GainUnits; 2] = [GainUnits::Rad, GainUnits::Deg];
+
+    /// "rad" or "deg".
+    pub fn label(self) -> &'static str {
+        match self {
+            GainUnits::Rad => "rad",
+            GainUnits::Deg => "deg",
+        }
+    }
+
+    /// "rad" or "deg" → the convention.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|u| u.label() == s)
+            .ok_or_else(|| format!("{s:?}: expected rad or deg"))
+    }
+
+    /// The value of the controller FMU's Integer parameter `gain_units`: 0 = rad, 1 = deg.
+    pub fn code(self) -> i32 {
+        match self {
+            GainUnits::Rad => 0,
+            GainUnits::Deg => 1,
         }
     }
 }
@@ -63,30 +92,11 @@ impl SmcParams {
     /// Table 1 with I* = diag(0.23, 0.21, 0.39) kg·m² (Section IV-A).
     pub fn table1(units: GainUnits) -> Self {
         Self {
-            reaching: [
-                ReachingLaw::Dhrl {
-                    a: 3.0,
-                    b: 0.1,
-                    k1: 2.5,
-                    k2: 2.0,
-                },
-                ReachingLaw::Dhrl {
-                    a: 3.0,
-                    b: 0.1,
-                    k1: 2.5,
-                    k2: 2.0,
-                },
-                ReachingLaw::Dhrl {
-                    a: 3.0,
-                    b: 0.1,
-                    k1: 4.0,
-                    k2: 3.0,
-                },
-            ],
-            k3: [1.0, 1.0, 1.5],
-            mu: [2.0, 2.0, 2.0],
-            k: 0.05,
-            inertia_nominal: Matrix3::from_diagonal(&Vector3::new(0.23, 0.21, 0.39)),
+            reaching: [0, 1, 2].map(ReachingLaw::table1),
+            k3: defaults::K3,
+            mu: defaults::MU,
+            k: defaults::K,
+            inertia_nominal: Matrix3::from_diagonal(&Vector3::from(defaults::INERTIA_NOMINAL)),
             units,
         }
     }

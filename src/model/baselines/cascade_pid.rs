@@ -8,10 +8,10 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::attitude_error::rate_setpoint;
-use super::params::{self, ParamError};
-use super::plant::AttitudeState;
-use super::smc::{tracking, Command, ControlError, ControlOutput};
+use crate::model::attitude_error::rate_setpoint;
+use crate::model::params::{self, ParamError};
+use crate::model::plant::AttitudeState;
+use crate::model::smc::{tracking, Command, ControlError, ControlOutput};
 
 /// Gains of the cascade (per body axis).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

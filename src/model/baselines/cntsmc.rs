@@ -15,11 +15,11 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::params::{self, ParamError};
-use super::plant::AttitudeState;
-use super::reaching_law::sign;
-use super::smc::{tracking, Command, ControlError, ControlOutput, Tracking};
-use super::{kinematics, DEG_PER_RAD};
+use crate::model::params::{self, ParamError};
+use crate::model::plant::AttitudeState;
+use crate::model::reaching_law::sign;
+use crate::model::smc::{tracking, Command, ControlError, ControlOutput, Tracking};
+use crate::model::{kinematics, DEG_PER_RAD};
 
 /// sig^γ(x) = |x|^γ·sign(x).
 pub fn sig(x: f64, gamma: f64) -> f64 {

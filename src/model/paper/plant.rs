@@ -11,13 +11,8 @@ use thiserror::Error;
 
 use super::kinematics::{self, THETA_LIMIT};
 use super::params::{self, ParamError};
+pub use super::state::AttitudeState;
 
-/// Attitude Θ = [φ, θ, ψ] [rad] and body rates Ω = [p, q, r] [rad/s].
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct AttitudeState {
-    pub attitude: Vector3<f64>,
-    pub omega: Vector3<f64>,
-}
 
 /// Why the plant could not be advanced.
 #[derive(Debug, Clone, PartialEq, Error)]

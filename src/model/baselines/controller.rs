@@ -7,13 +7,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::cascade_pid::{CascadePid, CascadePidParams};
-use super::cntsmc::{Cntsmc, CntsmcParams, Observer};
-use super::indi::{Indi, IndiParams};
-use super::params::{ParamError, ParamWarning};
-use super::plant::AttitudeState;
-use super::rbf_nn::{NnSmc, RbfParams};
-use super::smc::{Command, ControlError, ControlOutput, SmcParams, UsdeSmc};
+use crate::model::cascade_pid::{CascadePid, CascadePidParams};
+use crate::model::cntsmc::{Cntsmc, CntsmcParams, Observer};
+use crate::model::indi::{Indi, IndiParams};
+use crate::model::params::{ParamError, ParamWarning};
+use crate::model::plant::AttitudeState;
+use crate::model::rbf_nn::{NnSmc, RbfParams};
+use crate::model::smc::{Command, ControlError, ControlOutput, SmcParams, UsdeSmc};
 
 /// Which controller runs (the `controller` structural parameter of the `UsdeSmcController` FMU).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, Default)]

@@ -1,0 +1,82 @@
+//! Scenario files (TOML) for the closed loop of our two FMUs, split by job:
+//! - [`schema`]: the file format as written;
+//! - [`validate`]: text → checked, typed [`Scenario`] (SI), with file / line / field in every error;
+//! - [`params`]: the FMU parameters by name and the scenario field each one is;
+//! - [`wiring`]: a typed scenario → a wired [`Master`](super::master::Master) of the two FMUs.
+//!
+//! The CSV time table and the measurement noise are the model's ([`crate::model::time_table`],
+//! [`crate::model::noise`]), so a file runs the same on the library loop and through the FMUs.
+
+pub mod params;
+pub mod schema;
+pub mod validate;
+pub mod wiring;
+
+use std::path::{Path, PathBuf};
+
+use super::CosimError;
+use crate::model::noise::MeasurementNoise;
+use crate::model::scenario::Scenario;
+use crate::model::smc::GainUnits;
+
+pub use wiring::{build_master, LoopWiring, CONTROLLER, PLANT};
+
+/// A scenario file, read: the typed scenario and what only the file says.
+#[derive(Debug, Clone)]
+pub struct ScenarioFile {
+    /// The scenario, with the first of `gain_units` and the noise on only if the file enables it.
+    pub scenario: Scenario,
+    /// Unit conventions of the controller gains to run: the scenario runs once per entry.
+    pub gain_units: Vec<GainUnits>,
+    /// Where the FMUs are, if not `<fmu_dir>/<Name>.fmu`.
+    pub plant_fmu: Option<PathBuf>,
+    pub controller_fmu: Option<PathBuf>,
+    /// The file's `[noise]` section, on or off.
+    pub declared_noise: Option<MeasurementNoise>,
+    /// Where the file was read from.
+    pub path: PathBuf,
+}
+
+impl ScenarioFile {
+    /// Reads and checks a scenario file.
+    pub fn load(path: &Path) -> Result<Self, CosimError> {
+        let text = std::fs::read_to_string(path).map_err(|source| CosimError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        validate::parse(&text, path)
+    }
+
+    /// Turns on the file's `[noise]` section; an error if it has none.
+    pub fn enable_noise(&mut self) -> Result<(), CosimError> {
+        match self.declared_noise {
+            Some(n) => {
+                self.scenario.noise = Some(n);
+                Ok(())
+            }
+            None => Err(CosimError::Scenario {
+                path: self.path.display().to_string(),
+                message: "no [noise] section".into(),
+            }),
+        }
+    }
+
+    /// The scenario with gain units `units`.
+    pub fn with_units(&self, units: GainUnits) -> Scenario {
+        let mut scn = self.scenario.clone();
+        scn.controller.units = units;
+        scn
+    }
+
+    /// Where the plant and controller FMUs are (default `<fmu_dir>/<Name>.fmu`).
+    pub fn fmu_paths(&self, fmu_dir: &Path) -> (PathBuf, PathBuf) {
+        (
+            self.plant_fmu
+                .clone()
+                .unwrap_or_else(|| fmu_dir.join("QuadrotorAttitude.fmu")),
+            self.controller_fmu
+                .clone()
+                .unwrap_or_else(|| fmu_dir.join("UsdeSmcController.fmu")),
+        )
+    }
+}

@@ -1,0 +1,176 @@
+//! The TOML schema of a scenario file, as written (angles in the file's unit, parameters by FMU
+//! variable name). [`super::validate`] turns it into the typed [`crate::model::scenario::Scenario`].
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::model::reference::Signal;
+use crate::model::smc::GainUnits;
+
+/// One scalar signal as written in a scenario file.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SignalSpec {
+    Constant {
+        value: f64,
+    },
+    Sine {
+        amplitude: f64,
+        omega: f64,
+        #[serde(default)]
+        offset: f64,
+        #[serde(default)]
+        phase: f64,
+    },
+    Cosine {
+        amplitude: f64,
+        omega: f64,
+        #[serde(default)]
+        offset: f64,
+    },
+    Step {
+        time: f64,
+        #[serde(default)]
+        initial: f64,
+        r#final: f64,
+    },
+}
+
+impl SignalSpec {
+    /// The model signal, with amplitudes and values multiplied by `scale` (e.g. deg → rad).
+    pub fn to_signal(&self, scale: f64) -> Signal {
+        match *self {
+            SignalSpec::Constant { value } => Signal::Constant { value: value * scale },
+            SignalSpec::Sine {
+                amplitude,
+                omega,
+                offset,
+                phase,
+            } => Signal::Sinusoid {
+                offset: offset * scale,
+                amplitude: amplitude * scale,
+                omega,
+                phase,
+            },
+            SignalSpec::Cosine {
+                amplitude,
+                omega,
+                offset,
+            } => Signal::cos(amplitude * scale, omega, offset * scale),
+            SignalSpec::Step { time, initial, r#final } => Signal::Step {
+                time,
+                initial: initial * scale,
+                r#final: r#final * scale,
+            },
+        }
+    }
+}
+
+/// Unit of the angles written in the file.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum AngleUnit {
+    #[default]
+    Rad,
+    Deg,
+}
+
+impl AngleUnit {
+    pub fn scale(self) -> f64 {
+        match self {
+            AngleUnit::Rad => 1.0,
+            AngleUnit::Deg => std::f64::consts::PI / 180.0,
+        }
+    }
+}
+
+/// Where the FMUs are, relative to the scenario file (default `<fmu_dir>/<Name>.fmu`).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FmuPaths {
+    pub plant: Option<PathBuf>,
+    pub controller: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    #[serde(default)]
+    pub unit: AngleUnit,
+    /// Θ(0) in `unit`.
+    pub attitude: [f64; 3],
+    /// Ω(0) in `unit` per second.
+    #[serde(default)]
+    pub rates: [f64; 3],
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CommandSpec {
+    #[serde(default)]
+    pub unit: AngleUnit,
+    pub phi: SignalSpec,
+    pub theta: SignalSpec,
+    pub psi: SignalSpec,
+}
+
+/// The disturbance torque D [N·m].
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DisturbanceSpec {
+    None,
+    /// One signal per body axis.
+    Signals { x: SignalSpec, y: SignalSpec, z: SignalSpec },
+    /// A CSV time series with columns `time, D_x, D_y, D_z`, linearly interpolated (held beyond its ends).
+    Csv { path: PathBuf },
+}
+
+/// Additive Gaussian measurement noise between plant outputs and controller inputs (seeded).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseSpec {
+    #[serde(default)]
+    pub enabled: bool,
+    #[serde(default)]
+    pub seed: u64,
+    /// Standard deviation of the attitude noise [deg].
+    #[serde(default)]
+    pub attitude_std_deg: f64,
+    /// Standard deviation of the rate noise [deg/s].
+    #[serde(default)]
+    pub rate_std_deg_s: f64,
+}
+
+/// A scenario file as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileSpec {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Run length [s].
+    pub duration: Spanned<f64>,
+    /// Communication step h [s].
+    pub step: Spanned<f64>,
+    /// Unit conventions of the controller gains to run (default: both).
+    #[serde(default = "both_units")]
+    pub gain_units: Vec<GainUnits>,
+    pub fmus: Option<FmuPaths>,
+    /// QuadrotorAttitude parameters by FMU variable name (SI).
+    #[serde(default)]
+    pub plant: BTreeMap<String, Spanned<f64>>,
+    /// UsdeSmcController parameters by FMU variable name (SI); `gain_units` is set from the list above.
+    #[serde(default)]
+    pub controller: BTreeMap<String, Spanned<f64>>,
+    pub initial: InitialSpec,
+    pub command: CommandSpec,
+    pub disturbance: DisturbanceSpec,
+    pub noise: Option<NoiseSpec>,
+}
+
+fn both_units() -> Vec<GainUnits> {
+    GainUnits::ALL.to_vec()
+}
