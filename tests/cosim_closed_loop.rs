@@ -90,9 +90,19 @@ fn noisy_fmu_closed_loop_equals_noisy_library_closed_loop() {
             let lib = closed_loop::run(&file.with_units(units)).expect("noisy library run");
             let worst = worst_difference(&fmu, &lib);
             eprintln!("{name} ({units:?}), noise on: FMU vs library differ by up to {worst:e}");
-            assert!(worst <= 1e-12, "{name} {units:?}: noisy FMU vs library differ by up to {worst:e}");
-            let noise = lib.samples.iter().map(|s| (s.measured.omega - s.state.omega).abs().max()).fold(0.0, f64::max);
-            assert!(noise > 1e-3, "{name}: the measurement noise is off (largest |Ω̃ − Ω| = {noise:e})");
+            assert!(
+                worst <= 1e-12,
+                "{name} {units:?}: noisy FMU vs library differ by up to {worst:e}"
+            );
+            let noise = lib
+                .samples
+                .iter()
+                .map(|s| (s.measured.omega - s.state.omega).abs().max())
+                .fold(0.0, f64::max);
+            assert!(
+                noise > 1e-3,
+                "{name}: the measurement noise is off (largest |Ω̃ − Ω| = {noise:e})"
+            );
         }
     }
 }

@@ -156,12 +156,7 @@ fn run(cli: Cli) -> Result<(), String> {
             .map_err(|e| e.to_string())?
             .progress_chars("=> "),
     );
-    bar.set_message(format!(
-        "{} ({} s, gains in {})",
-        scn.name,
-        scn.duration,
-        units.label()
-    ));
+    bar.set_message(format!("{} ({} s, gains in {})", scn.name, scn.duration, units.label()));
     let start = Instant::now();
     let rows = run_batch(&file, &fmu_dir, units, &specs, || bar.inc(1));
     let wall = start.elapsed().as_secs_f64();

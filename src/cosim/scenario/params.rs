@@ -33,7 +33,11 @@ fn per_axis(
     set: fn(&mut Scenario, usize, f64),
 ) {
     for (i, name) in names.into_iter().enumerate() {
-        out.push(param(name, Box::new(move |s| get(s, i)), Box::new(move |s, v| set(s, i, v))));
+        out.push(param(
+            name,
+            Box::new(move |s| get(s, i)),
+            Box::new(move |s, v| set(s, i, v)),
+        ));
     }
 }
 
@@ -69,12 +73,18 @@ pub fn plant() -> Vec<Param> {
         Box::new(|s| Some(s.plant_max_substep)),
         Box::new(|s, v| s.plant_max_substep = v),
     ));
-    per_axis(&mut out, INITIAL[..3].try_into().expect("3"), |s, i| Some(s.initial.attitude[i]), |s, i, v| {
-        s.initial.attitude[i] = v
-    });
-    per_axis(&mut out, INITIAL[3..].try_into().expect("3"), |s, i| Some(s.initial.omega[i]), |s, i, v| {
-        s.initial.omega[i] = v
-    });
+    per_axis(
+        &mut out,
+        INITIAL[..3].try_into().expect("3"),
+        |s, i| Some(s.initial.attitude[i]),
+        |s, i, v| s.initial.attitude[i] = v,
+    );
+    per_axis(
+        &mut out,
+        INITIAL[3..].try_into().expect("3"),
+        |s, i| Some(s.initial.omega[i]),
+        |s, i, v| s.initial.omega[i] = v,
+    );
     out
 }
 
@@ -112,19 +122,35 @@ pub fn controller() -> Vec<Param> {
             Box::new(move |s, v| (0..3).for_each(|i| set_dhrl(s, i, j, v))),
         ));
     }
-    per_axis(&mut out, numbered("k1").each_ref().map(String::as_str), |s, i| dhrl(s, i).map(|p| p[2]), |s, i, v| {
-        set_dhrl(s, i, 2, v)
-    });
-    per_axis(&mut out, numbered("k2").each_ref().map(String::as_str), |s, i| dhrl(s, i).map(|p| p[3]), |s, i, v| {
-        set_dhrl(s, i, 3, v)
-    });
-    per_axis(&mut out, numbered("k3").each_ref().map(String::as_str), |s, i| Some(s.controller.k3[i]), |s, i, v| {
-        s.controller.k3[i] = v
-    });
-    per_axis(&mut out, numbered("mu").each_ref().map(String::as_str), |s, i| Some(s.controller.mu[i]), |s, i, v| {
-        s.controller.mu[i] = v
-    });
-    out.push(param("k", Box::new(|s| Some(s.controller.k)), Box::new(|s, v| s.controller.k = v)));
+    per_axis(
+        &mut out,
+        numbered("k1").each_ref().map(String::as_str),
+        |s, i| dhrl(s, i).map(|p| p[2]),
+        |s, i, v| set_dhrl(s, i, 2, v),
+    );
+    per_axis(
+        &mut out,
+        numbered("k2").each_ref().map(String::as_str),
+        |s, i| dhrl(s, i).map(|p| p[3]),
+        |s, i, v| set_dhrl(s, i, 3, v),
+    );
+    per_axis(
+        &mut out,
+        numbered("k3").each_ref().map(String::as_str),
+        |s, i| Some(s.controller.k3[i]),
+        |s, i, v| s.controller.k3[i] = v,
+    );
+    per_axis(
+        &mut out,
+        numbered("mu").each_ref().map(String::as_str),
+        |s, i| Some(s.controller.mu[i]),
+        |s, i, v| s.controller.mu[i] = v,
+    );
+    out.push(param(
+        "k",
+        Box::new(|s| Some(s.controller.k)),
+        Box::new(|s, v| s.controller.k = v),
+    ));
     per_axis(
         &mut out,
         ["I_xx_nom", "I_yy_nom", "I_zz_nom"],

@@ -123,9 +123,15 @@ pub struct CommandSpec {
 pub enum DisturbanceSpec {
     None,
     /// One signal per body axis.
-    Signals { x: SignalSpec, y: SignalSpec, z: SignalSpec },
+    Signals {
+        x: SignalSpec,
+        y: SignalSpec,
+        z: SignalSpec,
+    },
     /// A CSV time series with columns `time, D_x, D_y, D_z`, linearly interpolated (held beyond its ends).
-    Csv { path: PathBuf },
+    Csv {
+        path: PathBuf,
+    },
 }
 
 /// Additive Gaussian measurement noise between plant outputs and controller inputs (seeded).

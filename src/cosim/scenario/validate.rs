@@ -57,7 +57,9 @@ pub fn parse(text: &str, path: &Path) -> Result<ScenarioFile, CosimError> {
         ));
     }
     if let Some(name) = spec.plant.keys().find(|k| params::INITIAL.contains(&k.as_str())) {
-        return Err(err(format!("set the initial state in [initial], not `{name}` in [plant]")));
+        return Err(err(format!(
+            "set the initial state in [initial], not `{name}` in [plant]"
+        )));
     }
     if let Some(v) = spec.controller.get("controller") {
         let code = *v.get_ref();
@@ -130,15 +132,14 @@ pub fn parse(text: &str, path: &Path) -> Result<ScenarioFile, CosimError> {
 }
 
 /// Sets each `[section]` entry on the field behind its name; an unknown name is an error.
-fn apply(
-    scn: &mut Scenario,
-    given: &BTreeMap<String, Spanned<f64>>,
-    table: &[Param],
-) -> Result<(), (String, String)> {
+fn apply(scn: &mut Scenario, given: &BTreeMap<String, Spanned<f64>>, table: &[Param]) -> Result<(), (String, String)> {
     for (name, v) in given {
         let p = table.iter().find(|p| p.name == *name).ok_or_else(|| {
             let known: Vec<&str> = table.iter().map(|p| p.name.as_str()).collect();
-            (name.clone(), format!("unknown parameter `{name}` (known: {})", known.join(", ")))
+            (
+                name.clone(),
+                format!("unknown parameter `{name}` (known: {})", known.join(", ")),
+            )
         })?;
         (p.set)(scn, *v.get_ref());
     }

@@ -64,9 +64,8 @@ pub struct LoopWiring {
 
 fn set_all(m: &mut Master, inst: &str, table: &[params::Param], scn: &Scenario) -> Result<(), CosimError> {
     for p in table {
-        let v = (p.get)(scn).ok_or_else(|| {
-            CosimError::Wiring(format!("{inst}.{} cannot express the scenario's value", p.name))
-        })?;
+        let v = (p.get)(scn)
+            .ok_or_else(|| CosimError::Wiring(format!("{inst}.{} cannot express the scenario's value", p.name)))?;
         m.slave_mut(inst)?.set_by_name(&p.name, v)?;
     }
     Ok(())

@@ -98,9 +98,8 @@ impl NoisySensor {
     /// What the controller measures of `state`.
     pub fn measure(&mut self, state: &AttitudeState) -> AttitudeState {
         let x = [state.attitude, state.omega];
-        let [attitude, omega] = std::array::from_fn(|j| {
-            Vector3::from_fn(|i, _| self.gaussian.add_to(x[j][i], self.std[3 * j + i]))
-        });
+        let [attitude, omega] =
+            std::array::from_fn(|j| Vector3::from_fn(|i, _| self.gaussian.add_to(x[j][i], self.std[3 * j + i])));
         AttitudeState { attitude, omega }
     }
 }
@@ -126,11 +125,10 @@ mod tests {
     fn gaussian_sequence_is_version_stable() {
         let mut g = Gaussian::new(1);
         let first: Vec<f64> = (0..3).map(|_| g.sample()).collect();
-        let expected = [FIRST_DRAWS_SEED_1[0], FIRST_DRAWS_SEED_1[1], FIRST_DRAWS_SEED_1[2]];
-        assert_eq!(first, expected);
+        assert_eq!(first, FIRST_DRAWS_SEED_1);
     }
 
-    const FIRST_DRAWS_SEED_1: [f64; 3] = [0.0, 0.0, 0.0];
+    const FIRST_DRAWS_SEED_1: [f64; 3] = [-1.1834038310489554, 2.1171653891931146, -0.9142438849714214];
 
     #[test]
     fn sensor_skips_channels_without_noise_and_keeps_the_order() {

@@ -8,10 +8,10 @@ use super::noise::MeasurementNoise;
 use super::time_table::TimeTable;
 use crate::model::controller::ControllerKind;
 use crate::model::defaults;
+use crate::model::disturbance;
 use crate::model::reference::{self, value_at, Signal3};
 use crate::model::smc::{GainUnits, SmcParams};
 use crate::model::state::AttitudeState;
-use crate::model::disturbance;
 
 /// Where a three-axis signal (e.g. the disturbance torque D) comes from. A signal computed by another
 /// FMU is the co-simulation's business: it is wired there and has no variant here.

@@ -32,7 +32,9 @@ impl TimeTable {
     /// Reads columns `time` and `columns` from CSV `text`.
     pub fn parse(text: &str, columns: [&str; 3]) -> Result<Self, TableError> {
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-        let header: Vec<&str> = lines.next().map_or(Vec::new(), |(_, h)| h.split(',').map(str::trim).collect());
+        let header: Vec<&str> = lines
+            .next()
+            .map_or(Vec::new(), |(_, h)| h.split(',').map(str::trim).collect());
         let col = |name: &str| {
             header
                 .iter()
@@ -106,7 +108,10 @@ mod tests {
             err("time,D_x,D_y,D_z\n0,1,2,3\n1,1,x,3\n"),
             "line 3: `D_y` = \"x\" is not a finite number"
         );
-        assert_eq!(err("time,D_x,D_y,D_z\n1,1,2,3\n1,1,2,3\n"), "line 3: time 1 is not increasing");
+        assert_eq!(
+            err("time,D_x,D_y,D_z\n1,1,2,3\n1,1,2,3\n"),
+            "line 3: time 1 is not increasing"
+        );
         assert_eq!(err("time,D_x,D_y,D_z\n"), "no data rows");
     }
 }

@@ -13,7 +13,6 @@ use super::kinematics::{self, THETA_LIMIT};
 use super::params::{self, ParamError};
 pub use super::state::AttitudeState;
 
-
 /// Why the plant could not be advanced.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum PlantError {
