@@ -7,16 +7,19 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::table::{bounded, input, output, parameter};
-use crate::fmi2::model::{CoSimModel, ModelError, Unit, Variable, Warnings};
+use super::table::{variables, KGM2, NM, POSITIVE, RAD, RAD_S, S, UNBOUNDED};
+use crate::fmi2::model::{CoSimModel, ModelError, Variable, Warnings};
+use crate::model::defaults;
 use crate::model::kinematics::THETA_LIMIT;
 use crate::model::plant::{AttitudePlant, AttitudeState, PlantError};
 
 /// Parameters, inputs and the plant state of the `QuadrotorAttitude` FMU.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct QuadrotorAttitude {
-    /// True inertia I = I* + ΔI: [I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] [kg·m²].
-    inertia: [f64; 6],
+    /// True inertia I = I* + ΔI, principal moments [I_xx, I_yy, I_zz] [kg·m²].
+    inertia: [f64; 3],
+    /// Its products of inertia [I_xy, I_xz, I_yz] [kg·m²].
+    products: [f64; 3],
     /// Θ(0) [rad].
     attitude_0: [f64; 3],
     /// Ω(0) [rad/s].
@@ -35,7 +38,7 @@ pub struct QuadrotorAttitude {
 
 impl QuadrotorAttitude {
     fn inertia_matrix(&self) -> Matrix3<f64> {
-        let [xx, yy, zz, xy, xz, yz] = self.inertia;
+        let ([xx, yy, zz], [xy, xz, yz]) = (self.inertia, self.products);
         Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
     }
 
@@ -47,228 +50,49 @@ impl QuadrotorAttitude {
     }
 }
 
-const RAD: Option<Unit> = Some(Unit::Rad);
-const RAD_S: Option<Unit> = Some(Unit::RadPerS);
-const NM: Option<Unit> = Some(Unit::NewtonMetre);
-const KGM2: Option<Unit> = Some(Unit::KgM2);
-
-type Q = QuadrotorAttitude;
-
-static VARIABLES: [Variable<Q>; 25] = [
+variables! {
+static VARIABLES: [Variable<QuadrotorAttitude>; 25] = [
     // Outputs: Θ and Ω of eq. (1).
-    output("phi", 0, RAD, "Roll angle phi, Theta_1 of eq. (1)", |m| {
-        m.outputs.attitude.x
-    }),
-    output("theta", 1, RAD, "Pitch angle theta, Theta_2 of eq. (1)", |m| {
-        m.outputs.attitude.y
-    }),
-    output("psi", 2, RAD, "Yaw angle psi, Theta_3 of eq. (1)", |m| {
-        m.outputs.attitude.z
-    }),
-    output("p", 3, RAD_S, "Body roll rate p, Omega_1 of eq. (1)", |m| {
-        m.outputs.omega.x
-    }),
-    output("q", 4, RAD_S, "Body pitch rate q, Omega_2 of eq. (1)", |m| {
-        m.outputs.omega.y
-    }),
-    output("r", 5, RAD_S, "Body yaw rate r, Omega_3 of eq. (1)", |m| {
-        m.outputs.omega.z
-    }),
+    output(["phi", "theta", "psi"], 0, RAD,
+        ["Roll angle phi, Theta_1 of eq. (1)", "Pitch angle theta, Theta_2 of eq. (1)", "Yaw angle psi, Theta_3 of eq. (1)"],
+        outputs.attitude),
+    output(["p", "q", "r"], 3, RAD_S,
+        ["Body roll rate p, Omega_1 of eq. (1)", "Body pitch rate q, Omega_2 of eq. (1)", "Body yaw rate r, Omega_3 of eq. (1)"],
+        outputs.omega),
     // Inputs: M and D of eq. (1), body frame.
-    input(
-        "M_x",
-        10,
-        0.0,
-        NM,
-        "Control torque M_1 about body x, eq. (1)",
-        |m| m.m[0],
-        |m, v| m.m[0] = v,
-    ),
-    input(
-        "M_y",
-        11,
-        0.0,
-        NM,
-        "Control torque M_2 about body y, eq. (1)",
-        |m| m.m[1],
-        |m, v| m.m[1] = v,
-    ),
-    input(
-        "M_z",
-        12,
-        0.0,
-        NM,
-        "Control torque M_3 about body z, eq. (1)",
-        |m| m.m[2],
-        |m, v| m.m[2] = v,
-    ),
-    input(
-        "D_x",
-        13,
-        0.0,
-        NM,
-        "Disturbance torque D_1 about body x, eq. (1)",
-        |m| m.d[0],
-        |m, v| m.d[0] = v,
-    ),
-    input(
-        "D_y",
-        14,
-        0.0,
-        NM,
-        "Disturbance torque D_2 about body y, eq. (1)",
-        |m| m.d[1],
-        |m, v| m.d[1] = v,
-    ),
-    input(
-        "D_z",
-        15,
-        0.0,
-        NM,
-        "Disturbance torque D_3 about body z, eq. (1)",
-        |m| m.d[2],
-        |m, v| m.d[2] = v,
-    ),
-    // Parameters: true inertia I = I* + Delta I (Section IV-A: I* = diag(0.23, 0.21, 0.39), Delta I =
-    // diag(0.032, -0.032, 0.096)) and the initial state.
-    bounded(
-        parameter(
-            "I_xx",
-            100,
-            0.262,
-            KGM2,
-            "True inertia I_xx = I*_x + Delta I_x (Section IV-A)",
-            |m| m.inertia[0],
-            |m, v| m.inertia[0] = v,
-        ),
-        Some(0.0),
-        None,
-    ),
-    bounded(
-        parameter(
-            "I_yy",
-            101,
-            0.178,
-            KGM2,
-            "True inertia I_yy = I*_y + Delta I_y (Section IV-A)",
-            |m| m.inertia[1],
-            |m, v| m.inertia[1] = v,
-        ),
-        Some(0.0),
-        None,
-    ),
-    bounded(
-        parameter(
-            "I_zz",
-            102,
-            0.486,
-            KGM2,
-            "True inertia I_zz = I*_z + Delta I_z (Section IV-A)",
-            |m| m.inertia[2],
-            |m, v| m.inertia[2] = v,
-        ),
-        Some(0.0),
-        None,
-    ),
-    parameter(
-        "I_xy",
-        103,
-        0.0,
-        KGM2,
-        "Product of inertia I_xy of the true inertia I (0: principal axes)",
-        |m| m.inertia[3],
-        |m, v| m.inertia[3] = v,
-    ),
-    parameter(
-        "I_xz",
-        104,
-        0.0,
-        KGM2,
-        "Product of inertia I_xz of the true inertia I (0: principal axes)",
-        |m| m.inertia[4],
-        |m, v| m.inertia[4] = v,
-    ),
-    parameter(
-        "I_yz",
-        105,
-        0.0,
-        KGM2,
-        "Product of inertia I_yz of the true inertia I (0: principal axes)",
-        |m| m.inertia[5],
-        |m, v| m.inertia[5] = v,
-    ),
-    parameter(
-        "phi_0",
-        110,
-        0.087_266_462_599_716_48,
-        RAD,
-        "Initial roll angle phi(0), Theta(0) of Section IV-A (5 deg)",
-        |m| m.attitude_0[0],
-        |m, v| m.attitude_0[0] = v,
-    ),
-    bounded(
-        parameter(
-            "theta_0",
-            111,
-            0.087_266_462_599_716_48,
-            RAD,
-            "Initial pitch angle theta(0), Theta(0) of Section IV-A (5 deg); |theta| < 89 deg",
-            |m| m.attitude_0[1],
-            |m, v| m.attitude_0[1] = v,
-        ),
-        Some(-THETA_LIMIT),
-        Some(THETA_LIMIT),
-    ),
-    parameter(
-        "psi_0",
-        112,
-        0.610_865_238_198_015_3,
-        RAD,
-        "Initial yaw angle psi(0), Theta(0) of Section IV-A (35 deg)",
-        |m| m.attitude_0[2],
-        |m, v| m.attitude_0[2] = v,
-    ),
-    parameter(
-        "p_0",
-        113,
-        0.0,
-        RAD_S,
-        "Initial body rate p(0), Omega(0) of Section IV-A",
-        |m| m.omega_0[0],
-        |m, v| m.omega_0[0] = v,
-    ),
-    parameter(
-        "q_0",
-        114,
-        0.0,
-        RAD_S,
-        "Initial body rate q(0), Omega(0) of Section IV-A",
-        |m| m.omega_0[1],
-        |m, v| m.omega_0[1] = v,
-    ),
-    parameter(
-        "r_0",
-        115,
-        0.0,
-        RAD_S,
-        "Initial body rate r(0), Omega(0) of Section IV-A",
-        |m| m.omega_0[2],
-        |m, v| m.omega_0[2] = v,
-    ),
-    bounded(
-        parameter(
-            "h_max",
-            120,
-            1e-3,
-            Some(Unit::S),
-            "Largest internal RK4 substep; a communication step h is split into ceil(h/h_max) equal substeps",
-            |m| m.h_max,
-            |m, v| m.h_max = v,
-        ),
-        Some(0.0),
-        None,
-    ),
+    input(["M_x", "M_y", "M_z"], 10, [0.0; 3], NM, [UNBOUNDED; 3],
+        ["Control torque M_1 about body x, eq. (1)", "Control torque M_2 about body y, eq. (1)",
+         "Control torque M_3 about body z, eq. (1)"],
+        m),
+    input(["D_x", "D_y", "D_z"], 13, [0.0; 3], NM, [UNBOUNDED; 3],
+        ["Disturbance torque D_1 about body x, eq. (1)", "Disturbance torque D_2 about body y, eq. (1)",
+         "Disturbance torque D_3 about body z, eq. (1)"],
+        d),
+    // Parameters: true inertia I = I* + Delta I (Section IV-A) and the initial state Theta(0), Omega(0).
+    parameter(["I_xx", "I_yy", "I_zz"], 100, defaults::INERTIA_TRUE, KGM2, [POSITIVE; 3],
+        ["True inertia I_xx = I*_x + Delta I_x (Section IV-A)", "True inertia I_yy = I*_y + Delta I_y (Section IV-A)",
+         "True inertia I_zz = I*_z + Delta I_z (Section IV-A)"],
+        inertia),
+    parameter(["I_xy", "I_xz", "I_yz"], 103, [0.0; 3], KGM2, [UNBOUNDED; 3],
+        ["Product of inertia I_xy of the true inertia I (0: principal axes)",
+         "Product of inertia I_xz of the true inertia I (0: principal axes)",
+         "Product of inertia I_yz of the true inertia I (0: principal axes)"],
+        products),
+    parameter(["phi_0", "theta_0", "psi_0"], 110, defaults::ATTITUDE_0, RAD,
+        [UNBOUNDED, (Some(-THETA_LIMIT), Some(THETA_LIMIT)), UNBOUNDED],
+        ["Initial roll angle phi(0), Theta(0) of Section IV-A (5 deg)",
+         "Initial pitch angle theta(0), Theta(0) of Section IV-A (5 deg); |theta| < 89 deg",
+         "Initial yaw angle psi(0), Theta(0) of Section IV-A (35 deg)"],
+        attitude_0),
+    parameter(["p_0", "q_0", "r_0"], 113, defaults::OMEGA_0, RAD_S, [UNBOUNDED; 3],
+        ["Initial body rate p(0), Omega(0) of Section IV-A", "Initial body rate q(0), Omega(0) of Section IV-A",
+         "Initial body rate r(0), Omega(0) of Section IV-A"],
+        omega_0),
+    parameter("h_max", 120, defaults::STEP, S, POSITIVE,
+        "Largest internal RK4 substep; a communication step h is split into ceil(h/h_max) equal substeps",
+        h_max),
 ];
+}
 
 impl CoSimModel for QuadrotorAttitude {
     const MODEL_IDENTIFIER: &'static str = "QuadrotorAttitude";

@@ -1,5 +1,7 @@
-//! Short constructors for the rows of an adapter's variable table (the FMI 2.0 causality /
-//! variability / initial triples used by our FMUs, spec table in section 2.2.7).
+//! The rows of an adapter's variable table: short constructors for the FMI 2.0 causality /
+//! variability / initial triples used by our FMUs (spec table in section 2.2.7), the units, and
+//! [`variables!`], which writes a table once per variable group (per-axis rows expanded, start
+//! values from the model's defaults).
 
 use crate::fmi2::model::{Access, Causality, Initial, Start, Unit, Variability, Variable};
 
@@ -29,11 +31,16 @@ const fn row<M>(
     }
 }
 
-const PARAMETER: (Causality, Variability, Option<Initial>) =
+/// `causality="parameter" variability="fixed" initial="exact"`.
+pub const PARAMETER: (Causality, Variability, Option<Initial>) =
     (Causality::Parameter, Variability::Fixed, Some(Initial::Exact));
+/// `causality="input" variability="continuous"` (start required).
+pub const INPUT: (Causality, Variability, Option<Initial>) = (Causality::Input, Variability::Continuous, None);
 
-/// A fixed Real parameter (`causality="parameter" variability="fixed" initial="exact"`).
-pub const fn parameter<M>(
+/// A settable Real row (an [`INPUT`] or a [`PARAMETER`]) with its start value.
+#[allow(clippy::too_many_arguments)]
+pub const fn real<M>(
+    triple: (Causality, Variability, Option<Initial>),
     name: &'static str,
     value_reference: u32,
     start: f64,
@@ -47,7 +54,7 @@ pub const fn parameter<M>(
         name,
         value_reference,
         description,
-        PARAMETER,
+        triple,
         Some(Start::Real(start)),
         unit,
         access,
@@ -75,28 +82,6 @@ pub const fn integer_parameter<M>(
     )
 }
 
-/// A continuous Real input (`causality="input" variability="continuous"`, start required).
-pub const fn input<M>(
-    name: &'static str,
-    value_reference: u32,
-    start: f64,
-    unit: Option<Unit>,
-    description: &'static str,
-    get: fn(&M) -> f64,
-    set: fn(&mut M, f64),
-) -> Variable<M> {
-    let triple = (Causality::Input, Variability::Continuous, None);
-    row(
-        name,
-        value_reference,
-        description,
-        triple,
-        Some(Start::Real(start)),
-        unit,
-        Access::Real { get, set: Some(set) },
-    )
-}
-
 /// A continuous Real output computed by the model (`causality="output" initial="calculated"`).
 pub const fn output<M>(
     name: &'static str,
@@ -117,9 +102,73 @@ pub const fn output<M>(
     )
 }
 
-/// Adds a declared (and enforced) range to a row.
-pub const fn bounded<M>(mut v: Variable<M>, min: Option<f64>, max: Option<f64>) -> Variable<M> {
+/// Adds a declared (and enforced) range `(min, max)` to a row.
+pub const fn bounded<M>(mut v: Variable<M>, (min, max): (Option<f64>, Option<f64>)) -> Variable<M> {
     v.min = min;
     v.max = max;
     v
 }
+
+/// Units of the adapters' Real variables.
+pub const RAD: Option<Unit> = Some(Unit::Rad);
+pub const RAD_S: Option<Unit> = Some(Unit::RadPerS);
+pub const RAD_S2: Option<Unit> = Some(Unit::RadPerS2);
+pub const NM: Option<Unit> = Some(Unit::NewtonMetre);
+pub const KGM2: Option<Unit> = Some(Unit::KgM2);
+pub const PER_S: Option<Unit> = Some(Unit::PerS);
+pub const S: Option<Unit> = Some(Unit::S);
+/// No declared range (min, max).
+pub const UNBOUNDED: (Option<f64>, Option<f64>) = (None, None);
+/// Positive: min = 0 (a declared and enforced range).
+pub const POSITIVE: (Option<f64>, Option<f64>) = (Some(0.0), None);
+
+/// An adapter's variable table, written once per variable group.
+///
+/// Each entry is one of
+/// - `input(NAMES, VR, START, UNIT, BOUNDS, DESCRIPTIONS, field)` or `parameter(…)` with the same
+///   arguments: with `NAMES` and `DESCRIPTIONS` three literals `[x, y, z]`, three rows, one per axis
+///   i = 0, 1, 2: value reference `VR + i`, start value `START[i]` (a model default array), range
+///   `BOUNDS[i]` (`(min, max)`), accessor `m.field[i]`; with a single literal name, one row of
+///   `m.field`, `START` and `BOUNDS` a scalar and a pair;
+/// - `output(NAMES, VR, UNIT, DESCRIPTIONS, field)`: the same without start value or range;
+/// - any other expression: a row as it stands (e.g. an [`integer_parameter`]).
+macro_rules! variables {
+    ($vis:vis static $table:ident: [$var:ty; $n:literal] = [$($body:tt)*];) => {
+        $vis static $table: [$var; $n] = variables!(@rows [] $($body)*);
+    };
+    (@rows [$($done:expr,)*]) => { [$($done,)*] };
+    (@rows [$($done:expr,)*] $kind:ident([$n0:literal, $n1:literal, $n2:literal], $vr:literal, $start:expr, $unit:expr,
+        $bounds:expr, [$d0:literal, $d1:literal, $d2:literal], $($f:ident).+) $(, $($rest:tt)*)?) => {
+        variables!(@rows [$($done,)*
+            variables!(@settable $kind, $n0, $vr + 0, $start[0], $unit, $bounds[0], $d0, |m| m.$($f).+[0], |m, v| m.$($f).+[0] = v),
+            variables!(@settable $kind, $n1, $vr + 1, $start[1], $unit, $bounds[1], $d1, |m| m.$($f).+[1], |m, v| m.$($f).+[1] = v),
+            variables!(@settable $kind, $n2, $vr + 2, $start[2], $unit, $bounds[2], $d2, |m| m.$($f).+[2], |m, v| m.$($f).+[2] = v),
+        ] $($($rest)*)?)
+    };
+    (@rows [$($done:expr,)*] $kind:ident($name:literal, $vr:literal, $start:expr, $unit:expr, $bounds:expr,
+        $desc:literal, $($f:ident).+) $(, $($rest:tt)*)?) => {
+        variables!(@rows [$($done,)*
+            variables!(@settable $kind, $name, $vr, $start, $unit, $bounds, $desc, |m| m.$($f).+, |m, v| m.$($f).+ = v),
+        ] $($($rest)*)?)
+    };
+    (@rows [$($done:expr,)*] output([$n0:literal, $n1:literal, $n2:literal], $vr:literal, $unit:expr,
+        [$d0:literal, $d1:literal, $d2:literal], $($f:ident).+) $(, $($rest:tt)*)?) => {
+        variables!(@rows [$($done,)*
+            $crate::fmus::table::output($n0, $vr + 0, $unit, $d0, |m| m.$($f).+[0]),
+            $crate::fmus::table::output($n1, $vr + 1, $unit, $d1, |m| m.$($f).+[1]),
+            $crate::fmus::table::output($n2, $vr + 2, $unit, $d2, |m| m.$($f).+[2]),
+        ] $($($rest)*)?)
+    };
+    (@rows [$($done:expr,)*] $row:expr $(, $($rest:tt)*)?) => {
+        variables!(@rows [$($done,)* $row,] $($($rest)*)?)
+    };
+    (@settable input, $($args:tt)*) => { variables!(@real $crate::fmus::table::INPUT, $($args)*) };
+    (@settable parameter, $($args:tt)*) => { variables!(@real $crate::fmus::table::PARAMETER, $($args)*) };
+    (@real $triple:expr, $name:expr, $vr:expr, $start:expr, $unit:expr, $bounds:expr, $desc:expr, $get:expr, $set:expr) => {
+        $crate::fmus::table::bounded(
+            $crate::fmus::table::real($triple, $name, $vr, $start, $unit, $desc, $get, $set),
+            $bounds,
+        )
+    };
+}
+pub(crate) use variables;

@@ -9,9 +9,10 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::table::{bounded, input, integer_parameter, output, parameter};
-use crate::fmi2::model::{CoSimModel, ModelError, Unit, Variable, Warnings};
+use super::table::{integer_parameter, variables, KGM2, NM, PER_S, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
+use crate::fmi2::model::{CoSimModel, ModelError, Variable, Warnings};
 use crate::model::controller::{Controller, ControllerKind};
+use crate::model::defaults;
 use crate::model::plant::AttitudeState;
 use crate::model::reaching_law::ReachingLaw;
 use crate::model::smc::{Command, ControlError, ControlOutput, GainUnits, SmcParams};
@@ -88,75 +89,75 @@ impl UsdeSmcController {
     }
 }
 
-const RAD: Option<Unit> = Some(Unit::Rad);
-const RAD_S: Option<Unit> = Some(Unit::RadPerS);
-const RAD_S2: Option<Unit> = Some(Unit::RadPerS2);
-const NM: Option<Unit> = Some(Unit::NewtonMetre);
-const KGM2: Option<Unit> = Some(Unit::KgM2);
-const PER_S: Option<Unit> = Some(Unit::PerS);
-
-type C = UsdeSmcController;
-
-static VARIABLES: [Variable<C>; 50] = [
+variables! {
+static VARIABLES: [Variable<UsdeSmcController>; 50] = [
     // Inputs: measurement (x_1 = Theta, Omega) and command x_1^d with its derivatives.
-    input("phi", 0, 0.0, RAD, "Measured roll angle phi, x_11", |m| m.attitude[0], |m, v| m.attitude[0] = v),
-    input("theta", 1, 0.0, RAD, "Measured pitch angle theta, x_12 (|theta| < 89 deg, Assumption 1)", |m| m.attitude[1], |m, v| m.attitude[1] = v),
-    input("psi", 2, 0.0, RAD, "Measured yaw angle psi, x_13", |m| m.attitude[2], |m, v| m.attitude[2] = v),
-    input("p", 3, 0.0, RAD_S, "Measured body rate p, Omega_1", |m| m.omega[0], |m, v| m.omega[0] = v),
-    input("q", 4, 0.0, RAD_S, "Measured body rate q, Omega_2", |m| m.omega[1], |m, v| m.omega[1] = v),
-    input("r", 5, 0.0, RAD_S, "Measured body rate r, Omega_3", |m| m.omega[2], |m, v| m.omega[2] = v),
-    input("phi_ref", 6, 0.0, RAD, "Roll command x_11^d", |m| m.x_d[0], |m, v| m.x_d[0] = v),
-    input("theta_ref", 7, 0.0, RAD, "Pitch command x_12^d", |m| m.x_d[1], |m, v| m.x_d[1] = v),
-    input("psi_ref", 8, 0.0, RAD, "Yaw command x_13^d", |m| m.x_d[2], |m, v| m.x_d[2] = v),
-    input("phi_ref_dot", 9, 0.0, RAD_S, "Roll command rate dx_11^d/dt", |m| m.x_d_dot[0], |m, v| m.x_d_dot[0] = v),
-    input("theta_ref_dot", 10, 0.0, RAD_S, "Pitch command rate dx_12^d/dt", |m| m.x_d_dot[1], |m, v| m.x_d_dot[1] = v),
-    input("psi_ref_dot", 11, 0.0, RAD_S, "Yaw command rate dx_13^d/dt", |m| m.x_d_dot[2], |m, v| m.x_d_dot[2] = v),
-    input("phi_ref_ddot", 12, 0.0, RAD_S2, "Roll command acceleration d2x_11^d/dt2, eq. (20)", |m| m.x_d_ddot[0], |m, v| m.x_d_ddot[0] = v),
-    input("theta_ref_ddot", 13, 0.0, RAD_S2, "Pitch command acceleration d2x_12^d/dt2, eq. (20)", |m| m.x_d_ddot[1], |m, v| m.x_d_ddot[1] = v),
-    input("psi_ref_ddot", 14, 0.0, RAD_S2, "Yaw command acceleration d2x_13^d/dt2, eq. (20)", |m| m.x_d_ddot[2], |m, v| m.x_d_ddot[2] = v),
+    input(["phi", "theta", "psi"], 0, [0.0; 3], RAD, [UNBOUNDED; 3],
+        ["Measured roll angle phi, x_11", "Measured pitch angle theta, x_12 (|theta| < 89 deg, Assumption 1)",
+         "Measured yaw angle psi, x_13"],
+        attitude),
+    input(["p", "q", "r"], 3, [0.0; 3], RAD_S, [UNBOUNDED; 3],
+        ["Measured body rate p, Omega_1", "Measured body rate q, Omega_2", "Measured body rate r, Omega_3"],
+        omega),
+    input(["phi_ref", "theta_ref", "psi_ref"], 6, [0.0; 3], RAD, [UNBOUNDED; 3],
+        ["Roll command x_11^d", "Pitch command x_12^d", "Yaw command x_13^d"],
+        x_d),
+    input(["phi_ref_dot", "theta_ref_dot", "psi_ref_dot"], 9, [0.0; 3], RAD_S, [UNBOUNDED; 3],
+        ["Roll command rate dx_11^d/dt", "Pitch command rate dx_12^d/dt", "Yaw command rate dx_13^d/dt"],
+        x_d_dot),
+    input(["phi_ref_ddot", "theta_ref_ddot", "psi_ref_ddot"], 12, [0.0; 3], RAD_S2, [UNBOUNDED; 3],
+        ["Roll command acceleration d2x_11^d/dt2, eq. (20)", "Pitch command acceleration d2x_12^d/dt2, eq. (20)",
+         "Yaw command acceleration d2x_13^d/dt2, eq. (20)"],
+        x_d_ddot),
     // Outputs: torque M = I* W^-1 tau and diagnostics.
-    output("M_x", 100, NM, "Control torque M_1 = (I* W^-1 tau)_1, body x", |m| m.out.m.x),
-    output("M_y", 101, NM, "Control torque M_2 = (I* W^-1 tau)_2, body y", |m| m.out.m.y),
-    output("M_z", 102, NM, "Control torque M_3 = (I* W^-1 tau)_3, body z", |m| m.out.m.z),
-    output("G_hat_1", 103, RAD_S2, "USDE estimate G_hat_1 of the lumped disturbance, eq. (9)", |m| m.out.g_hat.x),
-    output("G_hat_2", 104, RAD_S2, "USDE estimate G_hat_2 of the lumped disturbance, eq. (9)", |m| m.out.g_hat.y),
-    output("G_hat_3", 105, RAD_S2, "USDE estimate G_hat_3 of the lumped disturbance, eq. (9)", |m| m.out.g_hat.z),
-    output("s_1", 106, RAD_S, "Sliding variable s_1 = de_1/dt + mu_1 e_1, eq. (18)", |m| m.out.s.x),
-    output("s_2", 107, RAD_S, "Sliding variable s_2 = de_2/dt + mu_2 e_2, eq. (18)", |m| m.out.s.y),
-    output("s_3", 108, RAD_S, "Sliding variable s_3 = de_3/dt + mu_3 e_3, eq. (18)", |m| m.out.s.z),
-    output("e_1", 109, RAD, "Tracking error e_1 = x_11 - x_11^d", |m| m.out.e.x),
-    output("e_2", 110, RAD, "Tracking error e_2 = x_12 - x_12^d", |m| m.out.e.y),
-    output("e_3", 111, RAD, "Tracking error e_3 = x_13 - x_13^d", |m| m.out.e.z),
-    output("tau_1", 112, RAD_S2, "Virtual control tau_1 of eq. (20)", |m| m.out.tau.x),
-    output("tau_2", 113, RAD_S2, "Virtual control tau_2 of eq. (20)", |m| m.out.tau.y),
-    output("tau_3", 114, RAD_S2, "Virtual control tau_3 of eq. (20)", |m| m.out.tau.z),
-    // Parameters: Table 1 of the paper.
-    bounded(parameter("a", 200, 3.0, None, "DHRL tanh slope a, eq. (13) (Table 1: 3)", |m| m.a, |m, v| m.a = v), Some(0.0), None),
-    bounded(parameter("b", 201, 0.1, None, "DHRL cosh slope b, eq. (13) (Table 1: 0.1)", |m| m.b, |m, v| m.b = v), Some(0.0), None),
-    bounded(parameter("k1_1", 202, 2.5, None, "DHRL gain k_11, eq. (13) (Table 1: 2.5)", |m| m.k1[0], |m, v| m.k1[0] = v), Some(0.0), None),
-    bounded(parameter("k1_2", 203, 2.5, None, "DHRL gain k_12, eq. (13) (Table 1: 2.5)", |m| m.k1[1], |m, v| m.k1[1] = v), Some(0.0), None),
-    bounded(parameter("k1_3", 204, 4.0, None, "DHRL gain k_13, eq. (13) (Table 1: 4)", |m| m.k1[2], |m, v| m.k1[2] = v), Some(0.0), None),
-    bounded(parameter("k2_1", 205, 2.0, None, "DHRL gain k_21, eq. (13) (Table 1: 2)", |m| m.k2[0], |m, v| m.k2[0] = v), Some(0.0), None),
-    bounded(parameter("k2_2", 206, 2.0, None, "DHRL gain k_22, eq. (13) (Table 1: 2)", |m| m.k2[1], |m, v| m.k2[1] = v), Some(0.0), None),
-    bounded(parameter("k2_3", 207, 3.0, None, "DHRL gain k_23, eq. (13) (Table 1: 3)", |m| m.k2[2], |m, v| m.k2[2] = v), Some(0.0), None),
-    bounded(parameter("k3_1", 208, 1.0, None, "Linear SMC gain k_31, eq. (20) (Table 1: 1; Theorem 3 needs > 0.5)", |m| m.k3[0], |m, v| m.k3[0] = v), Some(0.0), None),
-    bounded(parameter("k3_2", 209, 1.0, None, "Linear SMC gain k_32, eq. (20) (Table 1: 1; Theorem 3 needs > 0.5)", |m| m.k3[1], |m, v| m.k3[1] = v), Some(0.0), None),
-    bounded(parameter("k3_3", 210, 1.5, None, "Linear SMC gain k_33, eq. (20) (Table 1: 1.5; Theorem 3 needs > 0.5)", |m| m.k3[2], |m, v| m.k3[2] = v), Some(0.0), None),
-    bounded(parameter("mu_1", 211, 2.0, PER_S, "Sliding surface slope mu_1, eq. (18) (Table 1: 2)", |m| m.mu[0], |m, v| m.mu[0] = v), Some(0.0), None),
-    bounded(parameter("mu_2", 212, 2.0, PER_S, "Sliding surface slope mu_2, eq. (18) (Table 1: 2)", |m| m.mu[1], |m, v| m.mu[1] = v), Some(0.0), None),
-    bounded(parameter("mu_3", 213, 2.0, PER_S, "Sliding surface slope mu_3, eq. (18) (Table 1: 2)", |m| m.mu[2], |m, v| m.mu[2] = v), Some(0.0), None),
-    bounded(
-        parameter("k", 214, 0.05, Some(Unit::S), "USDE filter time constant k, eq. (5) (Table 1: 0.05; Theorem 3 needs k < 1)", |m| m.k, |m, v| m.k = v),
-        Some(0.0),
-        None,
-    ),
-    bounded(parameter("I_xx_nom", 215, 0.23, KGM2, "Nominal inertia I*_x (Section IV-A: 0.23)", |m| m.inertia_nominal[0], |m, v| m.inertia_nominal[0] = v), Some(0.0), None),
-    bounded(parameter("I_yy_nom", 216, 0.21, KGM2, "Nominal inertia I*_y (Section IV-A: 0.21)", |m| m.inertia_nominal[1], |m, v| m.inertia_nominal[1] = v), Some(0.0), None),
-    bounded(parameter("I_zz_nom", 217, 0.39, KGM2, "Nominal inertia I*_z (Section IV-A: 0.39)", |m| m.inertia_nominal[2], |m, v| m.inertia_nominal[2] = v), Some(0.0), None),
+    output(["M_x", "M_y", "M_z"], 100, NM,
+        ["Control torque M_1 = (I* W^-1 tau)_1, body x", "Control torque M_2 = (I* W^-1 tau)_2, body y",
+         "Control torque M_3 = (I* W^-1 tau)_3, body z"],
+        out.m),
+    output(["G_hat_1", "G_hat_2", "G_hat_3"], 103, RAD_S2,
+        ["USDE estimate G_hat_1 of the lumped disturbance, eq. (9)", "USDE estimate G_hat_2 of the lumped disturbance, eq. (9)",
+         "USDE estimate G_hat_3 of the lumped disturbance, eq. (9)"],
+        out.g_hat),
+    output(["s_1", "s_2", "s_3"], 106, RAD_S,
+        ["Sliding variable s_1 = de_1/dt + mu_1 e_1, eq. (18)", "Sliding variable s_2 = de_2/dt + mu_2 e_2, eq. (18)",
+         "Sliding variable s_3 = de_3/dt + mu_3 e_3, eq. (18)"],
+        out.s),
+    output(["e_1", "e_2", "e_3"], 109, RAD,
+        ["Tracking error e_1 = x_11 - x_11^d", "Tracking error e_2 = x_12 - x_12^d", "Tracking error e_3 = x_13 - x_13^d"],
+        out.e),
+    output(["tau_1", "tau_2", "tau_3"], 112, RAD_S2,
+        ["Virtual control tau_1 of eq. (20)", "Virtual control tau_2 of eq. (20)", "Virtual control tau_3 of eq. (20)"],
+        out.tau),
+    // Parameters: Table 1 of the paper and I*.
+    parameter("a", 200, defaults::A, None, POSITIVE, "DHRL tanh slope a, eq. (13) (Table 1: 3)", a),
+    parameter("b", 201, defaults::B, None, POSITIVE, "DHRL cosh slope b, eq. (13) (Table 1: 0.1)", b),
+    parameter(["k1_1", "k1_2", "k1_3"], 202, defaults::K1, None, [POSITIVE; 3],
+        ["DHRL gain k_11, eq. (13) (Table 1: 2.5)", "DHRL gain k_12, eq. (13) (Table 1: 2.5)",
+         "DHRL gain k_13, eq. (13) (Table 1: 4)"],
+        k1),
+    parameter(["k2_1", "k2_2", "k2_3"], 205, defaults::K2, None, [POSITIVE; 3],
+        ["DHRL gain k_21, eq. (13) (Table 1: 2)", "DHRL gain k_22, eq. (13) (Table 1: 2)",
+         "DHRL gain k_23, eq. (13) (Table 1: 3)"],
+        k2),
+    parameter(["k3_1", "k3_2", "k3_3"], 208, defaults::K3, None, [POSITIVE; 3],
+        ["Linear SMC gain k_31, eq. (20) (Table 1: 1; Theorem 3 needs > 0.5)",
+         "Linear SMC gain k_32, eq. (20) (Table 1: 1; Theorem 3 needs > 0.5)",
+         "Linear SMC gain k_33, eq. (20) (Table 1: 1.5; Theorem 3 needs > 0.5)"],
+        k3),
+    parameter(["mu_1", "mu_2", "mu_3"], 211, defaults::MU, PER_S, [POSITIVE; 3],
+        ["Sliding surface slope mu_1, eq. (18) (Table 1: 2)", "Sliding surface slope mu_2, eq. (18) (Table 1: 2)",
+         "Sliding surface slope mu_3, eq. (18) (Table 1: 2)"],
+        mu),
+    parameter("k", 214, defaults::K, S, POSITIVE,
+        "USDE filter time constant k, eq. (5) (Table 1: 0.05; Theorem 3 needs k < 1)", k),
+    parameter(["I_xx_nom", "I_yy_nom", "I_zz_nom"], 215, defaults::INERTIA_NOMINAL, KGM2, [POSITIVE; 3],
+        ["Nominal inertia I*_x (Section IV-A: 0.23)", "Nominal inertia I*_y (Section IV-A: 0.21)",
+         "Nominal inertia I*_z (Section IV-A: 0.39)"],
+        inertia_nominal),
     integer_parameter(
         "gain_units",
         218,
-        0,
+        GainUnits::Rad.code(),
         "Unit in which the gains act on the errors: 0 = rad (e in rad, s in rad/s), 1 = deg (e in deg, s in deg/s); the paper does not say",
         |m| m.gain_units,
         |m, v| m.gain_units = v,
@@ -172,6 +173,7 @@ static VARIABLES: [Variable<C>; 50] = [
         |m, v| m.controller = v,
     ),
 ];
+}
 
 impl CoSimModel for UsdeSmcController {
     const MODEL_IDENTIFIER: &'static str = "UsdeSmcController";

@@ -63,7 +63,7 @@ impl GainUnits {
     }
 
     /// The value of the controller FMU's Integer parameter `gain_units`: 0 = rad, 1 = deg.
-    pub fn code(self) -> i32 {
+    pub const fn code(self) -> i32 {
         match self {
             GainUnits::Rad => 0,
             GainUnits::Deg => 1,
