@@ -9,7 +9,7 @@ use std::time::{Instant, SystemTime};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use quadrotor_fmu::cosim::output::{plot, write_csv, Panel, Series, BLUE, GREEN, RED};
-use quadrotor_fmu::cosim::run::{run, RunResult};
+use quadrotor_fmu::cosim::run::{exit_code, run, RunResult};
 use quadrotor_fmu::cosim::scenario::ScenarioFile;
 use quadrotor_fmu::model::metrics::format_table2;
 use quadrotor_fmu::model::smc::GainUnits;
@@ -114,89 +114,50 @@ fn write_outputs(dir: &Path, r: &RunResult, plots: bool) -> Result<(), String> {
         return Ok(());
     }
     let t = col(r, "time");
-    let deg = |v: Vec<f64>| v.into_iter().map(f64::to_degrees).collect::<Vec<_>>();
-    let axes = [
-        ("phi", "phi_ref", "roll [deg]"),
-        ("theta", "theta_ref", "pitch [deg]"),
-        ("psi", "psi_ref", "yaw [deg]"),
+    let cols = |names: [&str; 3], f: fn(f64) -> f64| names.map(|n| col(r, n).into_iter().map(f).collect::<Vec<_>>());
+    let response = cols(["phi", "theta", "psi"], f64::to_degrees);
+    let command = cols(["phi_ref", "theta_ref", "psi_ref"], f64::to_degrees);
+    let m = cols(["M_x", "M_y", "M_z"], |x| x);
+    let g_hat = cols(["G_hat_1", "G_hat_2", "G_hat_3"], |x| x);
+    // (file, title, panel labels, series: legend, colour, one curve per axis), like Figs. 5-7.
+    type Curves<'a> = [(&'a str, plotters::style::RGBColor, &'a [Vec<f64>; 3])];
+    let figures: [(&str, String, [&str; 3], &Curves); 3] = [
+        (
+            "attitude",
+            format!("{}: attitude tracking (gains on errors in {label})", scn.name),
+            ["roll [deg]", "pitch [deg]", "yaw [deg]"],
+            &[("command", RED, &command), ("response", BLUE, &response)],
+        ),
+        (
+            "torques",
+            format!("{}: control torques (gains on errors in {label})", scn.name),
+            ["M_1 [N.m]", "M_2 [N.m]", "M_3 [N.m]"],
+            &[("M", GREEN, &m)],
+        ),
+        (
+            "disturbance",
+            format!("{}: USDE estimate vs lumped disturbance (gains in {label})", scn.name),
+            ["G_1 [rad/s2]", "G_2 [rad/s2]", "G_3 [rad/s2]"],
+            &[("true G", RED, &g), ("USDE G_hat", BLUE, &g_hat)],
+        ),
     ];
-    let att: Vec<(Vec<f64>, Vec<f64>)> = axes
-        .iter()
-        .map(|(y, yr, _)| (deg(col(r, y)), deg(col(r, yr))))
-        .collect();
-    let panels: Vec<Panel> = axes
-        .iter()
-        .zip(&att)
-        .map(|((_, _, yl), (y, yr))| Panel {
-            y_label: yl,
-            series: vec![
-                Series {
-                    label: "command",
-                    color: RED,
-                    y: yr,
-                },
-                Series {
-                    label: "response",
-                    color: BLUE,
-                    y,
-                },
-            ],
-        })
-        .collect();
-    let title = format!("{}: attitude tracking (gains on errors in {label})", scn.name);
-    let mut written = vec![dir.join(format!("attitude-{label}.png"))];
-    plot(&written[0], &title, &t, &panels)?;
-
-    let m: Vec<Vec<f64>> = ["M_x", "M_y", "M_z"].iter().map(|n| col(r, n)).collect();
-    let names = ["M_1 [N.m]", "M_2 [N.m]", "M_3 [N.m]"];
-    let panels: Vec<Panel> = m
-        .iter()
-        .zip(names)
-        .map(|(y, n)| Panel {
-            y_label: n,
-            series: vec![Series {
-                label: "M",
-                color: GREEN,
-                y,
-            }],
-        })
-        .collect();
-    written.push(dir.join(format!("torques-{label}.png")));
-    plot(
-        &written[1],
-        &format!("{}: control torques (gains on errors in {label})", scn.name),
-        &t,
-        &panels,
-    )?;
-
-    let gh: Vec<Vec<f64>> = ["G_hat_1", "G_hat_2", "G_hat_3"].iter().map(|n| col(r, n)).collect();
-    let names = ["G_1 [rad/s2]", "G_2 [rad/s2]", "G_3 [rad/s2]"];
-    let panels: Vec<Panel> = (0..3)
-        .map(|i| Panel {
-            y_label: names[i],
-            series: vec![
-                Series {
-                    label: "true G",
-                    color: RED,
-                    y: &g[i],
-                },
-                Series {
-                    label: "USDE G_hat",
-                    color: BLUE,
-                    y: &gh[i],
-                },
-            ],
-        })
-        .collect();
-    written.push(dir.join(format!("disturbance-{label}.png")));
-    plot(
-        &written[2],
-        &format!("{}: USDE estimate vs lumped disturbance (gains in {label})", scn.name),
-        &t,
-        &panels,
-    )?;
-    for p in written {
-        println!("wrote {}", p.display());
+    for (file, title, y_labels, curves) in figures {
+        let panels: Vec<Panel> = (0..3)
+            .map(|i| Panel {
+                y_label: y_labels[i],
+                series: curves
+                    .iter()
+                    .map(|(label, color, y)| Series {
+                        label,
+                        color: *color,
+                        y: &y[i],
+                    })
+                    .collect(),
+            })
+            .collect();
+        let path = dir.join(format!("{file}-{label}.png"));
+        plot(&path, &title, &t, &panels)?;
+        println!("wrote {}", path.display());
     }
     Ok(())
 }
@@ -265,11 +226,5 @@ fn main_inner(cli: Cli) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    match main_inner(Cli::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    exit_code(main_inner(Cli::parse()))
 }

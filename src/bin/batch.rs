@@ -17,6 +17,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use quadrotor_fmu::cosim::batch::{run_batch, write_rows, Design, Grid};
+use quadrotor_fmu::cosim::run::exit_code;
 use quadrotor_fmu::cosim::scenario::ScenarioFile;
 use quadrotor_fmu::model::smc::GainUnits;
 
@@ -91,13 +92,7 @@ fn range(s: &str) -> Result<(f64, f64), String> {
 }
 
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    exit_code(run(Cli::parse()))
 }
 
 fn run(cli: Cli) -> Result<(), String> {

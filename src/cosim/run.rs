@@ -1,6 +1,7 @@
 //! Runs a scenario through the FMUs and derives what the main command, batch runs and the tests report.
 
 use std::path::Path;
+use std::process::ExitCode;
 
 use nalgebra::Vector3;
 
@@ -95,4 +96,15 @@ pub fn run(
 ) -> Result<RunResult, CosimError> {
     let (plant, controller) = file.fmu_paths(fmu_dir);
     run_scenario(&file.with_units(units), (&plant, &controller), 1.0, progress)
+}
+
+/// A command's exit: success, or the error printed as `error: …` and failure.
+pub fn exit_code(result: Result<(), String>) -> ExitCode {
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }

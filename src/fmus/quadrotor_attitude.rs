@@ -7,7 +7,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::table::{variables, KGM2, NM, POSITIVE, RAD, RAD_S, S, UNBOUNDED};
+use super::table::{identity, variables, KGM2, NM, POSITIVE, RAD, RAD_S, S, UNBOUNDED};
 use crate::fmi2::model::{CoSimModel, ModelError, Variable, Warnings};
 use crate::model::defaults;
 use crate::model::kinematics::THETA_LIMIT;
@@ -95,15 +95,13 @@ static VARIABLES: [Variable<QuadrotorAttitude>; 25] = [
 }
 
 impl CoSimModel for QuadrotorAttitude {
-    const MODEL_IDENTIFIER: &'static str = "QuadrotorAttitude";
-    const GUID: &'static str = "{2ec3cc6b-7e1a-49b5-ba1f-d5b15649cbc5}";
-    const DESCRIPTION: &'static str =
-        "Quadrotor rigid-body attitude dynamics, eq. (1) of 'USDE-based Continuous Sliding Mode Control for Quadrotor Attitude Regulation'";
-    const DIRECT_FEEDTHROUGH: bool = false;
-
-    fn variables() -> &'static [Variable<Self>] {
-        &VARIABLES
-    }
+    identity!(
+        "QuadrotorAttitude",
+        "{2ec3cc6b-7e1a-49b5-ba1f-d5b15649cbc5}",
+        "Quadrotor rigid-body attitude dynamics, eq. (1) of 'USDE-based Continuous Sliding Mode Control for Quadrotor Attitude Regulation'",
+        direct_feedthrough: false,
+        table: VARIABLES
+    );
 
     fn exit_initialization(&mut self) -> Result<Warnings, ModelError> {
         let plant =

@@ -7,7 +7,7 @@ use crate::fmi2::model::{Access, Causality, Initial, Start, Unit, Variability, V
 
 /// The one place a row is assembled; the public constructors fix its FMI triple.
 #[allow(clippy::too_many_arguments)]
-const fn row<M>(
+pub const fn row<M>(
     name: &'static str,
     value_reference: u32,
     description: &'static str,
@@ -36,51 +36,6 @@ pub const PARAMETER: (Causality, Variability, Option<Initial>) =
     (Causality::Parameter, Variability::Fixed, Some(Initial::Exact));
 /// `causality="input" variability="continuous"` (start required).
 pub const INPUT: (Causality, Variability, Option<Initial>) = (Causality::Input, Variability::Continuous, None);
-
-/// A settable Real row (an [`INPUT`] or a [`PARAMETER`]) with its start value.
-#[allow(clippy::too_many_arguments)]
-pub const fn real<M>(
-    triple: (Causality, Variability, Option<Initial>),
-    name: &'static str,
-    value_reference: u32,
-    start: f64,
-    unit: Option<Unit>,
-    description: &'static str,
-    get: fn(&M) -> f64,
-    set: fn(&mut M, f64),
-) -> Variable<M> {
-    let access = Access::Real { get, set: Some(set) };
-    row(
-        name,
-        value_reference,
-        description,
-        triple,
-        Some(Start::Real(start)),
-        unit,
-        access,
-    )
-}
-
-/// A fixed Integer parameter (`causality="parameter" variability="fixed" initial="exact"`).
-pub const fn integer_parameter<M>(
-    name: &'static str,
-    value_reference: u32,
-    start: i32,
-    description: &'static str,
-    get: fn(&M) -> i32,
-    set: fn(&mut M, i32),
-) -> Variable<M> {
-    let access = Access::Integer { get, set: Some(set) };
-    row(
-        name,
-        value_reference,
-        description,
-        PARAMETER,
-        Some(Start::Integer(start)),
-        None,
-        access,
-    )
-}
 
 /// A continuous Real output computed by the model (`causality="output" initial="calculated"`).
 pub const fn output<M>(
@@ -131,7 +86,8 @@ pub const POSITIVE: (Option<f64>, Option<f64>) = (Some(0.0), None);
 ///   `BOUNDS[i]` (`(min, max)`), accessor `m.field[i]`; with a single literal name, one row of
 ///   `m.field`, `START` and `BOUNDS` a scalar and a pair;
 /// - `output(NAMES, VR, UNIT, DESCRIPTIONS, field)`: the same without start value or range;
-/// - any other expression: a row as it stands (e.g. an [`integer_parameter`]).
+/// - `integer(NAME, VR, START, DESCRIPTION, field)`: a fixed Integer parameter;
+/// - any other expression: a row as it stands.
 macro_rules! variables {
     ($vis:vis static $table:ident: [$var:ty; $n:literal] = [$($body:tt)*];) => {
         $vis static $table: [$var; $n] = variables!(@rows [] $($body)*);
@@ -159,6 +115,14 @@ macro_rules! variables {
             $crate::fmus::table::output($n2, $vr + 2, $unit, $d2, |m| m.$($f).+[2]),
         ] $($($rest)*)?)
     };
+    (@rows [$($done:expr,)*] integer($name:literal, $vr:literal, $start:expr, $desc:expr, $($f:ident).+)
+        $(, $($rest:tt)*)?) => {
+        variables!(@rows [$($done,)*
+            $crate::fmus::table::row($name, $vr, $desc, $crate::fmus::table::PARAMETER,
+                Some($crate::fmi2::model::Start::Integer($start)), None,
+                $crate::fmi2::model::Access::Integer { get: |m| m.$($f).+, set: Some(|m, v| m.$($f).+ = v) }),
+        ] $($($rest)*)?)
+    };
     (@rows [$($done:expr,)*] $row:expr $(, $($rest:tt)*)?) => {
         variables!(@rows [$($done,)* $row,] $($($rest)*)?)
     };
@@ -166,9 +130,26 @@ macro_rules! variables {
     (@settable parameter, $($args:tt)*) => { variables!(@real $crate::fmus::table::PARAMETER, $($args)*) };
     (@real $triple:expr, $name:expr, $vr:expr, $start:expr, $unit:expr, $bounds:expr, $desc:expr, $get:expr, $set:expr) => {
         $crate::fmus::table::bounded(
-            $crate::fmus::table::real($triple, $name, $vr, $start, $unit, $desc, $get, $set),
+            $crate::fmus::table::row($name, $vr, $desc, $triple, Some($crate::fmi2::model::Start::Real($start)), $unit,
+                $crate::fmi2::model::Access::Real { get: $get, set: Some($set) }),
             $bounds,
         )
     };
 }
 pub(crate) use variables;
+
+/// The identity of a `CoSimModel` impl, written inside it: model identifier, GUID, description,
+/// whether outputs depend directly on inputs, and the variable table.
+macro_rules! identity {
+    ($id:literal, $guid:literal, $description:expr, direct_feedthrough: $ft:literal, table: $table:ident) => {
+        const MODEL_IDENTIFIER: &'static str = $id;
+        const GUID: &'static str = $guid;
+        const DESCRIPTION: &'static str = $description;
+        const DIRECT_FEEDTHROUGH: bool = $ft;
+
+        fn variables() -> &'static [$crate::fmi2::model::Variable<Self>] {
+            &$table
+        }
+    };
+}
+pub(crate) use identity;

@@ -9,7 +9,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::table::{integer_parameter, variables, KGM2, NM, PER_S, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
+use super::table::{identity, variables, KGM2, NM, PER_S, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
 use crate::fmi2::model::{CoSimModel, ModelError, Variable, Warnings};
 use crate::model::controller::{Controller, ControllerKind};
 use crate::model::defaults;
@@ -154,37 +154,25 @@ static VARIABLES: [Variable<UsdeSmcController>; 50] = [
         ["Nominal inertia I*_x (Section IV-A: 0.23)", "Nominal inertia I*_y (Section IV-A: 0.21)",
          "Nominal inertia I*_z (Section IV-A: 0.39)"],
         inertia_nominal),
-    integer_parameter(
-        "gain_units",
-        218,
-        GainUnits::Rad.code(),
+    integer("gain_units", 218, GainUnits::Rad.code(),
         "Unit in which the gains act on the errors: 0 = rad (e in rad, s in rad/s), 1 = deg (e in deg, s in deg/s); the paper does not say",
-        |m| m.gain_units,
-        |m, v| m.gain_units = v,
-    ),
-    integer_parameter(
-        "controller",
-        219,
-        0,
+        gain_units),
+    integer("controller", 219, 0,
         "Structural parameter, which controller runs: 0 = the paper's USDE-based SMC with the DHRL; baselines with their \
          tuned gains (src/model): 1 = CNTSMC with a sliding-mode observer, 2 = CNTSMC with a super-twisting observer, \
          3 = the SMC with an RBF-NN estimator, 4 = PX4-style cascade PID, 5 = INDI (uses k and I_nom)",
-        |m| m.controller,
-        |m, v| m.controller = v,
-    ),
+        controller),
 ];
 }
 
 impl CoSimModel for UsdeSmcController {
-    const MODEL_IDENTIFIER: &'static str = "UsdeSmcController";
-    const GUID: &'static str = "{daf74bdb-d029-4d8d-ae8e-e74a76d4ebc4}";
-    const DESCRIPTION: &'static str =
-        "USDE-based continuous sliding mode attitude controller with a double hyperbolic reaching law (eqs. 5, 9, 13, 18, 20)";
-    const DIRECT_FEEDTHROUGH: bool = true;
-
-    fn variables() -> &'static [Variable<Self>] {
-        &VARIABLES
-    }
+    identity!(
+        "UsdeSmcController",
+        "{daf74bdb-d029-4d8d-ae8e-e74a76d4ebc4}",
+        "USDE-based continuous sliding mode attitude controller with a double hyperbolic reaching law (eqs. 5, 9, 13, 18, 20)",
+        direct_feedthrough: true,
+        table: VARIABLES
+    );
 
     fn exit_initialization(&mut self) -> Result<Warnings, ModelError> {
         let params = self.params()?;

@@ -235,14 +235,14 @@ Theta(0) = (5, 5, 35) deg where the experiment starts at phi = -5 deg (design.md
     }
     let _ = writeln!(r, "\n|---|---|---|---|---|---|");
     let pp = paper::table2_proposed();
-    let rows: [(&str, usize, fn(&[AxisMetrics; 3]) -> String); 4] = [
-        ("std e (whole run) [deg]", 0, |m| fmt3(m.map(|a| a.std_all), 4)),
-        ("convergence time [s]", 1, conv3),
-        ("IAU [N.m.s]", 2, |m| fmt3(m.map(|a| a.iau), 2)),
-        ("IADU [N.m.s]", 3, |m| fmt3(m.map(|a| a.iadu), 2)),
+    let rows: [(&str, usize, usize, fn(&[AxisMetrics; 3]) -> String); 4] = [
+        ("std e (whole run) [deg]", 0, 4, |m| fmt3(m.map(|a| a.std_all), 4)),
+        ("convergence time [s]", 1, 3, conv3),
+        ("IAU [N.m.s]", 2, 2, |m| fmt3(m.map(|a| a.iau), 2)),
+        ("IADU [N.m.s]", 3, 2, |m| fmt3(m.map(|a| a.iadu), 2)),
     ];
-    for (name, j, f) in rows {
-        let _ = write!(r, "| {name} | {} |", fmt3([pp[0][j], pp[1][j], pp[2][j]], 4));
+    for (name, j, digits, f) in rows {
+        let _ = write!(r, "| {name} | {} |", fmt3([pp[0][j], pp[1][j], pp[2][j]], digits));
         for run in &runs_of {
             let _ = write!(r, " {} |", f(&run.metrics));
         }
@@ -491,7 +491,7 @@ h = {} ms. Case 2 starts level in pitch (the printed Theta(0) already has theta 
         let _ = writeln!(
             r,
             "\nusde-smc against cntsmc-smo: std {}, convergence {}, IAU {}, IADU {}; the paper's proposed scheme is lower \
-than its CNTSMC on {} of the four; our ranking agrees with the paper's on {agree} of 4.\n",
+than its CNTSMC on {} of 4; our ranking agrees with the paper's on {agree} of 4.\n",
             lower_higher(ours[0], theirs[0]),
             if ours[1] < theirs[1] { "faster" } else { "not faster" },
             lower_higher(ours[2], theirs[2]),
@@ -583,8 +583,8 @@ fn studies(r: &mut String, runs: &Runs, names: &[String]) {
     let _ =
         writeln!(
         r,
-        "\n\nComputed: over I = I* x (1 + p), p from {}% to {}%, the widest spread is {:.3} deg ({}), at most {:.0} % \
-of a scheme's own summed steady std in the paper scenario{}. In the paper scenario usde-smc ranks {} of {} on \
+        "\n\nComputed: over I = I* x (1 + p), p from {}% to {}%, the widest spread is {:.3} deg ({}); the largest spread \
+relative to a scheme's own summed steady std in the paper scenario is {:.0} %{}. In the paper scenario usde-smc ranks {} of {} on \
 precision and {} of {} on smoothness; the most precise scheme is {} (TV {:.0} N.m, rank {} on smoothness) and the \
 roughest {}. usde-smc's summed TV is {:.0} % of cascade-pid's and {:.0} % of indi's; its summed steady std is {} than \
 cascade-pid's and {} than cntsmc-sto's.\n",

@@ -43,18 +43,13 @@ impl CascadePidParams {
     }
 
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (name, v) in [
+        let gains = [
             ("k_att", &self.k_att),
             ("k_p", &self.k_p),
             ("k_i", &self.k_i),
             ("k_d", &self.k_d),
-        ] {
-            for x in v.iter() {
-                params::non_negative(name, *x)?;
-            }
-        }
-        params::positive("i_limit", self.i_limit)?;
-        params::inertia("I_nom", &self.inertia_nominal)
+        ];
+        params::gains_scalar_inertia(&gains, ("i_limit", self.i_limit), &self.inertia_nominal)
     }
 }
 

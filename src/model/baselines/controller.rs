@@ -91,20 +91,15 @@ impl Controller {
                 let (c, w) = UsdeSmc::new(smc, initial)?;
                 (Controller::UsdeSmc(c), w)
             }
-            ControllerKind::CntsmcSmo => (
-                Controller::Cntsmc(Cntsmc::new(
-                    CntsmcParams::tuned(nominal, Observer::sliding_mode()),
-                    initial,
-                )?),
-                vec![],
-            ),
-            ControllerKind::CntsmcSto => (
-                Controller::Cntsmc(Cntsmc::new(
-                    CntsmcParams::tuned(nominal, Observer::super_twisting()),
-                    initial,
-                )?),
-                vec![],
-            ),
+            ControllerKind::CntsmcSmo | ControllerKind::CntsmcSto => {
+                let observer = if kind == ControllerKind::CntsmcSmo {
+                    Observer::sliding_mode()
+                } else {
+                    Observer::super_twisting()
+                };
+                let c = Cntsmc::new(CntsmcParams::tuned(nominal, observer), initial)?;
+                (Controller::Cntsmc(c), vec![])
+            }
             ControllerKind::NnSmc => {
                 let (c, w) = NnSmc::new(smc, RbfParams::paper_like())?;
                 (Controller::NnSmc(c), w)

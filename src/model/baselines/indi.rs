@@ -40,13 +40,8 @@ impl IndiParams {
     }
 
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (name, v) in [("k_att", &self.k_att), ("k_rate", &self.k_rate)] {
-            for x in v.iter() {
-                params::non_negative(name, *x)?;
-            }
-        }
-        params::positive("k", self.k)?;
-        params::inertia("I_nom", &self.inertia_nominal)
+        let gains = [("k_att", &self.k_att), ("k_rate", &self.k_rate)];
+        params::gains_scalar_inertia(&gains, ("k", self.k), &self.inertia_nominal)
     }
 }
 

@@ -5,7 +5,7 @@
 //! Theorem 3's sufficient conditions k3_i > 0.5 and 0 < k < 1 are only warnings: the paper's own
 //! Table 1 satisfies them, but violating them does not by itself make the loop unstable.
 
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector3};
 use thiserror::Error;
 
 /// A parameter outside its valid set. Every variant names the parameter as the FMU does.
@@ -32,42 +32,55 @@ pub enum ParamWarning {
     FilterConstantNotBelowOne { value: f64 },
 }
 
-/// Requires `value` finite.
-pub fn finite(name: &str, value: f64) -> Result<f64, ParamError> {
-    if value.is_finite() {
+/// `value` if `ok`, else the error `err` names.
+fn require(ok: bool, name: &str, value: f64, err: fn(String, f64) -> ParamError) -> Result<f64, ParamError> {
+    if ok {
         Ok(value)
     } else {
-        Err(ParamError::NotFinite {
-            name: name.into(),
-            value,
-        })
+        Err(err(name.into(), value))
     }
+}
+
+/// Requires `value` finite.
+pub fn finite(name: &str, value: f64) -> Result<f64, ParamError> {
+    require(value.is_finite(), name, value, |name, value| ParamError::NotFinite {
+        name,
+        value,
+    })
 }
 
 /// Requires `value` finite and > 0.
 pub fn positive(name: &str, value: f64) -> Result<f64, ParamError> {
     finite(name, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ParamError::NotPositive {
-            name: name.into(),
-            value,
-        })
-    }
+    require(value > 0.0, name, value, |name, value| ParamError::NotPositive {
+        name,
+        value,
+    })
 }
 
 /// Requires `value` finite and >= 0.
 pub fn non_negative(name: &str, value: f64) -> Result<f64, ParamError> {
     finite(name, value)?;
-    if value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ParamError::Negative {
-            name: name.into(),
-            value,
-        })
+    require(value >= 0.0, name, value, |name, value| ParamError::Negative {
+        name,
+        value,
+    })
+}
+
+/// A baseline's parameters: every component of every named gain vector finite and >= 0, one named
+/// scalar > 0, and the nominal inertia I* (named `I_nom`) valid.
+pub fn gains_scalar_inertia(
+    gains: &[(&str, &Vector3<f64>)],
+    (name, value): (&str, f64),
+    inertia_nominal: &Matrix3<f64>,
+) -> Result<(), ParamError> {
+    for (name, v) in gains {
+        for x in v.iter() {
+            non_negative(name, *x)?;
+        }
     }
+    positive(name, value)?;
+    inertia("I_nom", inertia_nominal)
 }
 
 /// Requires a finite, symmetric, positive definite inertia matrix (Cholesky must succeed).
