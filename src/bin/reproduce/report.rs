@@ -235,7 +235,9 @@ Theta(0) = (5, 5, 35) deg where the experiment starts at phi = -5 deg (design.md
     }
     let _ = writeln!(r, "\n|---|---|---|---|---|---|");
     let pp = paper::table2_proposed();
-    let rows: [(&str, usize, usize, fn(&[AxisMetrics; 3]) -> String); 4] = [
+    // (index, column of Table 2, digits, our value).
+    type Row = (&'static str, usize, usize, fn(&[AxisMetrics; 3]) -> String);
+    let rows: [Row; 4] = [
         ("std e (whole run) [deg]", 0, 4, |m| fmt3(m.map(|a| a.std_all), 4)),
         ("convergence time [s]", 1, 3, conv3),
         ("IAU [N.m.s]", 2, 2, |m| fmt3(m.map(|a| a.iau), 2)),
