@@ -170,6 +170,69 @@ fn bad_scenario_files_name_file_line_and_field() {
     .unwrap_err()
     .to_string();
     assert!(err.contains("sinus") && err.contains("line"), "{err}");
+    let err = parse(&good.replace("k = 0.05", "kk = 0.05"), path)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("unknown parameter `kk`") && err.contains("[controller]") && err.contains("line 30"),
+        "{err}"
+    );
+    let err = parse(&good.replace("I_zz = 0.486", "I_zz = 0.486\nphi_0 = 0.1"), path)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("[initial]") && err.contains("phi_0"), "{err}");
+}
+
+/// A scenario file becomes the typed scenario: angles in rad, parameters on their fields, and what
+/// the file leaves out at the defaults of Section IV-A.
+#[test]
+fn scenario_file_becomes_the_typed_scenario() {
+    let file = scenario("paper-experiment.toml");
+    let s = &file.scenario;
+    assert_eq!(s.initial.attitude.x, -5f64.to_radians());
+    assert_eq!(s.plant_inertia[(1, 1)], 0.0178);
+    assert_eq!(s.controller.inertia_nominal[(2, 2)], 0.039);
+    assert_eq!(s.controller.k3, [1.0, 1.0, 1.5]);
+    assert_eq!(s.step, 0.004);
+    assert!(s.noise.is_none(), "the file's noise is off");
+    assert_eq!(file.declared_noise.unwrap().attitude_std, 0.1f64.to_radians());
+    assert_eq!(file.gain_units, GainUnits::ALL);
+    assert_eq!(file.with_units(GainUnits::Deg).controller.units, GainUnits::Deg);
+}
+
+/// A CSV-played disturbance is the model's time table on both paths: FMU and library agree to 1e-12.
+#[test]
+fn csv_disturbance_plays_the_same_on_both_paths() {
+    let dir = std::env::temp_dir().join(format!("quadrotor-fmu-csv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rows: String = (0..=40)
+        .map(|k| {
+            let t = k as f64 * 0.05;
+            format!("{t},{},{},{}\n", 0.5 * (3.0 * t).sin(), 0.2 - 0.1 * t, 0.3)
+        })
+        .collect();
+    std::fs::write(dir.join("wind.csv"), format!("time,D_x,D_y,D_z\n{rows}")).unwrap();
+    let good = std::fs::read_to_string(root().join("scenarios/paper-simulation.toml")).unwrap();
+    let a = good.find("[disturbance]").unwrap();
+    let text = format!("{}[disturbance]\nkind = \"csv\"\npath = \"wind.csv\"\n", &good[..a]);
+    let mut file = parse(&text, &dir.join("wind.toml")).expect("CSV scenario parses");
+    file.scenario.duration = 3.0;
+    let fmu = run(&file, &fmu_dir(), GainUnits::Rad, |_| {}).expect("FMU run");
+    let lib = closed_loop::run(&file.with_units(GainUnits::Rad)).expect("library run");
+    let worst = worst_difference(&fmu, &lib);
+    assert!(
+        worst <= 1e-12,
+        "CSV disturbance: FMU vs library differ by up to {worst:e}"
+    );
+    // Interpolated between rows and held after the last one (t = 2 s).
+    let d_x = fmu.recording.column("D_x").unwrap();
+    assert!(
+        (d_x[25] - 0.25 * 0.15f64.sin()).abs() < 1e-12,
+        "D_x(0.025) = {}",
+        d_x[25]
+    );
+    assert_eq!(d_x[2999], 0.5 * (3.0f64 * 2.0).sin());
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

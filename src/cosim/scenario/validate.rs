@@ -79,6 +79,7 @@ pub fn parse(text: &str, path: &Path) -> Result<ScenarioFile, CosimError> {
             dir.join(p)
         }
     };
+    // What the file leaves out stays at Section IV-A's values, the FMUs' own defaults.
     let mut scn = Scenario::paper_simulation(spec.gain_units[0]);
     scn.name = spec.name.clone();
     scn.description = spec.description.clone();
