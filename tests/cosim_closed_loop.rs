@@ -144,43 +144,28 @@ fn noisy_experiment_is_reproducible() {
 
 #[test]
 fn bad_scenario_files_name_file_line_and_field() {
-    let path = Path::new("bad.toml");
     let good = std::fs::read_to_string(root().join("scenarios/paper-simulation.toml")).unwrap();
-    let err = parse(&good.replace("step = 0.001", "step = -1.0"), path)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        err.contains("bad.toml") && err.contains("line 5") && err.contains("step"),
-        "{err}"
+    // The error of the paper scenario with `from` replaced by `to`, which must name every one of `expect`.
+    let check = |from: &str, to: &str, expect: &[&str]| {
+        let err = parse(&good.replace(from, to), Path::new("bad.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(expect.iter().all(|e| err.contains(e)), "{err}: expected {expect:?}");
+    };
+    check("step = 0.001", "step = -1.0", &["bad.toml", "line 5", "step"]);
+    check("duration = 60.0", "duraton = 60.0", &["bad.toml", "line 4", "duraton"]);
+    check(
+        "kind = \"sine\", amplitude = 10.0",
+        "kind = \"sinus\", amplitude = 10.0",
+        &["sinus", "line"],
     );
-    let err = parse(&good.replace("duration = 60.0", "duraton = 60.0"), path)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        err.contains("bad.toml") && err.contains("line 4") && err.contains("duraton"),
-        "{err}"
+    check(
+        "k = 0.05",
+        "kk = 0.05",
+        &["unknown parameter `kk`", "[controller]", "line 30"],
     );
-    let err = parse(
-        &good.replace(
-            "kind = \"sine\", amplitude = 10.0",
-            "kind = \"sinus\", amplitude = 10.0",
-        ),
-        path,
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(err.contains("sinus") && err.contains("line"), "{err}");
-    let err = parse(&good.replace("k = 0.05", "kk = 0.05"), path)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        err.contains("unknown parameter `kk`") && err.contains("[controller]") && err.contains("line 30"),
-        "{err}"
-    );
-    let err = parse(&good.replace("I_zz = 0.486", "I_zz = 0.486\nphi_0 = 0.1"), path)
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("[initial]") && err.contains("phi_0"), "{err}");
+    check("I_zz = 0.486", "I_zz = 0.486\nphi_0 = 0.1", &["[initial]", "phi_0"]);
+    check("k = 0.05", "k = 0.05\ncontroller = 9", &["`controller` = 9", "line 31"]);
 }
 
 /// A scenario file becomes the typed scenario: angles in rad, parameters on their fields, and what
