@@ -8,6 +8,7 @@
 //! inertia). Runs use the library closed loop, which tests/cosim_closed_loop.rs checks against the FMU
 //! path to 1e-12, noise off and on.
 
+mod compare;
 mod figures;
 mod paper;
 mod report;
