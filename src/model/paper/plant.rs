@@ -11,6 +11,7 @@ use thiserror::Error;
 
 use super::kinematics::{self, THETA_LIMIT};
 use super::params::{self, ParamError};
+pub use super::state::AttitudeState;
 
 /// The most RK4 substeps one [`AttitudePlant::step`] takes: the work of a step is bounded, so a step
 /// length passed in the wrong unit (nanoseconds, say) is refused at once instead of running for hours.
@@ -20,13 +21,6 @@ pub const MAX_SUBSTEPS: u32 = 100_000;
 /// The smallest accepted largest-substep `max_substep` (h_max) [s]: 1 µs, far below every time
 /// constant of the attitude dynamics, so finer substeps only cost time and rounding.
 pub const MIN_SUBSTEP: f64 = 1e-6;
-
-/// Attitude Θ = [φ, θ, ψ] [rad] and body rates Ω = [p, q, r] [rad/s].
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct AttitudeState {
-    pub attitude: Vector3<f64>,
-    pub omega: Vector3<f64>,
-}
 
 /// Why the plant could not be advanced.
 #[derive(Debug, Clone, PartialEq, Error)]

@@ -10,8 +10,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::params::{self, ParamError};
-use super::reference::Signal;
+use crate::model::params::{self, ParamError};
+use crate::model::reference::{paper_simulation_command, Signal};
 
 /// A step of height `height` at `time`, through the prefilter ωn²/(s + ωn)².
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -120,20 +120,36 @@ impl CommandAxis {
 /// The three axes φ, θ, ψ of the command.
 pub type Command3 = [CommandAxis; 3];
 
-/// Section IV-A's command x₁ᵈ = [10°·sin(0.3t), 10°·cos(0.3t), 40°] (the cosine as phase π/2).
+impl CommandAxis {
+    /// The axis that reproduces a scenario command signal (a step signal has no prefilter here and
+    /// is not representable: `None`).
+    pub fn from_signal(signal: &Signal) -> Option<Self> {
+        match *signal {
+            Signal::Constant { value } => Some(Self::constant(value)),
+            Signal::Sinusoid {
+                offset,
+                amplitude,
+                omega,
+                phase,
+            } => Some(Self {
+                offset,
+                ..Self::sinusoid(amplitude, omega, phase)
+            }),
+            Signal::Step { .. } => None,
+        }
+    }
+}
+
+/// Section IV-A's command x₁ᵈ = [10°·sin(0.3t), 10°·cos(0.3t), 40°], from
+/// [`paper_simulation_command`] (the cosine becomes phase π/2).
 pub fn paper_simulation() -> Command3 {
-    let d = |x: f64| x.to_radians();
-    [
-        CommandAxis::sinusoid(d(10.0), 0.3, 0.0),
-        CommandAxis::sinusoid(d(10.0), 0.3, std::f64::consts::FRAC_PI_2),
-        CommandAxis::constant(d(40.0)),
-    ]
+    paper_simulation_command().map(|s| CommandAxis::from_signal(&s).expect("sinusoids and constants"))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::reference::{command_at, paper_simulation_command};
+    use crate::model::reference::command_at;
 
     #[test]
     fn the_paper_command_is_bit_identical_to_the_scenario_signals() {

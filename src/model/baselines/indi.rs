@@ -12,10 +12,10 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::attitude_error::rate_setpoint;
-use super::params::{self, ParamError};
-use super::plant::AttitudeState;
-use super::smc::{tracking, Command, ControlError, ControlOutput};
+use crate::model::attitude_error::rate_setpoint;
+use crate::model::params::{self, ParamError};
+use crate::model::plant::AttitudeState;
+use crate::model::smc::{tracking, Command, ControlError, ControlOutput};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct IndiParams {
@@ -40,13 +40,8 @@ impl IndiParams {
     }
 
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (name, v) in [("k_att", &self.k_att), ("k_rate", &self.k_rate)] {
-            for x in v.iter() {
-                params::non_negative(name, *x)?;
-            }
-        }
-        params::positive("k", self.k)?;
-        params::inertia("I_nom", &self.inertia_nominal)
+        let gains = [("k_att", &self.k_att), ("k_rate", &self.k_rate)];
+        params::gains_scalar_inertia(&gains, ("k", self.k), &self.inertia_nominal)
     }
 }
 

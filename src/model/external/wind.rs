@@ -8,8 +8,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::params::{self, ParamError};
-use super::reference::Signal;
+use crate::model::disturbance;
+use crate::model::params::{self, ParamError};
+use crate::model::reference::Signal;
 
 /// One body axis of the disturbance torque [N·m].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -74,16 +75,21 @@ pub struct Wind {
 }
 
 impl Wind {
-    /// Section IV-A: D = [1 + 0.5·cos(2t), 1 + 0.4·sin(t), 1 + cos(1.6t)] N·m (cosines as phase π/2),
-    /// no gust (start 0, duration 1 s when one is given a peak).
+    /// Section IV-A: D = [1 + 0.5·cos(2t), 1 + 0.4·sin(t), 1 + cos(1.6t)] N·m, from
+    /// [`disturbance::paper_simulation`] (cosines as phase π/2); no gust (start 0, duration 1 s
+    /// when one is given a peak).
     pub fn paper_simulation() -> Self {
-        let half_pi = std::f64::consts::FRAC_PI_2;
+        let axis = |s: Signal| match s {
+            Signal::Sinusoid {
+                offset,
+                amplitude,
+                omega,
+                phase,
+            } => WindAxis::sinusoid(offset, amplitude, omega, phase),
+            other => unreachable!("the paper's disturbance is sinusoidal, not {other:?}"),
+        };
         Wind {
-            axes: [
-                WindAxis::sinusoid(1.0, 0.5, 2.0, half_pi),
-                WindAxis::sinusoid(1.0, 0.4, 1.0, 0.0),
-                WindAxis::sinusoid(1.0, 1.0, 1.6, half_pi),
-            ],
+            axes: disturbance::paper_simulation().map(axis),
             gust: Gust {
                 start: 0.0,
                 duration: 1.0,
@@ -126,12 +132,11 @@ impl Wind {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::disturbance::paper_simulation;
     use crate::model::reference::value_at;
 
     #[test]
     fn the_paper_disturbance_is_bit_identical_to_the_scenario_signals() {
-        let (signals, wind) = (paper_simulation(), Wind::paper_simulation());
+        let (signals, wind) = (disturbance::paper_simulation(), Wind::paper_simulation());
         for k in 0..60_000 {
             let t = k as f64 * 1e-3;
             let d = value_at(&signals, t);
