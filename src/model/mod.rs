@@ -10,7 +10,7 @@
 //!   every scheme behind one interface.
 //! - [`metrics`]: the indices of Table 2.
 //! - [`external`]: the models of the external-model FMUs — [`command_generator`] (the attitude command
-//!   with closed-form derivatives) and [`wind`] (sinusoids and a gust).
+//!   with closed-form derivatives), [`wind`] (sinusoids and a gust) and [`turbulence`] (Gauss–Markov).
 //! - [`harness`]: what runs it — [`scenario`] (the one typed scenario), [`closed_loop`] (the sampled-data
 //!   loop the FMU path is checked against), [`noise`] (the seeded measurement noise of both paths),
 //!   [`time_table`] (CSV-played signals).
@@ -24,7 +24,7 @@ pub mod metrics;
 pub mod paper;
 
 pub use baselines::{attitude_error, cascade_pid, cntsmc, controller, indi, rbf_nn};
-pub use external::{command_generator, wind};
+pub use external::{command_generator, turbulence, wind};
 pub use harness::{closed_loop, noise, scenario, time_table};
 pub use paper::{defaults, disturbance, kinematics, params, plant, reaching_law, reference, smc, state, usde};
 

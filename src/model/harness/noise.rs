@@ -16,8 +16,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::state::AttitudeState;
 
-/// Seeded standard normal samples (xorshift64\* + Box–Muller, see the module doc).
-#[derive(Debug, Clone)]
+/// Seeded standard normal samples (xorshift64\* + Box–Muller, see the module doc). Serializable, so
+/// that a model drawing from it (the WindDisturbance FMU's turbulence) carries it in its FMU state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Gaussian {
     state: u64,
     spare: Option<f64>,
@@ -29,6 +30,12 @@ impl Gaussian {
             state: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
             spare: None,
         }
+    }
+
+    /// Whether the generator can go on: xorshift never leaves a non-zero state, and never reaches
+    /// zero from one (a restored state could be zero), and a held spare sample must be finite.
+    pub fn is_valid(&self) -> bool {
+        self.state != 0 && self.spare.is_none_or(f64::is_finite)
     }
 
     /// A uniform variate in (0, 1).

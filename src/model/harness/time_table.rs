@@ -19,10 +19,15 @@ pub enum TableError {
     NotIncreasing { line: usize, time: f64 },
     #[error("no data rows")]
     Empty,
+    #[error("more than {MAX_ROWS} data rows")]
+    TooLong,
 }
 
+/// The most data rows a table may have (so that a played table fits in a 1 MiB FMU state).
+pub const MAX_ROWS: usize = 20_000;
+
 /// Samples (tₖ, vₖ) of three values.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TimeTable {
     t: Vec<f64>,
     v: Vec<[f64; 3]>,
@@ -57,6 +62,9 @@ impl TimeTable {
                         text: text.into(),
                     })
             };
+            if t.len() == MAX_ROWS {
+                return Err(TableError::TooLong);
+            }
             let time = num(0)?;
             if t.last().is_some_and(|last| time <= *last) {
                 return Err(TableError::NotIncreasing { line, time });
@@ -68,6 +76,25 @@ impl TimeTable {
             return Err(TableError::Empty);
         }
         Ok(Self { t, v })
+    }
+
+    /// What [`TimeTable::parse`] guarantees, for a table restored from outside (an FMU state):
+    /// 1 to [`MAX_ROWS`] rows, one value triple per time, all finite, times strictly increasing.
+    pub fn check(&self) -> Result<(), String> {
+        if self.t.is_empty() || self.t.len() > MAX_ROWS || self.t.len() != self.v.len() {
+            return Err(format!(
+                "{} times and {} value rows (1 to {MAX_ROWS}, as many of each)",
+                self.t.len(),
+                self.v.len()
+            ));
+        }
+        if self.t.iter().chain(self.v.iter().flatten()).any(|x| !x.is_finite()) {
+            return Err("a non-finite entry".into());
+        }
+        if self.t.windows(2).any(|w| w[1] <= w[0]) {
+            return Err("times not strictly increasing".into());
+        }
+        Ok(())
     }
 
     /// Linear interpolation at t, held constant outside the table.

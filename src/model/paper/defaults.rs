@@ -34,6 +34,29 @@ pub const ATTITUDE_0: [f64; 3] = [5.0 * (PI / 180.0), 5.0 * (PI / 180.0), 35.0 *
 /// Ω(0) = 0 [rad/s] (Section IV-A).
 pub const OMEGA_0: [f64; 3] = [0.0; 3];
 
+/// One degree [rad].
+const DEG: f64 = PI / 180.0;
+
+/// Section IV-A's command x₁ᵈ = [10°·sin(0.3t), 10°·cos(0.3t), 40°], per axis as
+/// offset + amplitude·sin(ω·t + phase): offsets [rad] (a constant axis is all offset) …
+pub const COMMAND_OFFSET: [f64; 3] = [0.0, 0.0, 40.0 * DEG];
+/// … amplitudes [rad] …
+pub const COMMAND_AMPLITUDE: [f64; 3] = [10.0 * DEG, 10.0 * DEG, 0.0];
+/// … angular frequencies [rad/s] …
+pub const COMMAND_OMEGA: [f64; 3] = [0.3, 0.3, 0.0];
+/// … and phases [rad] (π/2: the cosine).
+pub const COMMAND_PHASE: [f64; 3] = [0.0, PI / 2.0, 0.0];
+
+/// Section IV-A's disturbance D = [1 + 0.5·cos(2t), 1 + 0.4·sin(t), 1 + cos(1.6t)] N·m, per axis as
+/// offset + amplitude·sin(ω·t + phase): offsets [N·m] …
+pub const DISTURBANCE_OFFSET: [f64; 3] = [1.0, 1.0, 1.0];
+/// … amplitudes [N·m] …
+pub const DISTURBANCE_AMPLITUDE: [f64; 3] = [0.5, 0.4, 1.0];
+/// … angular frequencies [rad/s] …
+pub const DISTURBANCE_OMEGA: [f64; 3] = [2.0, 1.0, 1.6];
+/// … and phases [rad] (π/2: the cosines).
+pub const DISTURBANCE_PHASE: [f64; 3] = [PI / 2.0, 0.0, PI / 2.0];
+
 /// Sampling time h = 1 ms of Section IV-A [s], also the plant's largest RK4 substep.
 pub const STEP: f64 = 1e-3;
 /// Run length of Section IV-A [s] (Table 2's IAU ≈ 60 is ∫|M|dt over 60 s).

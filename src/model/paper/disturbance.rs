@@ -1,14 +1,16 @@
 //! Disturbance torques D(t) [N·m] of Section IV.
 
-use super::reference::{Signal, Signal3};
+use super::defaults;
+use super::reference::{sinusoids, Signal, Signal3};
 
-/// Section IV-A: D = [1 + 0.5·cos(2t), 1 + 0.4·sin(t), 1 + cos(1.6t)] N·m.
+/// Section IV-A: D = [1 + 0.5·cos(2t), 1 + 0.4·sin(t), 1 + cos(1.6t)] N·m ([`defaults`]).
 pub fn paper_simulation() -> Signal3 {
-    [
-        Signal::cos(0.5, 2.0, 1.0),
-        Signal::sin(0.4, 1.0, 1.0),
-        Signal::cos(1.0, 1.6, 1.0),
-    ]
+    sinusoids(
+        defaults::DISTURBANCE_OFFSET,
+        defaults::DISTURBANCE_AMPLITUDE,
+        defaults::DISTURBANCE_OMEGA,
+        defaults::DISTURBANCE_PHASE,
+    )
 }
 
 /// A constant torque on every axis, e.g. the 5 m/s blower wind of Section IV-C.

@@ -3,6 +3,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::defaults;
 use super::smc::Command;
 
 /// One scalar signal of time with its first and second derivatives known in closed form.
@@ -91,14 +92,31 @@ pub fn value_at(signals: &Signal3, t: f64) -> Vector3<f64> {
     Vector3::new(signals[0].value(t), signals[1].value(t), signals[2].value(t))
 }
 
-/// Section IV-A's command x₁ᵈ = [10·sin(0.3t), 10·cos(0.3t), 40] deg.
+/// Per axis i: offset + amplitude·sin(ω·t + phase), or the constant `offset` where the amplitude
+/// is zero.
+pub fn sinusoids(offset: [f64; 3], amplitude: [f64; 3], omega: [f64; 3], phase: [f64; 3]) -> Signal3 {
+    std::array::from_fn(|i| {
+        if amplitude[i] == 0.0 {
+            Signal::Constant { value: offset[i] }
+        } else {
+            Signal::Sinusoid {
+                offset: offset[i],
+                amplitude: amplitude[i],
+                omega: omega[i],
+                phase: phase[i],
+            }
+        }
+    })
+}
+
+/// Section IV-A's command x₁ᵈ = [10·sin(0.3t), 10·cos(0.3t), 40] deg ([`defaults`]).
 pub fn paper_simulation_command() -> Signal3 {
-    let d = |x: f64| x.to_radians();
-    [
-        Signal::sin(d(10.0), 0.3, 0.0),
-        Signal::cos(d(10.0), 0.3, 0.0),
-        Signal::Constant { value: d(40.0) },
-    ]
+    sinusoids(
+        defaults::COMMAND_OFFSET,
+        defaults::COMMAND_AMPLITUDE,
+        defaults::COMMAND_OMEGA,
+        defaults::COMMAND_PHASE,
+    )
 }
 
 /// Section IV-C's command x₁ᵈ = [15·sin(0.3t), 15·cos(0.3t), 40] deg.
