@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use quadrotor_fmu::fmi2::model::CoSimModel;
-use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
+use quadrotor_fmu::fmus::{AttitudeReference, QuadrotorAttitude, UsdeSmcController, WindDisturbance};
 
 struct Options {
     out: PathBuf,
@@ -98,7 +98,12 @@ fn package_one<M: CoSimModel>(root: &Path, opts: &Options) -> Result<PathBuf, St
 fn run() -> Result<(), String> {
     let opts = parse_args()?;
     let root = workspace_root();
-    let names = [QuadrotorAttitude::MODEL_IDENTIFIER, UsdeSmcController::MODEL_IDENTIFIER];
+    let names = [
+        QuadrotorAttitude::MODEL_IDENTIFIER,
+        UsdeSmcController::MODEL_IDENTIFIER,
+        AttitudeReference::MODEL_IDENTIFIER,
+        WindDisturbance::MODEL_IDENTIFIER,
+    ];
     if opts.build {
         build_libraries(&root, &names)?;
     }
@@ -106,6 +111,8 @@ fn run() -> Result<(), String> {
     for fmu in [
         package_one::<QuadrotorAttitude>(&root, &opts)?,
         package_one::<UsdeSmcController>(&root, &opts)?,
+        package_one::<AttitudeReference>(&root, &opts)?,
+        package_one::<WindDisturbance>(&root, &opts)?,
     ] {
         let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
         println!(

@@ -1,0 +1,150 @@
+//! Adapter of the `AttitudeReference` FMU: the attitude command x₁ᵈ(t) with its first and second
+//! derivatives in closed form ([`crate::model::command_generator`]), per axis a sinusoid plus a
+//! prefiltered step. No inputs; its outputs are exactly the controller's command inputs, so a master
+//! wires them by name. Defaults: the paper's Section IV-A command. The outputs at a communication
+//! point t are the command at t; `fmi2DoStep(t, h)` moves them to t + h.
+
+use serde::{Deserialize, Serialize};
+
+use super::table::{identity, variables, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
+use crate::fmi2::model::{CoSimModel, Environment, ModelError, Restored, Variable, Warnings};
+use crate::model::command_generator::{CommandAxis, PrefilteredStep};
+use crate::model::defaults;
+
+/// Default natural frequency ωn of the step prefilter [rad/s]: a step settles to 1 % in about
+/// 6.6/ωn = 1.3 s.
+pub const STEP_OMEGA_N: f64 = 5.0;
+
+/// Parameters, time and outputs of the `AttitudeReference` FMU (per axis φ, θ, ψ).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct AttitudeReference {
+    offset: [f64; 3],
+    amplitude: [f64; 3],
+    omega: [f64; 3],
+    phase: [f64; 3],
+    step_time: [f64; 3],
+    step_height: [f64; 3],
+    step_omega_n: [f64; 3],
+    /// The communication point the outputs belong to [s].
+    t: f64,
+    /// x₁ᵈ, ẋ₁ᵈ, ẍ₁ᵈ.
+    x: [f64; 3],
+    x_dot: [f64; 3],
+    x_ddot: [f64; 3],
+}
+
+impl AttitudeReference {
+    fn axis(&self, i: usize) -> CommandAxis {
+        CommandAxis {
+            offset: self.offset[i],
+            amplitude: self.amplitude[i],
+            omega: self.omega[i],
+            phase: self.phase[i],
+            step: PrefilteredStep {
+                time: self.step_time[i],
+                height: self.step_height[i],
+                omega_n: self.step_omega_n[i],
+            },
+        }
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        for (i, name) in ["phi_ref", "theta_ref", "psi_ref"].iter().enumerate() {
+            self.axis(i).validate(name).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+}
+
+/// No step by default: step time 0, height 0.
+const NO_STEP: [f64; 3] = [0.0; 3];
+
+variables! {
+static VARIABLES: [Variable<AttitudeReference>; 30] = [
+    output(["phi_ref", "theta_ref", "psi_ref"], 0, RAD,
+        ["Roll command phi_ref(t)", "Pitch command theta_ref(t)", "Yaw command psi_ref(t)"], x),
+    output(["phi_ref_dot", "theta_ref_dot", "psi_ref_dot"], 3, RAD_S,
+        ["d(phi_ref)/dt, closed form", "d(theta_ref)/dt, closed form", "d(psi_ref)/dt, closed form"], x_dot),
+    output(["phi_ref_ddot", "theta_ref_ddot", "psi_ref_ddot"], 6, RAD_S2,
+        ["d2(phi_ref)/dt2, closed form", "d2(theta_ref)/dt2, closed form", "d2(psi_ref)/dt2, closed form"], x_ddot),
+    parameter(["phi_ref_offset", "theta_ref_offset", "psi_ref_offset"], 100, defaults::COMMAND_OFFSET, RAD,
+        [UNBOUNDED; 3],
+        ["Constant part of phi_ref (paper: 0)", "Constant part of theta_ref (paper: 0)",
+         "Constant part of psi_ref (paper: 40 deg)"],
+        offset),
+    parameter(["phi_ref_amplitude", "theta_ref_amplitude", "psi_ref_amplitude"], 103, defaults::COMMAND_AMPLITUDE, RAD,
+        [UNBOUNDED; 3],
+        ["Amplitude of the sinusoid amplitude*sin(omega*t + phase) in phi_ref (paper: 10 deg)",
+         "Amplitude of the sinusoid in theta_ref (paper: 10 deg)", "Amplitude of the sinusoid in psi_ref (paper: 0)"],
+        amplitude),
+    parameter(["phi_ref_omega", "theta_ref_omega", "psi_ref_omega"], 106, defaults::COMMAND_OMEGA, RAD_S,
+        [UNBOUNDED; 3],
+        ["Angular frequency of the sinusoid in phi_ref (paper: 0.3)", "Angular frequency of the sinusoid in theta_ref (paper: 0.3)",
+         "Angular frequency of the sinusoid in psi_ref"],
+        omega),
+    parameter(["phi_ref_phase", "theta_ref_phase", "psi_ref_phase"], 109, defaults::COMMAND_PHASE, RAD,
+        [UNBOUNDED; 3],
+        ["Phase of the sinusoid in phi_ref", "Phase of the sinusoid in theta_ref (paper: pi/2, a cosine)",
+         "Phase of the sinusoid in psi_ref"],
+        phase),
+    parameter(["phi_ref_step_time", "theta_ref_step_time", "psi_ref_step_time"], 112, NO_STEP, S, [UNBOUNDED; 3],
+        ["Time of the step in phi_ref", "Time of the step in theta_ref", "Time of the step in psi_ref"],
+        step_time),
+    parameter(["phi_ref_step_height", "theta_ref_step_height", "psi_ref_step_height"], 115, NO_STEP, RAD, [UNBOUNDED; 3],
+        ["Height H of the step in phi_ref (0: none), shaped H*(1 - (1 + wn*tau)*exp(-wn*tau)), tau = t - step_time >= 0",
+         "Height H of the step in theta_ref (0: none), shaped like phi_ref's",
+         "Height H of the step in psi_ref (0: none), shaped like phi_ref's"],
+        step_height),
+    parameter(["phi_ref_step_omega_n", "theta_ref_step_omega_n", "psi_ref_step_omega_n"], 118, [STEP_OMEGA_N; 3], RAD_S,
+        [POSITIVE; 3],
+        ["Natural frequency wn > 0 of the critically damped prefilter of the step in phi_ref",
+         "Natural frequency wn > 0 of the step prefilter in theta_ref", "Natural frequency wn > 0 of the step prefilter in psi_ref"],
+        step_omega_n),
+];
+}
+
+impl CoSimModel for AttitudeReference {
+    identity!(
+        "AttitudeReference",
+        "{6f1d3a2e-9c4b-4e7a-8d15-2b7c0e9a4f31}",
+        "Attitude command phi_ref, theta_ref, psi_ref (a sinusoid plus a prefiltered step per axis) with closed-form first and second derivatives",
+        direct_feedthrough: false,
+        table: VARIABLES
+    );
+
+    fn exit_initialization(&mut self, env: &Environment) -> Result<Warnings, ModelError> {
+        self.validate()
+            .map_err(|e| ModelError::Error(format!("invalid parameter: {e}")))?;
+        self.t = env.start_time;
+        Ok(Vec::new())
+    }
+
+    type Outputs = [[f64; 3]; 3];
+
+    fn save_outputs(&self) -> Self::Outputs {
+        [self.x, self.x_dot, self.x_ddot]
+    }
+
+    fn restore_outputs(&mut self, [x, x_dot, x_ddot]: Self::Outputs) {
+        (self.x, self.x_dot, self.x_ddot) = (x, x_dot, x_ddot);
+    }
+
+    fn update_outputs(&mut self) -> Result<(), ModelError> {
+        for i in 0..3 {
+            (self.x[i], self.x_dot[i], self.x_ddot[i]) = self.axis(i).eval(self.t);
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
+        self.t = t + h;
+        Ok(())
+    }
+
+    fn validate_state(&self, _restored: Restored) -> Result<(), String> {
+        if !self.t.is_finite() {
+            return Err(format!("time t = {} is not finite", self.t));
+        }
+        self.validate()
+    }
+}
