@@ -11,18 +11,34 @@
 //! }
 //! ```
 //!
-//! It links the shared library with `fmus/fmi2.map`, so that only the `fmi2…` entry points are in
-//! its dynamic symbol table (`nm -D --defined-only`), and with `--exclude-libs,ALL`, so that no
-//! symbol of a static library pulled in by a dependency is re-exported either. GNU ld and lld on
-//! Linux only; other targets are left alone.
+//! It makes the `fmi2…` entry points the only exports of the shared library, per target OS:
+//! - Linux: the version script `fmus/fmi2.map` (`global: fmi2*; local: *;`), which GNU ld, lld and
+//!   zig's linker (cargo-zigbuild, glibc 2.17) all accept;
+//! - macOS: the exported-symbols list `fmus/fmi2.exp` (`_fmi2*`) and the install name
+//!   `@rpath/<Name>.dylib`; both are ld64 options that clang's driver accepts too, so they work with
+//!   rust-lld in ld64 mode (what `cargo build-fmu` links with) and with Apple's toolchain alike;
+//! - Windows: nothing to add; rustc's own `.def` file lists the `#[no_mangle]` functions, which are
+//!   only the `fmi2…` ones (the export feature of fmi-sys compiles no logger, see third_party/).
 
 /// Emits the link arguments for the cdylib of the crate whose build script calls it.
 pub fn link_version_script() {
-    let map = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fmi2.map");
-    println!("cargo:rerun-if-changed={}", map.display());
+    let fmus = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let target_os = std::env::var("CARGO_CFG_TARGET_OS").unwrap_or_default();
-    if target_os == "linux" {
-        println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={}", map.display());
-        println!("cargo:rustc-cdylib-link-arg=-Wl,--exclude-libs,ALL");
+    match target_os.as_str() {
+        "linux" => {
+            let map = fmus.join("fmi2.map");
+            println!("cargo:rerun-if-changed={}", map.display());
+            println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={}", map.display());
+        }
+        "macos" => {
+            let list = fmus.join("fmi2.exp");
+            println!("cargo:rerun-if-changed={}", list.display());
+            println!("cargo:rustc-cdylib-link-arg=-exported_symbols_list");
+            println!("cargo:rustc-cdylib-link-arg={}", list.display());
+            let name = std::env::var("CARGO_PKG_NAME").expect("cargo sets CARGO_PKG_NAME");
+            println!("cargo:rustc-cdylib-link-arg=-install_name");
+            println!("cargo:rustc-cdylib-link-arg=@rpath/{name}.dylib");
+        }
+        _ => {}
     }
 }

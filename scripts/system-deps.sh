@@ -1,19 +1,32 @@
-# Sourced by scripts/run.sh and scripts/test.sh: installs the system packages the build needs where
-# they are missing (as root with apt-get; otherwise says what to install). Expects `step` to be defined.
+# Sourced by scripts/run.sh and scripts/test.sh: installs the system packages and tools the build needs
+# where they are missing (as root with apt-get; otherwise says what to install). Expects `step` to be
+# defined.
+
+apt_updated=""
+# apt_install PACKAGE...: installs Debian packages (one `apt-get update` per run), or says what to install.
+apt_install() {
+    step "installing $*"
+    if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null; then
+        if [ -z "$apt_updated" ]; then
+            apt-get update -qq
+            apt_updated=1
+        fi
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" >/dev/null
+    else
+        echo "missing: install the Debian/Ubuntu packages $* (as root: apt-get install $*)" >&2
+        exit 1
+    fi
+}
 
 # fmi-sys generates its bindings with bindgen, which needs libclang.
 if ! ldconfig -p 2>/dev/null | grep -q 'libclang\(-[0-9.]*\)\?\.so'; then
-    step "installing libclang (needed by bindgen in fmi-sys)"
-    if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null; then
-        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev >/dev/null
-    else
-        echo "libclang is missing: install libclang-dev (Debian/Ubuntu) or set LIBCLANG_PATH" >&2
-        exit 1
-    fi
+    apt_install libclang-dev
 fi
 
 # The plots' text is rendered with a TrueType font (DejaVu Sans).
 if [ ! -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] && [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null; then
-    step "installing fonts-dejavu-core (plot labels)"
-    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq fonts-dejavu-core >/dev/null
+    apt_install fonts-dejavu-core
 fi
+
+# The cross toolchains of the linux64 (glibc 2.17), win64 and darwin64 binaries.
+source scripts/cross-tools.sh
