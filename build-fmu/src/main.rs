@@ -1,22 +1,34 @@
-//! `cargo build-fmu`: builds the FMU shared libraries in release mode, regenerates each
+//! `cargo build-fmu`: builds the FMU shared libraries in release mode for every platform (linux64 with
+//! glibc 2.17, win64, darwin64 universal x86_64 + arm64; see build/), regenerates each
 //! `modelDescription/<Name>.xml` from its adapter's variable table, writes `documentation/index.html`,
 //! zips `dist/<Name>.fmu` and validates every archive by importing it with the `fmi` crate.
 //!
-//! Options: `--out DIR` (default `dist`), `--no-build` (package the libraries already built),
-//! `--check` (fail if a committed modelDescription.xml differs from the generated one).
+//! Options: `--out DIR` (default `dist`), `--platform LIST` (comma-separated subset of
+//! `linux64,win64,darwin64`, default all; `--platform linux64` is the fast native build), `--no-build`
+//! (package the libraries already built), `--check` (fail if a committed modelDescription.xml differs
+//! from the generated one).
+//!
+//! The committed XML has no `generationDateAndTime`; the packaged copy gets one (stamp.rs).
 
+mod build;
 mod docs;
 mod package;
+mod platform;
+mod stamp;
+mod tools;
 mod validate;
 
+use platform::Platform;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::ExitCode;
 
 use quadrotor_fmu::fmi2::model::CoSimModel;
 use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
 
 struct Options {
     out: PathBuf,
+    platforms: Vec<Platform>,
     build: bool,
     check: bool,
 }
@@ -24,6 +36,7 @@ struct Options {
 fn parse_args() -> Result<Options, String> {
     let mut opts = Options {
         out: PathBuf::from("dist"),
+        platforms: Platform::ALL.to_vec(),
         build: true,
         check: false,
     };
@@ -31,10 +44,15 @@ fn parse_args() -> Result<Options, String> {
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--out" => opts.out = args.next().ok_or("--out needs a directory")?.into(),
+            "--platform" => {
+                opts.platforms = Platform::parse_list(&args.next().ok_or("--platform needs a list")?)?;
+            }
             "--no-build" => opts.build = false,
             "--check" => opts.check = true,
             "-h" | "--help" => {
-                println!("usage: cargo build-fmu [--out DIR] [--no-build] [--check]");
+                println!(
+                    "usage: cargo build-fmu [--out DIR] [--platform linux64,win64,darwin64] [--no-build] [--check]"
+                );
                 std::process::exit(0);
             }
             other => return Err(format!("unknown argument {other:?} (try --help)")),
@@ -50,29 +68,18 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
+/// Cargo's target directory, absolute (the cross builds run cargo from inside it, see build/mod.rs).
 fn target_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"))
-}
-
-fn build_libraries(root: &Path, names: &[&str]) -> Result<(), String> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(root).args(["build", "--release"]);
-    for name in names {
-        cmd.args(["-p", name]);
-    }
-    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(format!("cargo build --release of {names:?} failed ({status})"))
+    match std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from) {
+        Some(dir) if dir.is_absolute() => dir,
+        Some(dir) => root.join(dir),
+        None => root.join("target"),
     }
 }
 
 /// Packages one FMU; returns the path of the .fmu.
-fn package_one<M: CoSimModel>(root: &Path, opts: &Options) -> Result<PathBuf, String> {
+fn package_one<M: CoSimModel>(cx: &build::Context, opts: &Options, date: Option<&str>) -> Result<PathBuf, String> {
+    let root = cx.root;
     let name = M::MODEL_IDENTIFIER;
     let xml = quadrotor_fmu::fmi2::model_description::<M>();
     let committed = root.join("modelDescription").join(format!("{name}.xml"));
@@ -88,24 +95,46 @@ fn package_one<M: CoSimModel>(root: &Path, opts: &Options) -> Result<PathBuf, St
         std::fs::create_dir_all(committed.parent().expect("has parent")).map_err(|e| e.to_string())?;
         std::fs::write(&committed, &xml).map_err(|e| format!("{}: {e}", committed.display()))?;
     }
-    let library = target_dir(root).join("release").join(format!("lib{name}.so"));
+    let libraries: Vec<(String, PathBuf)> = opts
+        .platforms
+        .iter()
+        .map(|&p| {
+            let inside = format!("binaries/{}/{}", p.dir(), p.library_file(name));
+            (inside, build::library(cx, p, name))
+        })
+        .collect();
+    let binaries: Vec<(String, &Path)> = libraries.iter().map(|(i, l)| (i.clone(), l.as_path())).collect();
+    let packaged_xml = quadrotor_fmu::fmi2::model_description_at::<M>(date);
     let fmu = opts.out.join(format!("{name}.fmu"));
-    package::write_fmu(&fmu, name, &xml, &library, &docs::index_html::<M>())?;
-    validate::validate::<M>(&fmu)?;
+    package::write_fmu(&fmu, &packaged_xml, &binaries, &docs::index_html::<M>())?;
+    // The import check loads the linux64 library, the one this machine can run.
+    if opts.platforms.contains(&Platform::Linux64) {
+        validate::validate::<M>(&fmu)?;
+    }
     Ok(fmu)
 }
 
 fn run() -> Result<(), String> {
     let opts = parse_args()?;
     let root = workspace_root();
+    let target_dir = target_dir(&root);
     let names = [QuadrotorAttitude::MODEL_IDENTIFIER, UsdeSmcController::MODEL_IDENTIFIER];
+    let cx = build::Context {
+        root: &root,
+        target_dir: &target_dir,
+        crates: &names,
+    };
     if opts.build {
-        build_libraries(&root, &names)?;
+        std::fs::create_dir_all(&target_dir).map_err(|e| format!("{}: {e}", target_dir.display()))?;
+        for &platform in &opts.platforms {
+            build::build(&cx, platform)?;
+        }
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    let date = stamp::generation_date_and_time(&root);
     for fmu in [
-        package_one::<QuadrotorAttitude>(&root, &opts)?,
-        package_one::<UsdeSmcController>(&root, &opts)?,
+        package_one::<QuadrotorAttitude>(&cx, &opts, date.as_deref())?,
+        package_one::<UsdeSmcController>(&cx, &opts, date.as_deref())?,
     ] {
         let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
         println!(

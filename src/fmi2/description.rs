@@ -1,8 +1,9 @@
 //! `modelDescription.xml` (FMI 2.0 Co-Simulation) generated from a model's variable table and
 //! constants.
 //!
-//! The output is deterministic (no date, no host data) so that a committed copy can be compared with
-//! a freshly generated one. Elements the strict `fmi-schema` parser rejects
+//! The output of [`model_description`] is deterministic (no date, no host data) so that a committed copy
+//! can be compared with a freshly generated one; the packager stamps `generationDateAndTime` into the
+//! copy it zips ([`model_description_at`]). Elements the strict `fmi-schema` parser rejects
 //! (`canHandleMultipleSetPerTimeInstant`, `<Annotations>`) are not written.
 
 use std::collections::BTreeSet;
@@ -100,6 +101,16 @@ pub fn generation_tool() -> String {
     )
 }
 
+/// `author`, `version`, `copyright` and `license` of every FMU: the package's, from its Cargo.toml.
+fn package_metadata() -> [(&'static str, &'static str); 4] {
+    [
+        ("author", env!("CARGO_PKG_AUTHORS")),
+        ("version", env!("CARGO_PKG_VERSION")),
+        ("copyright", concat!("Copyright (c) 2026 ", env!("CARGO_PKG_AUTHORS"))),
+        ("license", env!("CARGO_PKG_LICENSE")),
+    ]
+}
+
 /// Thin wrapper over `quick_xml::Writer` writing into memory (which cannot fail).
 struct Xml {
     w: Writer<Vec<u8>>,
@@ -125,12 +136,22 @@ impl Xml {
     }
 }
 
-/// Generates the complete `modelDescription.xml` for `M`.
+/// Generates the complete `modelDescription.xml` for `M`, without `generationDateAndTime` (the
+/// committed copy).
+///
+/// # Panics
+/// As [`model_description_at`].
+pub fn model_description<M: CoSimModel>() -> String {
+    model_description_at::<M>(None)
+}
+
+/// [`model_description`] with `generationDateAndTime` (xs:dateTime, e.g. `2026-12-16T13:20:00Z`) when
+/// given: what the packager zips.
 ///
 /// # Panics
 /// If the model's table or constants are invalid ([`validate_model`]); the message lists every
 /// problem. This is intended: the packager and the tests call this, so an invalid table fails early.
-pub fn model_description<M: CoSimModel>() -> String {
+pub fn model_description_at<M: CoSimModel>(generation_date_and_time: Option<&str>) -> String {
     if let Err(errors) = validate_model::<M>() {
         panic!(
             "invalid variable table of FMU '{}':\n  - {}",
@@ -146,18 +167,19 @@ pub fn model_description<M: CoSimModel>() -> String {
         .expect(WRITE);
 
     let tool = generation_tool();
-    x.open(
-        "fmiModelDescription",
-        &[
-            ("fmiVersion", "2.0"),
-            ("modelName", M::MODEL_IDENTIFIER),
-            ("guid", M::GUID),
-            ("description", M::DESCRIPTION),
-            ("generationTool", &tool),
-            ("variableNamingConvention", "structured"),
-            ("numberOfEventIndicators", "0"),
-        ],
-    );
+    let mut attrs = vec![
+        ("fmiVersion", "2.0"),
+        ("modelName", M::MODEL_IDENTIFIER),
+        ("guid", M::GUID),
+        ("description", M::DESCRIPTION),
+    ];
+    attrs.extend(package_metadata());
+    attrs.push(("generationTool", &tool));
+    if let Some(date) = generation_date_and_time {
+        attrs.push(("generationDateAndTime", date));
+    }
+    attrs.extend([("variableNamingConvention", "structured"), ("numberOfEventIndicators", "0")]);
+    x.open("fmiModelDescription", &attrs);
     write_co_simulation::<M>(&mut x);
     write_unit_definitions(&mut x, vars);
     write_log_categories(&mut x);

@@ -41,5 +41,5 @@ pub mod state;
 pub mod validate;
 pub mod values;
 
-pub use description::model_description;
+pub use description::{model_description, model_description_at};
 pub use validate::{validate_model, validate_variables};
