@@ -2,7 +2,7 @@
 //! instance, measured on the REAL shared libraries through their C API (no interpreter in between).
 //!
 //! Usage: `cargo run --release --example instance_memory [N]` (default 10 000 instances per FMU).
-//! The libraries are looked up like the conformance tests do (`FMU_LIB_DIR`, `target/release`).
+//! The libraries are looked up like the conformance tests do (`FMU_LIB_DIR`, `target/x86_64-unknown-linux-gnu/release`: the glibc-2.17 build of `cargo build-fmu`).
 
 #[path = "../tests/common/mod.rs"]
 mod common;

@@ -5,7 +5,8 @@
 //! stale pointers) every 10th cycle. Run it under `valgrind --leak-check=full`.
 //!
 //! Usage: `valgrind_cycles [CYCLES]` (default 1000). The shared libraries are looked up like the
-//! conformance tests do (`FMU_LIB_DIR`, `$CARGO_TARGET_DIR/release`, `target/release`).
+//! conformance tests do (`FMU_LIB_DIR`, then `x86_64-unknown-linux-gnu/release` under
+//! `$CARGO_TARGET_DIR` or `target/`: the glibc-2.17 build `cargo build-fmu` ships).
 
 #[path = "../tests/common/mod.rs"]
 mod common;

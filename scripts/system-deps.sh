@@ -1,6 +1,8 @@
-# Sourced by scripts/run.sh and scripts/test.sh: installs the system packages and tools the build needs
-# where they are missing (as root with apt-get; otherwise says what to install). Expects `step` to be
-# defined.
+# Installs the system packages and tools the build needs where they are missing (as root with apt-get;
+# otherwise says what to install): libclang, a font, and the cross toolchains of `cargo build-fmu`.
+# Sourced by scripts/run.sh and scripts/test.sh; `bash scripts/system-deps.sh` runs it alone.
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+type step >/dev/null 2>&1 || step() { printf '\n==> %s\n' "$*"; }
 
 apt_updated=""
 # apt_install PACKAGE...: installs Debian packages (one `apt-get update` per run), or says what to install.

@@ -6,8 +6,11 @@ cd "$(dirname "$0")/.."
 
 step() { printf '\n==> %s\n' "$*"; }
 
-# System packages the build needs where missing (libclang for bindgen, a font for the plots).
+# System packages and tools the build needs where missing (libclang for bindgen, a font for the plots,
+# the cross toolchains of the linux64/win64/darwin64 binaries).
 source scripts/system-deps.sh
+# wine64 runs the win64 DLLs (tests/python/test_win64.py); Debian keeps it in /usr/lib/wine.
+[ -x /usr/lib/wine/wine64 ] || command -v wine64 >/dev/null || apt_install wine64
 
 step "Python venv with fmpy and pytest (.venv)"
 if [ ! -x .venv/bin/python ]; then
@@ -15,7 +18,7 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -r tests/python/requirements.txt
 
-step "building and packaging the FMUs (cargo build-fmu)"
+step "building and packaging the FMUs for linux64, win64 and darwin64 (cargo build-fmu)"
 cargo build-fmu
 
 step "library closed-loop reference for the Python tests"

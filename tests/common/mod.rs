@@ -1,7 +1,7 @@
 //! Shared support of the conformance tests (`tests/conformance_*.rs`), the fuzz target (`fuzz/`,
 //! which includes this file by path) and the examples driving the real libraries
 //! (`tests/fmi2_runtime.rs` uses only its log capture): the REAL built FMU shared libraries
-//! (`lib<Name>.so`), loaded with `libloading` and driven through their C ABI exactly as a master
+//! (`lib<Name>.so`, the glibc-2.17 build that `cargo build-fmu` ships as binaries/linux64/), loaded with `libloading` and driven through their C ABI exactly as a master
 //! would, with the `fmi2…TYPE` function types of `fmi-sys`.
 //!
 //! - [`Api::load`] finds `lib<Name>.so` (see [`library_path`]) and resolves every entry point.
@@ -64,8 +64,13 @@ pub fn workspace_root() -> PathBuf {
     }
 }
 
-/// Where `lib<name>.so` is looked for, in order: `$FMU_LIB_DIR`, `$CARGO_TARGET_DIR/release`
-/// (relative to the workspace root if relative), `<workspace>/target/release`.
+/// The directory under a target dir where `cargo build-fmu` builds the linux64 (glibc 2.17) libraries:
+/// the very files it ships in `binaries/linux64/`.
+pub const LINUX64_RELEASE: [&str; 2] = ["x86_64-unknown-linux-gnu", "release"];
+
+/// Where `lib<name>.so` is looked for, in order: `$FMU_LIB_DIR`,
+/// `$CARGO_TARGET_DIR/x86_64-unknown-linux-gnu/release` (relative to the workspace root if relative),
+/// `<workspace>/target/x86_64-unknown-linux-gnu/release`: the glibc-2.17 build that ships in the FMUs.
 pub fn library_candidates(name: &str) -> Vec<PathBuf> {
     let root = workspace_root();
     let file = format!("lib{name}.so");
@@ -73,11 +78,12 @@ pub fn library_candidates(name: &str) -> Vec<PathBuf> {
     if let Some(d) = std::env::var_os("FMU_LIB_DIR") {
         dirs.push(PathBuf::from(d));
     }
+    let release = |target: PathBuf| LINUX64_RELEASE.iter().fold(target, |d, part| d.join(part));
     if let Some(d) = std::env::var_os("CARGO_TARGET_DIR") {
         let d = PathBuf::from(d);
-        dirs.push(if d.is_absolute() { d } else { root.join(d) }.join("release"));
+        dirs.push(release(if d.is_absolute() { d } else { root.join(d) }));
     }
-    dirs.push(root.join("target").join("release"));
+    dirs.push(release(root.join("target")));
     dirs.into_iter().map(|d| d.join(&file)).collect()
 }
 
@@ -87,8 +93,8 @@ pub fn library_path(name: &str) -> PathBuf {
     candidates.iter().find(|p| p.is_file()).cloned().unwrap_or_else(|| {
         panic!(
             "the FMU shared library lib{name}.so was not found (looked at: {}). Build it first with \
-             `cargo build-fmu` or `cargo build --release -p QuadrotorAttitude -p UsdeSmcController` \
-             (with the same CARGO_TARGET_DIR as the tests), or point FMU_LIB_DIR at its directory.",
+             `cargo build-fmu` (`--platform linux64` is enough; with the same CARGO_TARGET_DIR as the \
+             tests), or point FMU_LIB_DIR at its directory.",
             candidates
                 .iter()
                 .map(|p| p.display().to_string())

@@ -1,12 +1,14 @@
 """The two FMUs as an FMI tool sees them: fmpy's validator and the interface contract (design.md section 3)."""
 
 import math
+import re
+import zipfile
 
 import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from conftest import CONTROLLER, FMU_NAMES, PLANT
+from conftest import CONTROLLER, FMU_NAMES, PLANT, ROOT
 
 DEG = math.pi / 180.0
 
@@ -160,3 +162,20 @@ def test_direct_feedthrough_declared_only_by_the_controller(fmu_paths):
     for n in ("M_x", "M_y", "M_z"):
         deps = {d.name for d in (c_out[n].dependencies or [])}
         assert measured <= deps, f"controller {n} depends on {sorted(deps)} only"
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_metadata_tools_show(fmu_paths, name):
+    """author, version, copyright, license and generationDateAndTime, as `fmpy info` lists them (issue 12)."""
+    md = read_model_description(str(fmu_paths[name]))
+    assert md.author == "the quadrotor-fmu contributors"
+    assert md.version == "0.1.0"  # the crate's
+    assert md.copyright == "Copyright (c) 2026 the quadrotor-fmu contributors"
+    assert md.license == "MIT OR Apache-2.0"
+    assert md.generationTool == "quadrotor-fmu 0.1.0 (Rust FMI 2.0 export runtime)"
+    # Stamped into the packaged copy only (SOURCE_DATE_EPOCH or the commit time), xs:dateTime in UTC.
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", md.generationDateAndTime)
+    committed = (ROOT / "modelDescription" / f"{name}.xml").read_text()
+    assert "generationDateAndTime" not in committed and 'license="MIT OR Apache-2.0"' in committed
+    archives = set(zipfile.ZipFile(fmu_paths[name]).namelist())
+    assert {f"binaries/{p}/{name}.{e}" for p, e in (("linux64", "so"), ("win64", "dll"), ("darwin64", "dylib"))} <= archives

@@ -1,0 +1,64 @@
+"""Static checks of every platform's binary in both FMUs (issue 12): each exports exactly the 34 FMI 2.0
+Co-Simulation functions and depends only on what its operating system ships. linux64 and win64 also run
+(every other test loads the linux64 .so; test_win64.py runs the DLLs under wine64); darwin64 cannot run
+here, so its two slices are only inspected."""
+
+import re
+
+import pytest
+
+from binaries import FMI2_CS_FUNCTIONS, binary, run, tool
+from conftest import FMU_NAMES
+
+# linux64: glibc's libraries (and libgcc_s at most).
+LINUX_LIBS = {"libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "librt.so.1", "ld-linux-x86-64.so.2",
+              "libgcc_s.so.1"}
+# win64: DLLs of every Windows 10+ (no MinGW runtime: libgcc_s_seh-1.dll, libwinpthread-1.dll, libstdc++).
+WINDOWS_DLLS = {"kernel32.dll", "ntdll.dll", "msvcrt.dll", "bcryptprimitives.dll", "bcrypt.dll", "advapi32.dll",
+                "ws2_32.dll", "userenv.dll", "user32.dll", "shell32.dll", "ole32.dll", "synchronization.dll"}
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_linux64_needs_glibc_2_17_and_exports_only_fmi2(fmus, name):
+    so = binary(fmus[name], "linux64", "so")
+    objdump = tool("objdump")
+    versions = {tuple(map(int, v.split("."))) for v in re.findall(r"GLIBC_([0-9.]+)", run(objdump, "-T", so))}
+    assert versions and max(versions) <= (2, 17), f"{so.name} needs GLIBC_{'.'.join(map(str, max(versions)))}"
+    needed = set(re.findall(r"NEEDED\s+(\S+)", run(objdump, "-p", so)))
+    assert needed <= LINUX_LIBS, f"{so.name} needs {sorted(needed - LINUX_LIBS)}"
+    exported = set(run(tool("nm"), "-D", "--defined-only", "--format=just-symbols", so).split())
+    assert exported == FMI2_CS_FUNCTIONS, f"extra {sorted(exported - FMI2_CS_FUNCTIONS)}, missing {sorted(FMI2_CS_FUNCTIONS - exported)}"
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_win64_needs_only_system_dlls_and_exports_only_fmi2(fmus, name):
+    dll = binary(fmus[name], "win64", "dll")
+    headers = run(tool("x86_64-w64-mingw32-objdump"), "-p", dll)
+    assert "file format pei-x86-64" in headers
+    imports = {d.lower() for d in re.findall(r"DLL Name: (\S+)", headers)}
+    foreign = {d for d in imports if d not in WINDOWS_DLLS and not d.startswith("api-ms-win-")}
+    assert not foreign, f"{dll.name} imports {sorted(foreign)}"
+    table = headers.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
+    exported = set(re.findall(r"\]\s+(\S+)", table))
+    assert exported == FMI2_CS_FUNCTIONS, f"extra {sorted(exported - FMI2_CS_FUNCTIONS)}, missing {sorted(FMI2_CS_FUNCTIONS - exported)}"
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_darwin64_is_universal_signed_and_exports_only_fmi2(fmus, name):
+    dylib = binary(fmus[name], "darwin64", "dylib")
+    assert set(run(tool("llvm-lipo"), "-archs", dylib).split()) == {"x86_64", "arm64"}
+    objdump = tool("llvm-objdump")
+    for arch in ("x86_64", "arm64"):
+        exported = set(run(tool("llvm-nm"), f"--arch={arch}", "--extern-only", "--defined-only", "--just-symbol-name",
+                           dylib).split())
+        assert exported == {"_" + f for f in FMI2_CS_FUNCTIONS}, f"{arch}: extra {sorted(exported - {'_' + f for f in FMI2_CS_FUNCTIONS})}"
+        install_name = f"@rpath/{dylib.name}"
+        used = run(objdump, "--macho", f"--arch={arch}", "--dylibs-used", dylib).splitlines()[1:]
+        libs = {line.split(" (compatibility")[0].strip() for line in used if line.strip()} - {install_name}
+        assert libs and all(lib.startswith(("/usr/lib/", "/System/Library/")) for lib in libs), f"{arch}: {libs}"
+        headers = run(objdump, "--macho", f"--arch={arch}", "--all-headers", dylib)
+        assert f"name {install_name} " in headers, f"{arch}: install name is not {install_name}"
+        minos = re.search(r"minos (\S+)", headers).group(1)
+        assert minos == {"x86_64": "10.12", "arm64": "11.0"}[arch]
+        if arch == "arm64":  # macOS refuses unsigned arm64 code; an ad-hoc signature is enough
+            assert "LC_CODE_SIGNATURE" in headers
