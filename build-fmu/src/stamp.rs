@@ -7,9 +7,7 @@ use std::process::Command;
 
 /// The date as xs:dateTime in UTC, e.g. `2026-12-16T13:20:51Z`, or `None` if nothing gives one.
 pub fn generation_date_and_time(root: &Path) -> Option<String> {
-    let epoch = std::env::var("SOURCE_DATE_EPOCH")
-        .ok()
-        .or_else(|| commit_time(root))?;
+    let epoch = std::env::var("SOURCE_DATE_EPOCH").ok().or_else(|| commit_time(root))?;
     epoch.trim().parse::<i64>().ok().map(utc)
 }
 
@@ -19,7 +17,9 @@ fn commit_time(root: &Path) -> Option<String> {
         .args(["log", "-1", "--format=%ct"])
         .output()
         .ok()?;
-    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).into_owned())
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).into_owned())
 }
 
 /// Seconds since 1970-01-01T00:00:00Z as xs:dateTime (proleptic Gregorian calendar).

@@ -5,12 +5,17 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The error for a missing tool: what it is for and how the README's commands install it.
-fn missing(tool: &str, installed_by: &str) -> String {
+/// The error for a missing tool: what it is for and how the README's commands install it; a tool
+/// only a cross platform needs also points at the native-only build.
+fn missing(tool: &str, what_for: &str, cross_only: bool) -> String {
+    let native = if cross_only {
+        ", or build only the native binary with `cargo build-fmu --platform linux64`"
+    } else {
+        ""
+    };
     format!(
-        "{tool} not found; {installed_by}. The README's commands install it: run `bash scripts/system-deps.sh` \
-         (also part of `bash scripts/run.sh` and `bash scripts/test.sh`), or build only the native binary \
-         with `cargo build-fmu --platform linux64`"
+        "{tool} not found; {what_for}. The README's commands install it: run `bash scripts/system-deps.sh` \
+         (also part of `bash scripts/run.sh` and `bash scripts/test.sh`){native}"
     )
 }
 
@@ -46,6 +51,7 @@ pub fn cargo_zigbuild(root: &Path) -> Result<PathBuf, String> {
         missing(
             "cargo-zigbuild",
             "it links the linux64 (glibc 2.17) and darwin64 binaries with zig (PyPI: ziglang, cargo-zigbuild, into .tools/)",
+            false,
         )
     })
 }
@@ -54,16 +60,26 @@ pub fn cargo_zigbuild(root: &Path) -> Result<PathBuf, String> {
 pub fn zig_lib_dir(root: &Path) -> Result<PathBuf, String> {
     let python = tools_bin(root).join("python");
     let out = Command::new(&python)
-        .args(["-c", "import os, ziglang; print(os.path.join(os.path.dirname(ziglang.__file__), 'lib'))"])
+        .args([
+            "-c",
+            "import os, ziglang; print(os.path.join(os.path.dirname(ziglang.__file__), 'lib'))",
+        ])
         .output()
-        .map_err(|_| missing("the ziglang package", "zig links the darwin64 binaries against its libSystem.tbd"))?;
+        .map_err(|_| {
+            missing(
+                "the ziglang package (.tools/)",
+                "the darwin64 binaries link against its libSystem.tbd",
+                true,
+            )
+        })?;
     let dir = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
     if out.status.success() && dir.is_dir() {
         Ok(dir)
     } else {
         Err(missing(
             "the ziglang package (.tools/)",
-            "zig links the darwin64 binaries against its libSystem.tbd",
+            "the darwin64 binaries link against its libSystem.tbd",
+            true,
         ))
     }
 }
@@ -74,6 +90,7 @@ pub fn mingw_gcc() -> Result<PathBuf, String> {
         missing(
             "x86_64-w64-mingw32-gcc",
             "it links the win64 DLLs (Debian package gcc-mingw-w64-x86-64)",
+            true,
         )
     })
 }
@@ -83,7 +100,13 @@ pub fn llvm_lipo() -> Result<PathBuf, String> {
     ["llvm-lipo", "llvm-lipo-14"]
         .into_iter()
         .find_map(on_path)
-        .ok_or_else(|| missing("llvm-lipo", "it joins the x86_64 and arm64 macOS slices (Debian package llvm)"))
+        .ok_or_else(|| {
+            missing(
+                "llvm-lipo",
+                "it joins the x86_64 and arm64 macOS slices (Debian package llvm)",
+                true,
+            )
+        })
 }
 
 /// Whether rustup has the standard library of `target`; the error says how to add it.
@@ -99,6 +122,7 @@ pub fn require_rust_target(target: &str) -> Result<(), String> {
         Err(missing(
             &format!("the Rust target {target}"),
             &format!("`rustup target add {target}` installs it"),
+            true,
         ))
     }
 }

@@ -178,7 +178,10 @@ pub fn model_description_at<M: CoSimModel>(generation_date_and_time: Option<&str
     if let Some(date) = generation_date_and_time {
         attrs.push(("generationDateAndTime", date));
     }
-    attrs.extend([("variableNamingConvention", "structured"), ("numberOfEventIndicators", "0")]);
+    attrs.extend([
+        ("variableNamingConvention", "structured"),
+        ("numberOfEventIndicators", "0"),
+    ]);
     x.open("fmiModelDescription", &attrs);
     write_co_simulation::<M>(&mut x);
     write_unit_definitions(&mut x, vars);

@@ -58,7 +58,8 @@ def test_darwin64_is_universal_signed_and_exports_only_fmi2(fmus, name):
         assert libs and all(lib.startswith(("/usr/lib/", "/System/Library/")) for lib in libs), f"{arch}: {libs}"
         headers = run(objdump, "--macho", f"--arch={arch}", "--all-headers", dylib)
         assert f"name {install_name} " in headers, f"{arch}: install name is not {install_name}"
-        minos = re.search(r"minos (\S+)", headers).group(1)
-        assert minos == {"x86_64": "10.12", "arm64": "11.0"}[arch]
+        # Minimum macOS: LC_VERSION_MIN_MACOSX (x86_64, 10.12) or LC_BUILD_VERSION's minos (arm64, 11.0).
+        minos = re.search(r"LC_VERSION_MIN_MACOSX\n.*\n\s+version (\S+)|\bminos (\S+)", headers)
+        assert minos and (minos.group(1) or minos.group(2)) == {"x86_64": "10.12", "arm64": "11.0"}[arch], arch
         if arch == "arm64":  # macOS refuses unsigned arm64 code; an ad-hoc signature is enough
             assert "LC_CODE_SIGNATURE" in headers

@@ -56,6 +56,7 @@ def test_win64_closed_loop_equals_linux64(runs):
     assert np.array_equal(lin[:, 0], win[:, 0])
     angle_diff = np.max(np.abs(lin[:, 1:4] - win[:, 1:4]))
     print(f"win64 vs linux64: max |angle difference| = {angle_diff:.3g} rad, "
+          f"max |rate difference| = {np.max(np.abs(lin[:, 4:7] - win[:, 4:7])):.3g} rad/s, "
           f"max |M difference| = {np.max(np.abs(lin[:, 7:] - win[:, 7:])):.3g} N.m")
     assert angle_diff <= 1e-9
     assert np.max(np.abs(lin[:, 4:7] - win[:, 4:7])) <= 1e-9  # rad/s

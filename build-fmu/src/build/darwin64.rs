@@ -30,7 +30,10 @@ pub fn build(cx: &Context) -> Result<(), String> {
         cmd.env("PATH", tools::path_with_tools(cx.root))
             .env("SDKROOT", &sdk)
             .env("MACOSX_DEPLOYMENT_TARGET", min_os)
-            .env("CARGO_ENCODED_RUSTFLAGS", "-Clinker=rust-lld\x1f-Clinker-flavor=ld64.lld");
+            .env(
+                "CARGO_ENCODED_RUSTFLAGS",
+                "-Clinker=rust-lld\x1f-Clinker-flavor=ld64.lld",
+            );
         run(cmd, &format!("cargo zigbuild --target {target}"))?;
     }
     for name in cx.crates {

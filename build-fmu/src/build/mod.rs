@@ -47,7 +47,9 @@ impl Context<'_> {
 
 /// Runs one cargo call; the error names it.
 fn run(mut cmd: Command, what: &str) -> Result<(), String> {
-    let status = cmd.status().map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
     if status.success() {
         Ok(())
     } else {
@@ -63,7 +65,11 @@ pub fn build(cx: &Context, platform: Platform) -> Result<(), String> {
         Platform::Win64 => win64::build(cx)?,
         Platform::Darwin64 => darwin64::build(cx)?,
     }
-    println!("build-fmu: {} built in {:.1} s", platform.dir(), start.elapsed().as_secs_f64());
+    println!(
+        "build-fmu: {} built in {:.1} s",
+        platform.dir(),
+        start.elapsed().as_secs_f64()
+    );
     Ok(())
 }
 

@@ -24,8 +24,10 @@ pub fn build(cx: &Context) -> Result<(), String> {
     }
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = cx.cargo(cargo.as_ref(), "build", TARGET);
-    cmd.env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", &gcc)
-        .env("BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu", format!("-isystem {}", include.display()));
+    cmd.env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", &gcc).env(
+        "BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu",
+        format!("-isystem {}", include.display()),
+    );
     run(cmd, &format!("cargo build --target {TARGET}"))
 }
 
