@@ -19,11 +19,17 @@ if [ -n "$missing_targets" ]; then
     rustup target add $missing_targets
 fi
 
-command -v llvm-lipo-14 >/dev/null || command -v llvm-lipo >/dev/null || apt_install llvm
+# Debian's llvm package: llvm-nm and llvm-objdump (the checks), llvm-lipo-14 (through its llvm-14).
+if ! command -v llvm-nm >/dev/null || ! command -v llvm-objdump >/dev/null \
+    || ! { command -v llvm-lipo-14 >/dev/null || command -v llvm-lipo >/dev/null; }; then
+    apt_install llvm
+fi
 command -v x86_64-w64-mingw32-gcc >/dev/null || apt_install gcc-mingw-w64-x86-64
 
 if [ ! -x .tools/bin/cargo-zigbuild ] || ! cmp -s scripts/cross-tools.txt .tools/requirements.txt; then
     step "tools venv .tools with ziglang and cargo-zigbuild (scripts/cross-tools.txt)"
+    # Debian's python3 has no venv module (ensurepip) without python3-venv.
+    python3 -c 'import ensurepip' 2>/dev/null || apt_install python3-venv
     [ -x .tools/bin/python ] || python3 -m venv .tools
     .tools/bin/python -m pip install -q --disable-pip-version-check -r scripts/cross-tools.txt
     cp scripts/cross-tools.txt .tools/requirements.txt

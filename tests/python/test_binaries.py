@@ -3,12 +3,14 @@ Co-Simulation functions and depends only on what its operating system ships. lin
 (every other test loads the linux64 .so; test_win64.py runs the DLLs under wine64); darwin64 cannot run
 here, so its two slices are only inspected."""
 
+import os
 import re
+from pathlib import Path
 
 import pytest
 
 from binaries import FMI2_CS_FUNCTIONS, binary, run, tool
-from conftest import FMU_NAMES
+from conftest import FMU_NAMES, ROOT
 
 # linux64: glibc's libraries (and libgcc_s at most).
 LINUX_LIBS = {"libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "librt.so.1", "ld-linux-x86-64.so.2",
@@ -63,3 +65,12 @@ def test_darwin64_is_universal_signed_and_exports_only_fmi2(fmus, name):
         assert minos and (minos.group(1) or minos.group(2)) == {"x86_64": "10.12", "arm64": "11.0"}[arch], arch
         if arch == "arm64":  # macOS refuses unsigned arm64 code; an ad-hoc signature is enough
             assert "LC_CODE_SIGNATURE" in headers
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_rust_tests_and_valgrind_load_the_shipped_linux64_library(fmus, name):
+    """tests/common (conformance tests, valgrind, fuzz driver) loads target/x86_64-unknown-linux-gnu/release:
+    byte for byte what the FMU ships."""
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    loaded = (target if target.is_absolute() else ROOT / target) / "x86_64-unknown-linux-gnu" / "release" / f"lib{name}.so"
+    assert loaded.read_bytes() == binary(fmus[name], "linux64", "so").read_bytes()

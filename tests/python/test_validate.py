@@ -6,6 +6,7 @@ import zipfile
 
 import pytest
 from fmpy import read_model_description
+from fmpy.util import fmu_info
 from fmpy.validation import validate_fmu
 
 from conftest import CONTROLLER, FMU_NAMES, PLANT, ROOT
@@ -177,5 +178,8 @@ def test_metadata_tools_show(fmu_paths, name):
     assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", md.generationDateAndTime)
     committed = (ROOT / "modelDescription" / f"{name}.xml").read_text()
     assert "generationDateAndTime" not in committed and 'license="MIT OR Apache-2.0"' in committed
+    info = fmu_info(str(fmu_paths[name]))  # what `fmpy info` prints
+    assert re.search(r"Platforms\s+darwin64, linux64, win64\n", info), info
+    assert f"Generation Date    {md.generationDateAndTime}" in info
     archives = set(zipfile.ZipFile(fmu_paths[name]).namelist())
     assert {f"binaries/{p}/{name}.{e}" for p, e in (("linux64", "so"), ("win64", "dll"), ("darwin64", "dylib"))} <= archives
