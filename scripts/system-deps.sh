@@ -20,10 +20,12 @@ apt_install() {
     fi
 }
 
-# fmi-sys generates its bindings with bindgen, which needs libclang.
+# fmi-sys generates its bindings with bindgen, which needs libclang, and for the cross targets also the
+# clang driver: bindgen asks it for clang's builtin headers (mm_malloc.h, which MinGW's headers include).
 if ! ldconfig -p 2>/dev/null | grep -q 'libclang\(-[0-9.]*\)\?\.so'; then
     apt_install libclang-dev
 fi
+command -v clang >/dev/null || apt_install clang
 
 # The plots' text is rendered with a TrueType font (DejaVu Sans).
 if [ ! -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] && [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null; then
