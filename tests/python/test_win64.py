@@ -21,12 +21,16 @@ COMMAND = [f"{a}_ref{d}" for d in ("", "_dot", "_ddot") for a in ("phi", "theta"
 TORQUE = ["M_x", "M_y", "M_z"]
 
 
+def vr_list(fmu, names):
+    return ",".join(str(v) for v in fmu.vrs(names))
+
+
 def master_args(fmus, plant_lib, ctrl_lib, out):
+    """The command line of tests/master/master.c (see its header), value references from the FMUs' XML."""
     plant, ctrl = fmus[PLANT], fmus[CONTROLLER]
-    vrs = lambda fmu, names: ",".join(str(v) for v in fmu.vrs(names))  # noqa: E731
     return [out, DURATION, STEP, plant_lib, plant.md.guid, ctrl_lib, ctrl.md.guid, "file:///resources",
-            vrs(plant, STATE), vrs(plant, TORQUE + ["D_x", "D_y", "D_z"]), vrs(ctrl, STATE + COMMAND),
-            vrs(ctrl, TORQUE)]
+            vr_list(plant, STATE), vr_list(plant, TORQUE + ["D_x", "D_y", "D_z"]),
+            vr_list(ctrl, STATE + COMMAND), vr_list(ctrl, TORQUE)]
 
 
 @pytest.fixture(scope="module")
