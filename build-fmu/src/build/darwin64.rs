@@ -30,6 +30,7 @@ pub fn build(cx: &Context) -> Result<(), String> {
         cmd.env("PATH", tools::path_with_tools(cx.root))
             .env("SDKROOT", &sdk)
             .env("MACOSX_DEPLOYMENT_TARGET", min_os)
+            // rust-lld in ld64 mode instead of cargo-zigbuild's zig wrapper (replaces any RUSTFLAGS).
             .env(
                 "CARGO_ENCODED_RUSTFLAGS",
                 "-Clinker=rust-lld\x1f-Clinker-flavor=ld64.lld",
