@@ -15,14 +15,26 @@ use common::*;
 
 fn cycle(fmu: &str, k: usize) {
     let i = Fmu::new(fmu);
-    let input = if fmu == PLANT { "M_x" } else { "theta_ref" };
+    // An input set at every step; the external-model FMUs have none, but a parameter that makes
+    // their state richer (the turbulence generator, the step prefilter).
+    let (input, parameter) = match fmu {
+        PLANT => (Some("M_x"), "h_max"),
+        CONTROLLER => (Some("theta_ref"), "k"),
+        WIND => (None, "D_x_turbulence_std"),
+        _ => (None, "phi_ref_step_height"),
+    };
     assert_eq!(i.setup(0.0, Some(1.0)), OK);
     assert_eq!(i.enter_init(), OK);
+    if input.is_none() {
+        assert_eq!(i.set_real(parameter, 0.1), OK);
+    }
     assert_eq!(i.exit_init(), OK);
     let h = 1e-3;
     let mut t = 0.0;
     for n in 0..100 {
-        assert_eq!(i.set_real(input, 0.01 * (n as f64 * 0.1).sin()), OK);
+        if let Some(input) = input {
+            assert_eq!(i.set_real(input, 0.01 * (n as f64 * 0.1).sin()), OK);
+        }
         let out = i.outputs();
         assert!(out.iter().all(|x| x.is_finite()));
         assert_eq!(i.step(t, h), OK);
@@ -37,7 +49,7 @@ fn cycle(fmu: &str, k: usize) {
     i.free_state(s);
     if k.is_multiple_of(10) {
         // Error paths allocate messages: they must not leak either.
-        assert_eq!(i.set_real(input, f64::NAN), ERROR);
+        assert_eq!(i.set_real(input.unwrap_or(parameter), f64::NAN), ERROR);
         assert_eq!(i.step(0.0, h), ERROR);
         assert_eq!(i.deserialize(&blob[..blob.len() / 2]).0, ERROR);
         let forgotten = i.state(); // freed by fmi2FreeInstance
@@ -55,7 +67,7 @@ fn cycle(fmu: &str, k: usize) {
 
 fn main() {
     let cycles: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
-    for fmu in FMUS {
+    for fmu in FMUS.into_iter().chain(EXTERNAL) {
         eprintln!("{fmu}: {} ({cycles} cycles)", library_path(fmu).display());
         for k in 0..cycles {
             cycle(fmu, k);

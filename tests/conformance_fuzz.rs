@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::{decode_ops, run_ops, Op, CONTROLLER, PLANT};
+use common::{decode_ops, run_ops, Op, CONTROLLER, PLANT, REFERENCE, WIND};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
@@ -107,6 +107,16 @@ fn random_call_sequences_controller() {
     fuzz(CONTROLLER);
 }
 
+#[test]
+fn random_call_sequences_reference() {
+    fuzz(REFERENCE);
+}
+
+#[test]
+fn random_call_sequences_wind() {
+    fuzz(WIND);
+}
+
 /// A sequence that reaches a running instance of either FMU (any controller mode), saves its state
 /// a few times, and then crafts FMU states from them.
 fn crafted_sequence(mode_var: Option<u16>) -> impl Strategy<Value = Vec<Op>> {
@@ -174,6 +184,16 @@ fn crafted_fmu_states_controller() {
     fuzz_crafted(CONTROLLER);
 }
 
+#[test]
+fn crafted_fmu_states_wind() {
+    fuzz_crafted(WIND);
+}
+
+#[test]
+fn crafted_fmu_states_reference() {
+    fuzz_crafted(REFERENCE);
+}
+
 /// The fuzz target's byte decoder accepts anything, and its sequences keep the invariants too.
 #[test]
 fn random_bytes_as_call_sequences() {
@@ -184,7 +204,7 @@ fn random_bytes_as_call_sequences() {
     });
     let result = runner.run(&proptest::collection::vec(any::<u8>(), 0..400), |bytes| {
         let ops = decode_ops(&bytes);
-        for fmu in [PLANT, CONTROLLER] {
+        for fmu in [PLANT, CONTROLLER, REFERENCE, WIND] {
             run_ops(fmu, &ops).map_err(TestCaseError::fail)?;
         }
         Ok(())

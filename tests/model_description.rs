@@ -5,7 +5,7 @@ use std::path::Path;
 
 use quadrotor_fmu::fmi2::model::CoSimModel;
 use quadrotor_fmu::fmi2::model_description;
-use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
+use quadrotor_fmu::fmus::{AttitudeReference, QuadrotorAttitude, UsdeSmcController, WindDisturbance};
 
 fn check<M: CoSimModel>() {
     let generated = model_description::<M>();
@@ -39,6 +39,43 @@ fn quadrotor_attitude_description_is_current() {
 #[test]
 fn usde_smc_controller_description_is_current() {
     check::<UsdeSmcController>();
+}
+
+#[test]
+fn external_model_descriptions_are_current() {
+    check::<AttitudeReference>();
+    check::<WindDisturbance>();
+}
+
+/// The external-model FMUs' outputs are named exactly like the inputs they feed (wiring by name).
+#[test]
+fn external_model_outputs_are_named_like_the_inputs_they_feed() {
+    let names = |xml: &str, causality: &str| -> Vec<String> {
+        xml.split("<ScalarVariable")
+            .skip(1)
+            .filter(|b| b.contains(&format!("causality=\"{causality}\"")))
+            .filter_map(|b| {
+                b.split("name=\"")
+                    .nth(1)
+                    .and_then(|r| r.split('"').next())
+                    .map(str::to_owned)
+            })
+            .collect()
+    };
+    let ctrl_inputs = names(&model_description::<UsdeSmcController>(), "input");
+    let reference = names(&model_description::<AttitudeReference>(), "output");
+    assert_eq!(reference.len(), 9);
+    for r in &reference {
+        assert!(ctrl_inputs.contains(r), "controller has no input {r}");
+    }
+    let plant_inputs = names(&model_description::<QuadrotorAttitude>(), "input");
+    assert_eq!(
+        names(&model_description::<WindDisturbance>(), "output"),
+        ["D_x", "D_y", "D_z"]
+    );
+    assert!(["D_x", "D_y", "D_z"]
+        .iter()
+        .all(|d| plant_inputs.iter().any(|p| p == d)));
 }
 
 #[test]

@@ -141,10 +141,14 @@ impl CoSimModel for AttitudeReference {
         Ok(())
     }
 
-    fn validate_state(&self, _restored: Restored) -> Result<(), String> {
+    /// Past initialisation the parameters are valid: they were checked then and are fixed.
+    fn validate_state(&self, restored: Restored) -> Result<(), String> {
         if !self.t.is_finite() {
             return Err(format!("time t = {} is not finite", self.t));
         }
-        self.validate()
+        if restored.initialized {
+            self.validate()?;
+        }
+        Ok(())
     }
 }

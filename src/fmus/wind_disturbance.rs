@@ -189,19 +189,24 @@ impl CoSimModel for WindDisturbance {
         Ok(())
     }
 
+    /// Past initialisation the parameters are valid (they were checked then and are fixed), the
+    /// turbulence exists exactly when a σ is non-zero and the table when `csv_file` is set; restored
+    /// turbulence and tables must be what their parameters and the table format allow.
     fn validate_state(&self, restored: Restored) -> Result<(), String> {
         if !self.t.is_finite() {
             return Err(format!("time t = {} is not finite", self.t));
         }
-        self.wind().validate().map_err(|e| e.to_string())?;
-        let expected = self.fresh_turbulence()?;
-        match (&self.turbulence, expected) {
-            (Some(t), Some(_)) => t
+        if restored.initialized {
+            self.wind().validate().map_err(|e| e.to_string())?;
+        }
+        match &self.turbulence {
+            Some(t) => t
                 .check_restored(self.turbulence_std, self.turbulence_tau)
                 .map_err(|e| format!("turbulence: {e}"))?,
-            (None, None) => {}
-            (None, Some(_)) if !restored.initialized => {}
-            _ => return Err("turbulence: present or absent against what its parameters imply".into()),
+            None if restored.initialized && self.turbulence_std.iter().any(|s| *s != 0.0) => {
+                return Err("turbulence: missing although a turbulence_std is set".into())
+            }
+            None => {}
         }
         match &self.table {
             Some(table) => table.check().map_err(|e| format!("CSV table: {e}")),

@@ -32,7 +32,11 @@ pub const PENDING: fmi2Status = fmi2Status_fmi2Pending;
 
 pub const PLANT: &str = "QuadrotorAttitude";
 pub const CONTROLLER: &str = "UsdeSmcController";
+pub const REFERENCE: &str = "AttitudeReference";
+pub const WIND: &str = "WindDisturbance";
 pub const FMUS: [&str; 2] = [PLANT, CONTROLLER];
+/// The external-model FMUs (no inputs), which get the generic checks: random call sequences, valgrind.
+pub const EXTERNAL: [&str; 2] = [REFERENCE, WIND];
 
 /// Name of a status for messages.
 pub fn status_name(s: fmi2Status) -> &'static str {
@@ -190,8 +194,8 @@ api! {
     get_string_status: fmi2GetStringStatusTYPE = b"fmi2GetStringStatus\0";
 }
 
-/// The loaded library of FMU `name` (`PLANT` or `CONTROLLER`), loaded once per process and never
-/// unloaded.
+/// The loaded library of FMU `name` (one of [`FMUS`] or [`EXTERNAL`]), loaded once per process and
+/// never unloaded.
 pub fn api(name: &str) -> &'static Api {
     static APIS: OnceLock<Mutex<HashMap<String, &'static Api>>> = OnceLock::new();
     let mut apis = APIS
@@ -200,6 +204,7 @@ pub fn api(name: &str) -> &'static Api {
         .unwrap_or_else(|e| e.into_inner());
     let name: &'static str = FMUS
         .iter()
+        .chain(&EXTERNAL)
         .find(|n| **n == name)
         .unwrap_or_else(|| panic!("unknown FMU {name}"));
     if let Some(a) = apis.get(name).copied() {
@@ -220,6 +225,7 @@ pub enum Ty {
     Real,
     Integer,
     Boolean,
+    String,
 }
 
 /// One `<ScalarVariable>` of the committed modelDescription.xml.
@@ -268,6 +274,7 @@ pub fn model_description(name: &str) -> (String, Vec<Var>) {
             ("<Real", Ty::Real),
             ("<Integer", Ty::Integer),
             ("<Boolean", Ty::Boolean),
+            ("<String", Ty::String),
         ]
         .iter()
         .find_map(|(t, ty)| block.find(t).map(|i| (*ty, &block[i..])))
@@ -278,7 +285,9 @@ pub fn model_description(name: &str) -> (String, Vec<Var>) {
             ty,
             causality: attr(head, "causality").unwrap_or_else(|| "local".into()),
             variability: attr(head, "variability").unwrap_or_else(|| "continuous".into()),
-            start: attr(body, "start").map(|s| s.parse().expect("start number")),
+            start: attr(body, "start")
+                .filter(|_| ty != Ty::String)
+                .map(|s| s.parse().expect("start number")),
             min: attr(body, "min").map(|s| s.parse().expect("min number")),
         });
     }
@@ -1072,14 +1081,25 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(fmi2FMUstate, Shadow)>) -> Res
                 let vr = vr_of(*var);
                 let mut v: fmi2String = null();
                 // SAFETY: live instance, one element.
-                (unsafe { (api.get_string)(inst.c, &vr, 1, &mut v) }, Err_)
+                let s = unsafe { (api.get_string)(inst.c, &vr, 1, &mut v) };
+                let known = pick(*var).is_some_and(|v| v.ty == Ty::String);
+                if s == OK && v.is_null() {
+                    return Err(ctx("fmi2GetString returned fmi2OK with a NULL string"));
+                }
+                (s, if known && readable { Ok_ } else { Err_ })
             }
             Op::SetString { var, utf8 } => {
                 let vr = vr_of(*var);
-                let bytes: &[u8] = if *utf8 { b"ok\0" } else { b"\xff\xfe\0" };
+                // A file name that does not exist: a later fmi2ExitInitializationMode may fail on it.
+                let bytes: &[u8] = if *utf8 { b"no-such-file.csv\0" } else { b"\xff\xfe\0" };
                 let p = bytes.as_ptr().cast::<std::os::raw::c_char>();
                 // SAFETY: live instance, one NUL-terminated string.
-                (unsafe { (api.set_string)(inst.c, &vr, 1, &p) }, Err_)
+                let s = unsafe { (api.set_string)(inst.c, &vr, 1, &p) };
+                // The String variables are fixed parameters.
+                let ok = *utf8
+                    && pick(*var).is_some_and(|v| v.ty == Ty::String && v.is_parameter())
+                    && matches!(before.phase, Phase::Instantiated | Phase::Init);
+                (s, if ok { Ok_ } else { Err_ })
             }
             Op::DoStep { h, dt, no_set_prior } => {
                 let t = before.time + dt;

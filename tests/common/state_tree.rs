@@ -10,9 +10,9 @@ use fmi_sys::fmi2::fmi2Byte;
 use quadrotor_fmu::fmi2::fmu_state::Snapshot;
 use quadrotor_fmu::fmi2::instance::RuntimeState;
 use quadrotor_fmu::fmi2::model::CoSimModel;
-use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
+use quadrotor_fmu::fmus::{AttitudeReference, QuadrotorAttitude, UsdeSmcController, WindDisturbance};
 
-use super::{CONTROLLER, PLANT};
+use super::{CONTROLLER, PLANT, REFERENCE, WIND};
 
 fn bytes(blob: &[fmi2Byte]) -> Vec<u8> {
     blob.iter().map(|b| *b as u8).collect()
@@ -38,6 +38,8 @@ pub fn to_tree(fmu: &str, blob: &[fmi2Byte]) -> Value {
     match fmu {
         PLANT => to_tree_of::<QuadrotorAttitude>(&b),
         CONTROLLER => to_tree_of::<UsdeSmcController>(&b),
+        REFERENCE => to_tree_of::<AttitudeReference>(&b),
+        WIND => to_tree_of::<WindDisturbance>(&b),
         other => Err(format!("unknown FMU {other}")),
     }
     .unwrap_or_else(|e| panic!("{fmu}: cannot decode its own FMU state: {e}"))
@@ -49,6 +51,8 @@ pub fn from_tree(fmu: &str, tree: &Value) -> Option<Vec<fmi2Byte>> {
     match fmu {
         PLANT => from_tree_of::<QuadrotorAttitude>(tree),
         CONTROLLER => from_tree_of::<UsdeSmcController>(tree),
+        REFERENCE => from_tree_of::<AttitudeReference>(tree),
+        WIND => from_tree_of::<WindDisturbance>(tree),
         _ => None,
     }
     .map(c_bytes)
