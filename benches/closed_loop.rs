@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, BatchSize, Criterion, Throughput};
-use quadrotor_fmu::cosim::scenario::{build_master, LoopWiring, ScenarioFile};
+use quadrotor_fmu::cosim::scenario::{build_master, FmuSet, LoopWiring, ScenarioFile};
 use quadrotor_fmu::cosim::slave::Slave;
 use quadrotor_fmu::model::closed_loop::{self, Scenario};
 use quadrotor_fmu::model::plant::AttitudePlant;
@@ -62,17 +62,12 @@ fn bare_loop(scn: &Scenario) -> f64 {
 /// Runs a built master over the scenario; returns the master so that dropping it (unloading the FMUs)
 /// happens outside the timed region when the caller wants that.
 fn run_master(mut m: LoopWiring, scn: &Scenario) -> (LoopWiring, usize) {
-    let rec = m.run(scn, 1.0, |_| {}).unwrap();
+    let rec = m.run(scn, |_| {}).unwrap();
     (m, rec.rows())
 }
 
 fn master(scn: &Scenario, dir: &Path) -> LoopWiring {
-    build_master(
-        scn,
-        &dir.join("QuadrotorAttitude.fmu"),
-        &dir.join("UsdeSmcController.fmu"),
-    )
-    .unwrap()
+    build_master(scn, &FmuSet::in_dir(dir), 1.0).unwrap()
 }
 
 fn closed_loop_benches(c: &mut Criterion) {

@@ -276,3 +276,56 @@ fn baselines_selected_in_the_fmu_equal_the_library() {
         assert!(worst <= 1e-12, "{}: FMU vs library differ by {worst:e}", kind.name());
     }
 }
+
+/// Issue #14: the command and the disturbance from the AttitudeReference and WindDisturbance FMUs
+/// (`[sources]` in the scenario file) give the two-FMU result: the four-FMU paper scenario equals the
+/// one whose signals the master computes to 1e-12 over every recorded column. (Not bit for bit: the
+/// FMUs evaluate their signals at their own time t_n + h, the master at t0 + (n + 1)·h, which differ
+/// in the last bit; measured worst difference 8.9e-15.)
+#[test]
+fn four_fmu_loop_equals_the_two_fmu_loop() {
+    let text = std::fs::read_to_string(root().join("scenarios/paper-simulation.toml")).unwrap();
+    let path = root().join("scenarios/paper-simulation.toml");
+    let mut two = parse(&text, &path).unwrap();
+    let mut four = parse(
+        &format!("{text}\n[sources]\ncommand = \"fmu\"\ndisturbance = \"fmu\"\n"),
+        &path,
+    )
+    .unwrap();
+    assert!(four.reference_fmu.is_some() && four.wind_fmu.is_some());
+    for f in ["AttitudeReference.fmu", "WindDisturbance.fmu"] {
+        assert!(fmu_dir().join(f).exists(), "{f} missing: run `cargo build-fmu`");
+    }
+    two.scenario.duration = 10.0;
+    four.scenario.duration = 10.0;
+    for units in GainUnits::ALL {
+        let a = run(&two, &fmu_dir(), units, |_| {}).expect("two-FMU run");
+        let b = run(&four, &fmu_dir(), units, |_| {}).expect("four-FMU run");
+        assert_eq!(a.recording.columns, b.recording.columns);
+        let worst = a
+            .recording
+            .data
+            .iter()
+            .zip(&b.recording.data)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-12, "{units:?}: worst difference {worst:e}");
+        for (ma, mb) in a.metrics.iter().zip(&b.metrics) {
+            assert!(
+                (ma.iau - mb.iau).abs() < 1e-9 && (ma.std_all - mb.std_all).abs() < 1e-9,
+                "{ma:?} vs {mb:?}"
+            );
+        }
+    }
+    // A step command has no AttitudeReference form: a clear error, not a silently different run.
+    let stepped = text.replace(
+        "psi = { kind = \"constant\", value = 40.0 }",
+        "psi = { kind = \"step\", time = 1.0, final = 40.0 }",
+    );
+    let file = parse(&format!("{stepped}\n[sources]\ncommand = \"fmu\"\n"), &path).unwrap();
+    let e = run(&file, &fmu_dir(), GainUnits::Rad, |_| {})
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(e.contains("has no AttitudeReference form"), "{e}");
+}

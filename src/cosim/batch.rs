@@ -122,8 +122,7 @@ pub fn run_one(file: &ScenarioFile, fmu_dir: &Path, units: GainUnits, spec: &Run
         scn.plant_inertia[(k, k)] *= spec.inertia_scale[k];
     }
     let inertia = std::array::from_fn(|k| scn.plant_inertia[(k, k)]);
-    let (plant, controller) = file.fmu_paths(fmu_dir);
-    let metrics = run_scenario(&scn, (&plant, &controller), spec.disturbance_scale, |_| {})
+    let metrics = run_scenario(&scn, &file.fmu_paths(fmu_dir), spec.disturbance_scale, |_| {})
         .map(|r| r.metrics)
         .map_err(|e| e.to_string());
     RunSummary {

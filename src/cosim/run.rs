@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use nalgebra::Vector3;
 
 use super::master::Recording;
-use super::scenario::{build_master, ScenarioFile};
+use super::scenario::{build_master, FmuSet, ScenarioFile};
 use super::CosimError;
 use crate::model::metrics::{axis_metrics, AxisMetrics};
 use crate::model::plant::{AttitudePlant, AttitudeState};
@@ -73,12 +73,12 @@ pub fn recording_metrics(rec: &Recording, step: f64) -> Result<[AxisMetrics; 3],
 /// Runs `scn` through the given FMUs with D scaled by `d_scale`; `progress(n)` after each step.
 pub fn run_scenario(
     scn: &Scenario,
-    (plant_fmu, controller_fmu): (&Path, &Path),
+    fmus: &FmuSet,
     d_scale: f64,
     progress: impl FnMut(usize),
 ) -> Result<RunResult, CosimError> {
-    let mut wiring = build_master(scn, plant_fmu, controller_fmu)?;
-    let recording = wiring.run(scn, d_scale, progress)?;
+    let mut wiring = build_master(scn, fmus, d_scale)?;
+    let recording = wiring.run(scn, progress)?;
     let metrics = recording_metrics(&recording, scn.step)?;
     Ok(RunResult {
         scenario: scn.clone(),
@@ -94,8 +94,7 @@ pub fn run(
     units: GainUnits,
     progress: impl FnMut(usize),
 ) -> Result<RunResult, CosimError> {
-    let (plant, controller) = file.fmu_paths(fmu_dir);
-    run_scenario(&file.with_units(units), (&plant, &controller), 1.0, progress)
+    run_scenario(&file.with_units(units), &file.fmu_paths(fmu_dir), 1.0, progress)
 }
 
 /// A command's exit: success, or the error printed as `error: …` and failure.

@@ -19,7 +19,7 @@ use crate::model::noise::MeasurementNoise;
 use crate::model::scenario::Scenario;
 use crate::model::smc::GainUnits;
 
-pub use wiring::{build_master, LoopWiring, CONTROLLER, PLANT};
+pub use wiring::{build_master, FmuSet, LoopWiring, CONTROLLER, PLANT, REFERENCE, WIND};
 
 /// A scenario file, read: the typed scenario and what only the file says.
 #[derive(Debug, Clone)]
@@ -31,6 +31,10 @@ pub struct ScenarioFile {
     /// Where the FMUs are, if not `<fmu_dir>/<Name>.fmu`.
     pub plant_fmu: Option<PathBuf>,
     pub controller_fmu: Option<PathBuf>,
+    /// `Some` if the command comes from the AttitudeReference FMU (with its path, if not the default).
+    pub reference_fmu: Option<Option<PathBuf>>,
+    /// `Some` if the disturbance comes from the WindDisturbance FMU (with its path, if not the default).
+    pub wind_fmu: Option<Option<PathBuf>>,
     /// The file's `[noise]` section, on or off.
     pub declared_noise: Option<MeasurementNoise>,
     /// Where the file was read from.
@@ -68,15 +72,14 @@ impl ScenarioFile {
         scn
     }
 
-    /// Where the plant and controller FMUs are (default `<fmu_dir>/<Name>.fmu`).
-    pub fn fmu_paths(&self, fmu_dir: &Path) -> (PathBuf, PathBuf) {
-        (
-            self.plant_fmu
-                .clone()
-                .unwrap_or_else(|| fmu_dir.join("QuadrotorAttitude.fmu")),
-            self.controller_fmu
-                .clone()
-                .unwrap_or_else(|| fmu_dir.join("UsdeSmcController.fmu")),
-        )
+    /// Where the loop's FMUs are (default `<fmu_dir>/<Name>.fmu`).
+    pub fn fmu_paths(&self, fmu_dir: &Path) -> FmuSet {
+        let path = |given: &Option<PathBuf>, name: &str| given.clone().unwrap_or_else(|| fmu_dir.join(name));
+        FmuSet {
+            plant: path(&self.plant_fmu, "QuadrotorAttitude.fmu"),
+            controller: path(&self.controller_fmu, "UsdeSmcController.fmu"),
+            reference: self.reference_fmu.as_ref().map(|p| path(p, "AttitudeReference.fmu")),
+            wind: self.wind_fmu.as_ref().map(|p| path(p, "WindDisturbance.fmu")),
+        }
     }
 }

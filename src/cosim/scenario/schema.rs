@@ -93,6 +93,32 @@ impl AngleUnit {
 pub struct FmuPaths {
     pub plant: Option<PathBuf>,
     pub controller: Option<PathBuf>,
+    /// The AttitudeReference FMU, if `[sources] command = "fmu"`.
+    pub reference: Option<PathBuf>,
+    /// The WindDisturbance FMU, if `[sources] disturbance = "fmu"`.
+    pub wind: Option<PathBuf>,
+}
+
+/// Who computes a signal the loop needs.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SourceSpec {
+    /// The master, from the scenario's signals (default).
+    #[default]
+    Signals,
+    /// An FMU of the loop (AttitudeReference for the command, WindDisturbance for the disturbance),
+    /// its parameters set from the same scenario signals.
+    Fmu,
+}
+
+/// `[sources]`: who computes the command and the disturbance.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SourcesSpec {
+    #[serde(default)]
+    pub command: SourceSpec,
+    #[serde(default)]
+    pub disturbance: SourceSpec,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -165,6 +191,8 @@ pub struct FileSpec {
     #[serde(default = "both_units")]
     pub gain_units: Vec<GainUnits>,
     pub fmus: Option<FmuPaths>,
+    /// Who computes the command and the disturbance (default: the master).
+    pub sources: Option<SourcesSpec>,
     /// QuadrotorAttitude parameters by FMU variable name (SI).
     #[serde(default)]
     pub plant: BTreeMap<String, Spanned<f64>>,

@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 use toml::Spanned;
 
 use super::params::{self, Param};
-use super::schema::{DisturbanceSpec, FileSpec};
+use super::schema::{DisturbanceSpec, FileSpec, SourceSpec};
 use super::ScenarioFile;
 use crate::cosim::CosimError;
 use crate::model::controller::ControllerKind;
@@ -122,11 +122,14 @@ pub fn parse(text: &str, path: &Path) -> Result<ScenarioFile, CosimError> {
         scn.noise = declared_noise;
     }
     let fmus = spec.fmus.clone().unwrap_or_default();
+    let sources = spec.sources.clone().unwrap_or_default();
     Ok(ScenarioFile {
         scenario: scn,
         gain_units: spec.gain_units.clone(),
         plant_fmu: fmus.plant.map(|p| relative(&p)),
         controller_fmu: fmus.controller.map(|p| relative(&p)),
+        reference_fmu: (sources.command == SourceSpec::Fmu).then(|| fmus.reference.map(|p| relative(&p))),
+        wind_fmu: (sources.disturbance == SourceSpec::Fmu).then(|| fmus.wind.map(|p| relative(&p))),
         declared_noise,
         path: path.to_path_buf(),
     })

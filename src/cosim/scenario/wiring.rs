@@ -1,8 +1,14 @@
-//! A typed scenario → the canonical closed loop of design.md §3 on our two FMUs: every scenario
-//! field set on its FMU parameter, plant outputs → (noisy) controller inputs, controller M → plant,
-//! and the command and the disturbance as named external signals.
+//! A typed scenario → the canonical closed loop of design.md §3 on our FMUs: every scenario field set
+//! on its FMU parameter, plant outputs → (noisy) controller inputs, controller M → plant, and the
+//! command and the disturbance either as named external signals the master computes or as the
+//! outputs of the AttitudeReference and WindDisturbance FMUs (their parameters set from the same
+//! scenario signals, so both ways run the same numbers).
+//!
+//! Order of the slaves (the master visits them in this order at every communication point):
+//! reference, wind, plant, controller. The first two have no inputs, so their outputs at t feed the
+//! plant's D(t) and the controller's command in the same step, as the canonical order asks.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 
@@ -10,13 +16,38 @@ use super::params;
 use crate::cosim::master::{Master, Recording};
 use crate::cosim::slave::Slave;
 use crate::cosim::CosimError;
-use crate::model::reference::command_at;
-use crate::model::scenario::Scenario;
+use crate::model::command_generator::CommandAxis;
+use crate::model::reference::{command_at, Signal};
+use crate::model::scenario::{Scenario, Signal3Source};
 use crate::model::smc::Command;
 
 /// Instance names used in the master (and in `"instance.variable"` paths).
 pub const PLANT: &str = "plant";
 pub const CONTROLLER: &str = "controller";
+pub const REFERENCE: &str = "reference";
+pub const WIND: &str = "wind";
+
+/// The FMU files of one loop; the command and the disturbance come from the master when their FMU
+/// is `None`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FmuSet {
+    pub plant: PathBuf,
+    pub controller: PathBuf,
+    pub reference: Option<PathBuf>,
+    pub wind: Option<PathBuf>,
+}
+
+impl FmuSet {
+    /// The plant and controller in `dir`, command and disturbance from the master.
+    pub fn in_dir(dir: &Path) -> Self {
+        Self {
+            plant: dir.join("QuadrotorAttitude.fmu"),
+            controller: dir.join("UsdeSmcController.fmu"),
+            reference: None,
+            wind: None,
+        }
+    }
+}
 
 /// The measurement: plant outputs, controller inputs of the same name, in the noise's draw order.
 pub const MEASUREMENTS: [&str; 6] = ["phi", "theta", "psi", "p", "q", "r"];
@@ -35,31 +66,94 @@ const DIAGNOSTICS: [&str; 12] = [
     "G_hat_1", "G_hat_2", "G_hat_3", "s_1", "s_2", "s_3", "e_1", "e_2", "e_3", "tau_1", "tau_2", "tau_3",
 ];
 
-/// Which external signal of the master each loop input is.
+/// Which external signal of the master each loop input is (`None`: an FMU computes it).
 #[derive(Debug, Clone, Copy)]
 struct Externals {
-    x_d: [usize; 3],
-    x_d_dot: [usize; 3],
-    x_d_ddot: [usize; 3],
-    d: [usize; 3],
+    /// x₁ᵈ, ẋ₁ᵈ, ẍ₁ᵈ per axis.
+    command: Option<[[usize; 3]; 3]>,
+    d: Option<[usize; 3]>,
 }
 
 impl Externals {
     /// Writes the command and the disturbance torque D [N·m] into the master's external values.
-    fn write(&self, c: &Command, d: &Vector3<f64>, out: &mut [f64]) {
-        for i in 0..3 {
-            out[self.x_d[i]] = c.x_d[i];
-            out[self.x_d_dot[i]] = c.x_d_dot[i];
-            out[self.x_d_ddot[i]] = c.x_d_ddot[i];
-            out[self.d[i]] = d[i];
+    fn write(&self, c: &Command, d: impl FnOnce() -> Vector3<f64>, out: &mut [f64]) {
+        if let Some([x_d, x_d_dot, x_d_ddot]) = self.command {
+            for i in 0..3 {
+                out[x_d[i]] = c.x_d[i];
+                out[x_d_dot[i]] = c.x_d_dot[i];
+                out[x_d_ddot[i]] = c.x_d_ddot[i];
+            }
+        }
+        if let Some(slots) = self.d {
+            let d = d();
+            for i in 0..3 {
+                out[slots[i]] = d[i];
+            }
         }
     }
+}
+
+/// Sets the AttitudeReference FMU's parameters to the scenario's command.
+fn set_reference(m: &mut Master, scn: &Scenario) -> Result<(), CosimError> {
+    let slave = m.slave_mut(REFERENCE)?;
+    for (x, signal) in ["phi", "theta", "psi"].iter().zip(&scn.command) {
+        let axis = CommandAxis::from_signal(signal).ok_or_else(|| {
+            CosimError::Wiring(format!(
+                "the {x} command {signal:?} has no AttitudeReference form (its steps are prefiltered): use [sources] command = \"signals\""
+            ))
+        })?;
+        for (what, v) in [
+            ("offset", axis.offset),
+            ("amplitude", axis.amplitude),
+            ("omega", axis.omega),
+            ("phase", axis.phase),
+        ] {
+            slave.set_by_name(&format!("{x}_ref_{what}"), v)?;
+        }
+    }
+    Ok(())
+}
+
+/// Sets the WindDisturbance FMU's parameters to the scenario's disturbance scaled by `d_scale`.
+fn set_wind(m: &mut Master, scn: &Scenario, d_scale: f64) -> Result<(), CosimError> {
+    let unsupported = |what: String| {
+        CosimError::Wiring(format!(
+            "{what} has no WindDisturbance form yet: use [sources] disturbance = \"signals\""
+        ))
+    };
+    let Signal3Source::Analytic(signals) = &scn.disturbance else {
+        return Err(unsupported("a CSV-played disturbance".into()));
+    };
+    let slave = m.slave_mut(WIND)?;
+    for (a, signal) in ["D_x", "D_y", "D_z"].iter().zip(signals) {
+        let (offset, amplitude, omega, phase) = match *signal {
+            Signal::Constant { value } => (value, 0.0, 0.0, 0.0),
+            Signal::Sinusoid {
+                offset,
+                amplitude,
+                omega,
+                phase,
+            } => (offset, amplitude, omega, phase),
+            Signal::Step { .. } => return Err(unsupported(format!("the step disturbance {a}"))),
+        };
+        for (what, v) in [
+            ("offset", offset * d_scale),
+            ("amplitude", amplitude * d_scale),
+            ("omega", omega),
+            ("phase", phase),
+        ] {
+            slave.set_by_name(&format!("{a}_{what}"), v)?;
+        }
+    }
+    Ok(())
 }
 
 /// The two FMUs wired for one scenario.
 pub struct LoopWiring {
     pub master: Master,
     externals: Externals,
+    /// The disturbance scale of the master-computed D (an FMU-computed one was scaled at setup).
+    d_scale: f64,
 }
 
 fn set_all(m: &mut Master, inst: &str, table: &[params::Param], scn: &Scenario) -> Result<(), CosimError> {
@@ -71,11 +165,20 @@ fn set_all(m: &mut Master, inst: &str, table: &[params::Param], scn: &Scenario) 
     Ok(())
 }
 
-/// Loads both FMUs, sets every parameter from `scn` and wires the canonical closed loop of design.md §3.
-pub fn build_master(scn: &Scenario, plant_fmu: &Path, controller_fmu: &Path) -> Result<LoopWiring, CosimError> {
+/// Loads the FMUs, sets every parameter from `scn` (the disturbance scaled by `d_scale`) and wires
+/// the canonical closed loop of design.md §3.
+pub fn build_master(scn: &Scenario, fmus: &FmuSet, d_scale: f64) -> Result<LoopWiring, CosimError> {
     let mut m = Master::new();
-    m.add(Slave::load(plant_fmu, PLANT)?);
-    m.add(Slave::load(controller_fmu, CONTROLLER)?);
+    if let Some(path) = &fmus.reference {
+        m.add(Slave::load(path, REFERENCE)?);
+        set_reference(&mut m, scn)?;
+    }
+    if let Some(path) = &fmus.wind {
+        m.add(Slave::load(path, WIND)?);
+        set_wind(&mut m, scn, d_scale)?;
+    }
+    m.add(Slave::load(&fmus.plant, PLANT)?);
+    m.add(Slave::load(&fmus.controller, CONTROLLER)?);
     set_all(&mut m, PLANT, &params::plant(), scn)?;
     set_all(&mut m, CONTROLLER, &params::controller(), scn)?;
     m.slave_mut(CONTROLLER)?
@@ -87,16 +190,32 @@ pub fn build_master(scn: &Scenario, plant_fmu: &Path, controller_fmu: &Path) -> 
     for (name, std) in MEASUREMENTS.iter().zip(std) {
         m.connect_noisy(&format!("{PLANT}.{name}"), &format!("{CONTROLLER}.{name}"), std)?;
     }
-    let mut command = [[0; 3]; 3];
-    for (slots, names) in command.iter_mut().zip(COMMAND) {
-        for (slot, name) in slots.iter_mut().zip(names) {
-            *slot = m.external(&format!("{CONTROLLER}.{name}"))?;
+    let command = if fmus.reference.is_some() {
+        for name in COMMAND.iter().flatten() {
+            m.connect(&format!("{REFERENCE}.{name}"), &format!("{CONTROLLER}.{name}"))?;
         }
-    }
-    let mut d = [0; 3];
-    for (slot, name) in d.iter_mut().zip(DISTURBANCES) {
-        *slot = m.external(&format!("{PLANT}.{name}"))?;
-    }
+        None
+    } else {
+        let mut command = [[0; 3]; 3];
+        for (slots, names) in command.iter_mut().zip(COMMAND) {
+            for (slot, name) in slots.iter_mut().zip(names) {
+                *slot = m.external(&format!("{CONTROLLER}.{name}"))?;
+            }
+        }
+        Some(command)
+    };
+    let d = if fmus.wind.is_some() {
+        for name in DISTURBANCES {
+            m.connect(&format!("{WIND}.{name}"), &format!("{PLANT}.{name}"))?;
+        }
+        None
+    } else {
+        let mut d = [0; 3];
+        for (slot, name) in d.iter_mut().zip(DISTURBANCES) {
+            *slot = m.external(&format!("{PLANT}.{name}"))?;
+        }
+        Some(d)
+    };
     for name in TORQUES {
         m.connect(&format!("{CONTROLLER}.{name}"), &format!("{PLANT}.{name}"))?;
     }
@@ -110,24 +229,19 @@ pub fn build_master(scn: &Scenario, plant_fmu: &Path, controller_fmu: &Path) -> 
     for (inst, name) in recorded {
         m.record(&format!("{inst}.{name}"), name)?;
     }
-    let [x_d, x_d_dot, x_d_ddot] = command;
     Ok(LoopWiring {
         master: m,
-        externals: Externals {
-            x_d,
-            x_d_dot,
-            x_d_ddot,
-            d,
-        },
+        externals: Externals { command, d },
+        d_scale,
     })
 }
 
 impl LoopWiring {
-    /// Runs `scn` from t = 0 with the disturbance torque scaled by `d_scale`; `progress(n)` after each step.
-    pub fn run(&mut self, scn: &Scenario, d_scale: f64, progress: impl FnMut(usize)) -> Result<Recording, CosimError> {
-        let ext = self.externals;
+    /// Runs `scn` from t = 0; `progress(n)` after each step.
+    pub fn run(&mut self, scn: &Scenario, progress: impl FnMut(usize)) -> Result<Recording, CosimError> {
+        let (ext, d_scale) = (self.externals, self.d_scale);
         let inputs = |t: f64, out: &mut [f64]| {
-            ext.write(&command_at(&scn.command, t), &(scn.disturbance.at(t) * d_scale), out);
+            ext.write(&command_at(&scn.command, t), || scn.disturbance.at(t) * d_scale, out);
         };
         self.master.run(0.0, scn.step, scn.n_steps(), inputs, progress)
     }
