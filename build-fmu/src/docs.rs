@@ -30,7 +30,13 @@ its outputs have no direct feedthrough. It returns <code>fmi2Discard</code> when
 The work of one step is capped at 100&nbsp;000 substeps, so h &le; 100&nbsp;000&middot;<code>h_max</code> (100 s at the default \
 h_max = 1 ms; h_max &ge; 1 &micro;s): a longer step, e.g. one given in nanoseconds by mistake, is refused with <code>fmi2Error</code> \
 naming h, h_max and the cap, and the instance is left unchanged.</p>\
-<p>Both FMUs accept a serialized FMU state (<code>fmi2DeSerializeFMUstate</code>, at most 1 MiB) only if it passes the same checks \
+<p><b>AttitudeReference</b> and <b>WindDisturbance</b> have no inputs: their outputs at a communication point t are the command \
+(with closed-form first and second derivatives) and the disturbance torque at t, named exactly like the controller's command inputs \
+and the plant's disturbance inputs, so a master wires them by name and reads them first. WindDisturbance sums sinusoids, a (1 &minus; cos) \
+gust, a seeded Gauss&ndash;Markov turbulence (discretised exactly: its statistics do not depend on h) and a CSV table \
+<code>time,D_x,D_y,D_z</code> (<code>csv_file</code>, absolute or relative to the FMU's resources folder; at most 4 MiB and 20&nbsp;000 rows, \
+read at initialisation; a missing or malformed file fails it with the file and the line).</p>\
+<p>Every FMU accepts a serialized FMU state (<code>fmi2DeSerializeFMUstate</code>, at most 1 MiB) only if it passes the same checks \
 as parameters and initial values (finite, within bounds, every size and derived quantity what the parameters imply); \
 otherwise <code>fmi2Error</code> with a message naming the field, and nothing changes.</p>\
 <p><b>UsdeSmcController</b>: M is a direct-feedthrough function of the current inputs and the USDE filter states (read M after \

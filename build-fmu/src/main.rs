@@ -14,6 +14,7 @@ mod build;
 mod docs;
 mod package;
 mod platform;
+mod ssp;
 mod stamp;
 mod tools;
 mod validate;
@@ -150,6 +151,17 @@ fn run() -> Result<(), String> {
             size as f64 / 1024.0
         );
     }
+    let interfaces = [
+        ssp::interface::<QuadrotorAttitude>(),
+        ssp::interface::<UsdeSmcController>(),
+        ssp::interface::<AttitudeReference>(),
+        ssp::interface::<WindDisturbance>(),
+    ];
+    let system = ssp::write(&root, &opts.out, "paper-simulation", &interfaces)?;
+    println!(
+        "checked and packed {} (ssp/SystemStructure.ssd and the four FMUs)",
+        system.display()
+    );
     Ok(())
 }
 

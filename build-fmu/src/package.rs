@@ -21,15 +21,19 @@ pub fn write_fmu(fmu: &Path, xml: &str, binaries: &[(String, &Path)], index_html
         entries.push((inside.clone(), bytes));
     }
     entries.push(("documentation/index.html".into(), index_html.as_bytes().to_vec()));
+    write_zip(fmu, entries)
+}
 
-    let file = std::fs::File::create(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+/// Writes the archive `path` with `entries` (path inside the archive, contents), deflated.
+pub fn write_zip(path: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = ZipWriter::new(file);
     let opts = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
-    for (path, bytes) in entries {
-        zip.start_file(path.as_str(), opts)
-            .map_err(|e| format!("{}: {e}", fmu.display()))?;
-        zip.write_all(&bytes).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    for (inside, bytes) in entries {
+        zip.start_file(inside.as_str(), opts)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        zip.write_all(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
     }
-    zip.finish().map_err(|e| format!("{}: {e}", fmu.display()))?;
+    zip.finish().map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(())
 }
