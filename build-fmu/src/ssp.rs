@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use quadrotor_fmu::fmi2::model::{Causality, CoSimModel};
 use quick_xml::events::Event;
-use quick_xml::Reader;
+use quick_xml::{Reader, XmlVersion};
 
 use crate::package;
 
@@ -28,8 +28,11 @@ struct Component {
     connectors: HashMap<String, String>,
 }
 
-/// The components and connections of an SSD.
-fn read_ssd(text: &str) -> Result<(HashMap<String, Component>, Vec<[String; 4]>), String> {
+/// A connection: start element, start connector, end element, end connector.
+type Connection = [String; 4];
+
+/// The components (by name) and connections of an SSD.
+fn read_ssd(text: &str) -> Result<(HashMap<String, Component>, Vec<Connection>), String> {
     let mut reader = Reader::from_str(text);
     let (mut components, mut connections) = (HashMap::new(), Vec::new());
     let mut current: Option<String> = None;
@@ -50,7 +53,7 @@ fn read_ssd(text: &str) -> Result<(HashMap<String, Component>, Vec<[String; 4]>)
             .filter_map(Result::ok)
             .map(|a| {
                 let key = a.key.local_name().into_inner().to_owned();
-                (key, a.unescape_value().map(|v| v.into_owned()).unwrap_or_default())
+                (key, a.normalized_value(XmlVersion::default()).map(|v| v.into_owned()).unwrap_or_default())
             })
             .collect();
         let get = |k: &str| attrs.get(k).cloned().ok_or_else(|| format!("an element lacks `{k}`"));
