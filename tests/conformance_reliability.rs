@@ -333,7 +333,9 @@ fn the_work_of_a_step_is_capped_and_the_error_says_how() {
 
 #[test]
 fn a_step_whose_end_time_is_not_finite_is_refused() {
-    for fmu in FMUS {
+    // Not the wind: at t = 1e308 its sinusoids' argument omega*t overflows, and its initialisation
+    // fails with "non-finite outputs 'D_x' = NaN" (a true statement about the model, not this check).
+    for fmu in [PLANT, CONTROLLER, REFERENCE] {
         let i = Fmu::new(fmu);
         assert_eq!(i.setup(1e308, None), OK);
         assert_eq!(i.enter_init(), OK);
@@ -349,7 +351,7 @@ fn a_step_whose_end_time_is_not_finite_is_refused() {
 #[test]
 fn a_white_space_instance_name_is_refused() {
     capture();
-    for fmu in FMUS {
+    for fmu in ALL_FMUS {
         let api = api(fmu);
         for name in [" ", "\t \n"] {
             let (n, g) = (cstr(name), cstr(&api.guid));
@@ -375,7 +377,7 @@ fn a_white_space_instance_name_is_refused() {
 
 #[test]
 fn the_instance_name_reaches_the_logger_unescaped() {
-    for fmu in FMUS {
+    for fmu in ALL_FMUS {
         let name = format!("{fmu} %s%d 100%");
         let i = Fmu::named(fmu, &name, false, None);
         assert_eq!(i.step(0.0, 1e-3), ERROR);
@@ -390,7 +392,7 @@ fn the_instance_name_reaches_the_logger_unescaped() {
 
 #[test]
 fn unsupported_status_kinds_are_discarded() {
-    for fmu in FMUS {
+    for fmu in ALL_FMUS {
         let i = Fmu::new(fmu);
         i.init();
         let before = blob(&i);
@@ -429,7 +431,7 @@ fn unsupported_status_kinds_are_discarded() {
 
 #[test]
 fn a_category_list_selects_exactly_what_is_logged() {
-    for fmu in FMUS {
+    for fmu in ALL_FMUS {
         let i = Fmu::with(fmu, true, None);
         let traced = |i: &Fmu| i.logs().iter().filter(|(l, _)| *l == log::Level::Info).count();
         assert!(traced(&i) > 0, "loggingOn = true traces calls");
@@ -483,7 +485,7 @@ fn call_traces_read_like_c() {
 
 #[test]
 fn absurd_sizes_are_refused_without_a_panic() {
-    for fmu in FMUS {
+    for fmu in ALL_FMUS {
         let i = Fmu::new(fmu);
         i.init();
         let before = blob(&i);

@@ -53,7 +53,12 @@ fn read_ssd(text: &str) -> Result<(HashMap<String, Component>, Vec<Connection>),
             .filter_map(Result::ok)
             .map(|a| {
                 let key = a.key.local_name().into_inner().to_owned();
-                (key, a.normalized_value(XmlVersion::default()).map(|v| v.into_owned()).unwrap_or_default())
+                (
+                    key,
+                    a.normalized_value(XmlVersion::default())
+                        .map(|v| v.into_owned())
+                        .unwrap_or_default(),
+                )
             })
             .collect();
         let get = |k: &str| attrs.get(k).cloned().ok_or_else(|| format!("an element lacks `{k}`"));

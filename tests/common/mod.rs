@@ -37,6 +37,8 @@ pub const WIND: &str = "WindDisturbance";
 pub const FMUS: [&str; 2] = [PLANT, CONTROLLER];
 /// The external-model FMUs (no inputs), which get the generic checks: random call sequences, valgrind.
 pub const EXTERNAL: [&str; 2] = [REFERENCE, WIND];
+/// Every FMU, for the checks that do not depend on what a model computes.
+pub const ALL_FMUS: [&str; 4] = [PLANT, CONTROLLER, REFERENCE, WIND];
 
 /// Name of a status for messages.
 pub fn status_name(s: fmi2Status) -> &'static str {
