@@ -65,7 +65,7 @@ fn adapters_reproduce_the_library_closed_loop_bit_for_bit() {
         let h = scn.step;
         for (n, sample) in reference.samples.iter().enumerate() {
             let t = n as f64 * h;
-            plant.update_outputs().unwrap();
+            plant.update_outputs(0.0).unwrap();
             for name in PLANT_OUT {
                 set_real(&mut ctrl, name, get_real(&plant, name));
             }
@@ -75,7 +75,7 @@ fn adapters_reproduce_the_library_closed_loop_bit_for_bit() {
                 set_real(&mut ctrl, REFS_DOT[i], cmd.x_d_dot[i]);
                 set_real(&mut ctrl, REFS_DDOT[i], cmd.x_d_ddot[i]);
             }
-            ctrl.update_outputs().unwrap();
+            ctrl.update_outputs(0.0).unwrap();
             let d = scn.disturbance.at(t);
             for (i, axis) in ["x", "y", "z"].iter().enumerate() {
                 let m = get_real(&ctrl, &format!("M_{axis}"));
@@ -154,14 +154,14 @@ fn controller_reports_singular_measurement_and_changes_nothing() {
         if primed {
             set_real(&mut ctrl, "theta", 0.1);
             set_real(&mut ctrl, "q", 0.2);
-            ctrl.update_outputs().unwrap();
+            ctrl.update_outputs(0.0).unwrap();
             ctrl.do_step(0.0, 1e-3).unwrap();
-            ctrl.update_outputs().unwrap();
+            ctrl.update_outputs(0.0).unwrap();
         }
         let before_out = get_real(&ctrl, "M_y");
         set_real(&mut ctrl, "theta", 89.5f64.to_radians());
         let before = bytes(&ctrl);
-        let err = ctrl.update_outputs().unwrap_err();
+        let err = ctrl.update_outputs(0.0).unwrap_err();
         assert!(err.to_string().contains("Assumption 1"), "primed {primed}: {err}");
         assert_eq!(
             bytes(&ctrl),

@@ -317,7 +317,7 @@ impl CoSimModel for Toy {
         (self.z, self.settled) = (z, settled);
     }
 
-    fn update_outputs(&mut self) -> Result<(), ModelError> {
+    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         if self.mode == MODE_DOMAIN && self.u > 5.0 {
             return Err(ModelError::Error(format!("u = {} is outside the domain", self.u)));
         }
@@ -1514,7 +1514,7 @@ fn xml_generation_panics_on_an_invalid_table() {
         type Outputs = ();
         fn save_outputs(&self) {}
         fn restore_outputs(&mut self, _: ()) {}
-        fn update_outputs(&mut self) -> Result<(), ModelError> {
+        fn update_outputs(&mut self, _: f64) -> Result<(), ModelError> {
             Ok(())
         }
         fn do_step(&mut self, _: f64, _: f64) -> Result<(), ModelError> {

@@ -140,9 +140,14 @@ impl<M: CoSimModel> Instance<M> {
     /// marked stale, so a failed `fmi2Get*` has no side effect and the next read or step retries
     /// (and reports) it. No value computed by a failed update is ever handed to a master.
     pub fn refresh_outputs(&mut self) -> Result<(), ModelError> {
+        self.refresh_outputs_at(self.rt.time)
+    }
+
+    /// [`Instance::refresh_outputs`] for communication point `t`.
+    fn refresh_outputs_at(&mut self, t: f64) -> Result<(), ModelError> {
         if self.rt.outputs_stale {
             let saved = self.model.save_outputs();
-            if let Err(e) = self.model.update_outputs().and_then(|()| self.check_outputs()) {
+            if let Err(e) = self.model.update_outputs(t).and_then(|()| self.check_outputs()) {
                 self.model.restore_outputs(saved);
                 return Err(e);
             }
@@ -159,20 +164,21 @@ impl<M: CoSimModel> Instance<M> {
 
     /// Brings the outputs up to date after a successful `do_step`.
     ///
-    /// - Without direct feedthrough the outputs are functions of the states only: they are
+    /// - Without direct feedthrough the outputs are functions of the states (and of time) only: they are
     ///   recomputed and checked now, so a step that leaves them non-finite fails itself.
     /// - With direct feedthrough they also depend on the inputs, which the master normally sets
     ///   before reading them again: recomputing them now with the old inputs would be thrown away.
     ///   The values the step itself wrote are checked now (a state-like output that became
     ///   non-finite fails the step), and the outputs are marked stale, so the next `fmi2Get*` or
     ///   `fmi2DoStep` evaluates them with the inputs current by then (and reports a failure there).
-    pub fn outputs_after_step(&mut self) -> Result<(), ModelError> {
+    ///
+    /// `end` is the communication point the step reached (t + h).
+    pub fn outputs_after_step(&mut self, end: f64) -> Result<(), ModelError> {
+        self.rt.outputs_stale = true;
         if M::DIRECT_FEEDTHROUGH {
-            self.check_outputs()?;
-            self.rt.outputs_stale = true;
-            Ok(())
+            self.check_outputs()
         } else {
-            self.recompute_and_check_outputs()
+            self.refresh_outputs_at(end)
         }
     }
 

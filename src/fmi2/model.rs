@@ -241,14 +241,16 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     /// Puts back what [`CoSimModel::save_outputs`] returned.
     fn restore_outputs(&mut self, saved: Self::Outputs);
 
-    /// Recompute outputs from the current inputs and states (direct feedthrough, if any).
+    /// Recompute the outputs at communication point `t` (the FMU's current time) from the current
+    /// inputs and states (direct feedthrough, if any); `t` serves models whose outputs are functions
+    /// of time (a signal generator keeps no clock of its own).
     /// An error (e.g. a measurement outside the model's domain) is reported on the `fmi2Get*` call that
     /// triggered the update (and on the next `fmi2DoStep`), so no stale or garbage output is returned.
     ///
     /// Contract: write nothing but the [`CoSimModel::Outputs`]; the runtime restores them after a
     /// failure, which then has no side effect at all (tests/conformance_fuzz.rs compares the whole
     /// serialized instance before and after every failed call).
-    fn update_outputs(&mut self) -> Result<(), ModelError>;
+    fn update_outputs(&mut self, t: f64) -> Result<(), ModelError>;
 
     /// Advance over `[t, t + h)`, `h > 0`, with the inputs as currently set. The runtime calls it only
     /// with current outputs (a successful `update_outputs` since the inputs last changed), so a

@@ -2,7 +2,7 @@
 //! derivatives in closed form ([`crate::model::command_generator`]), per axis a sinusoid plus a
 //! prefiltered step. No inputs; its outputs are exactly the controller's command inputs, so a master
 //! wires them by name. Defaults: the paper's Section IV-A command. The outputs at a communication
-//! point t are the command at t; `fmi2DoStep(t, h)` moves them to t + h.
+//! point t are the command at t (the runtime hands the model its time); a step has nothing to do.
 
 use serde::{Deserialize, Serialize};
 
@@ -10,6 +10,7 @@ use super::table::{identity, variables, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUND
 use crate::fmi2::model::{CoSimModel, Environment, ModelError, Restored, Variable, Warnings};
 use crate::model::command_generator::{CommandAxis, PrefilteredStep};
 use crate::model::defaults;
+use crate::model::reference::Sinusoids;
 
 /// Default natural frequency ωn of the step prefilter [rad/s]: a step settles to 1 % in about
 /// 6.6/ωn = 1.3 s.
@@ -18,15 +19,10 @@ pub const STEP_OMEGA_N: f64 = 5.0;
 /// Parameters, time and outputs of the `AttitudeReference` FMU (per axis φ, θ, ψ).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct AttitudeReference {
-    offset: [f64; 3],
-    amplitude: [f64; 3],
-    omega: [f64; 3],
-    phase: [f64; 3],
+    sinusoid: Sinusoids,
     step_time: [f64; 3],
     step_height: [f64; 3],
     step_omega_n: [f64; 3],
-    /// The communication point the outputs belong to [s].
-    t: f64,
     /// x₁ᵈ, ẋ₁ᵈ, ẍ₁ᵈ.
     x: [f64; 3],
     x_dot: [f64; 3],
@@ -35,11 +31,12 @@ pub struct AttitudeReference {
 
 impl AttitudeReference {
     fn axis(&self, i: usize) -> CommandAxis {
+        let s = &self.sinusoid;
         CommandAxis {
-            offset: self.offset[i],
-            amplitude: self.amplitude[i],
-            omega: self.omega[i],
-            phase: self.phase[i],
+            offset: s.offset[i],
+            amplitude: s.amplitude[i],
+            omega: s.omega[i],
+            phase: s.phase[i],
             step: PrefilteredStep {
                 time: self.step_time[i],
                 height: self.step_height[i],
@@ -71,22 +68,22 @@ static VARIABLES: [Variable<AttitudeReference>; 30] = [
         [UNBOUNDED; 3],
         ["Constant part of phi_ref (paper: 0)", "Constant part of theta_ref (paper: 0)",
          "Constant part of psi_ref (paper: 40 deg)"],
-        offset),
+        sinusoid.offset),
     parameter(["phi_ref_amplitude", "theta_ref_amplitude", "psi_ref_amplitude"], 103, defaults::COMMAND_AMPLITUDE, RAD,
         [UNBOUNDED; 3],
         ["Amplitude of the sinusoid amplitude*sin(omega*t + phase) in phi_ref (paper: 10 deg)",
          "Amplitude of the sinusoid in theta_ref (paper: 10 deg)", "Amplitude of the sinusoid in psi_ref (paper: 0)"],
-        amplitude),
+        sinusoid.amplitude),
     parameter(["phi_ref_omega", "theta_ref_omega", "psi_ref_omega"], 106, defaults::COMMAND_OMEGA, RAD_S,
         [UNBOUNDED; 3],
         ["Angular frequency of the sinusoid in phi_ref (paper: 0.3)", "Angular frequency of the sinusoid in theta_ref (paper: 0.3)",
          "Angular frequency of the sinusoid in psi_ref"],
-        omega),
+        sinusoid.omega),
     parameter(["phi_ref_phase", "theta_ref_phase", "psi_ref_phase"], 109, defaults::COMMAND_PHASE, RAD,
         [UNBOUNDED; 3],
         ["Phase of the sinusoid in phi_ref", "Phase of the sinusoid in theta_ref (paper: pi/2, a cosine)",
          "Phase of the sinusoid in psi_ref"],
-        phase),
+        sinusoid.phase),
     parameter(["phi_ref_step_time", "theta_ref_step_time", "psi_ref_step_time"], 112, NO_STEP, S, [UNBOUNDED; 3],
         ["Time of the step in phi_ref", "Time of the step in theta_ref", "Time of the step in psi_ref"],
         step_time),
@@ -112,10 +109,9 @@ impl CoSimModel for AttitudeReference {
         table: VARIABLES
     );
 
-    fn exit_initialization(&mut self, env: &Environment) -> Result<Warnings, ModelError> {
+    fn exit_initialization(&mut self, _env: &Environment) -> Result<Warnings, ModelError> {
         self.validate()
             .map_err(|e| ModelError::Error(format!("invalid parameter: {e}")))?;
-        self.t = env.start_time;
         Ok(Vec::new())
     }
 
@@ -129,23 +125,19 @@ impl CoSimModel for AttitudeReference {
         (self.x, self.x_dot, self.x_ddot) = (x, x_dot, x_ddot);
     }
 
-    fn update_outputs(&mut self) -> Result<(), ModelError> {
+    fn update_outputs(&mut self, t: f64) -> Result<(), ModelError> {
         for i in 0..3 {
-            (self.x[i], self.x_dot[i], self.x_ddot[i]) = self.axis(i).eval(self.t);
+            (self.x[i], self.x_dot[i], self.x_ddot[i]) = self.axis(i).eval(t);
         }
         Ok(())
     }
 
-    fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
-        self.t = t + h;
+    fn do_step(&mut self, _t: f64, _h: f64) -> Result<(), ModelError> {
         Ok(())
     }
 
     /// Past initialisation the parameters are valid: they were checked then and are fixed.
     fn validate_state(&self, restored: Restored) -> Result<(), String> {
-        if !self.t.is_finite() {
-            return Err(format!("time t = {} is not finite", self.t));
-        }
         if restored.initialized {
             self.validate()?;
         }

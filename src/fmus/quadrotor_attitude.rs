@@ -126,7 +126,7 @@ impl CoSimModel for QuadrotorAttitude {
         self.outputs = saved;
     }
 
-    fn update_outputs(&mut self) -> Result<(), ModelError> {
+    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         self.outputs = match &self.plant {
             Some(plant) => plant.state,
             None => self.initial_state(),

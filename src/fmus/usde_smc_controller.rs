@@ -187,14 +187,14 @@ impl CoSimModel for UsdeSmcController {
         table: VARIABLES
     );
 
-    fn exit_initialization(&mut self, _env: &Environment) -> Result<Warnings, ModelError> {
+    fn exit_initialization(&mut self, env: &Environment) -> Result<Warnings, ModelError> {
         let params = self.params()?;
         let kind = self.kind()?;
         let (ctrl, warnings) = Controller::new(kind, params, &self.measurement())
             .map_err(|e| ModelError::Error(format!("invalid parameter: {e}")))?;
         self.ctrl = Some(ctrl);
         self.primed = false;
-        self.update_outputs()?;
+        self.update_outputs(env.start_time)?;
         Ok(warnings.iter().map(|w| w.to_string()).collect())
     }
 
@@ -208,7 +208,7 @@ impl CoSimModel for UsdeSmcController {
         self.out = saved;
     }
 
-    fn update_outputs(&mut self) -> Result<(), ModelError> {
+    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         let (meas, cmd) = (self.measurement(), self.command());
         let Some(ctrl) = self.ctrl.as_ref() else {
             // Before initialisation ends there is no controller yet: outputs stay at zero.

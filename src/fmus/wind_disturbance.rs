@@ -9,14 +9,16 @@
 //!   to the FMU's resources folder; at most [`MAX_CSV_BYTES`] and 20 000 rows).
 //!
 //! No inputs; the outputs `D_x`, `D_y`, `D_z` are exactly the plant's disturbance inputs. The outputs
-//! at a communication point t are D(t); `fmi2DoStep(t, h)` moves them to t + h. The turbulence
-//! generator and the played table are part of the FMU state.
+//! at a communication point t are D(t) (the runtime hands the model its time); `fmi2DoStep(t, h)`
+//! advances the turbulence by h. The turbulence generator and the played table are part of the FMU
+//! state.
 
 use serde::{Deserialize, Serialize};
 
 use super::table::{identity, row, variables, NM, PARAMETER, POSITIVE, RAD, RAD_S, S, UNBOUNDED};
 use crate::fmi2::model::{Access, CoSimModel, Environment, ModelError, Restored, Start, Variable, Warnings};
 use crate::model::defaults;
+use crate::model::reference::Sinusoids;
 use crate::model::time_table::TimeTable;
 use crate::model::turbulence::GaussMarkov;
 use crate::model::wind::{Gust, Wind, WindAxis};
@@ -30,10 +32,7 @@ pub const TURBULENCE_TAU: f64 = 0.5;
 /// Parameters, time, internal states and outputs of the `WindDisturbance` FMU.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct WindDisturbance {
-    offset: [f64; 3],
-    amplitude: [f64; 3],
-    omega: [f64; 3],
-    phase: [f64; 3],
+    sinusoid: Sinusoids,
     gust: [f64; 3],
     gust_start: f64,
     gust_duration: f64,
@@ -41,8 +40,6 @@ pub struct WindDisturbance {
     turbulence_tau: f64,
     seed: i32,
     csv_file: String,
-    /// The communication point the outputs belong to [s].
-    t: f64,
     /// Built at the end of initialisation.
     turbulence: Option<GaussMarkov>,
     table: Option<TimeTable>,
@@ -53,9 +50,12 @@ pub struct WindDisturbance {
 impl WindDisturbance {
     fn wind(&self) -> Wind {
         Wind {
-            axes: std::array::from_fn(|i| WindAxis {
-                gust: self.gust[i],
-                ..WindAxis::sinusoid(self.offset[i], self.amplitude[i], self.omega[i], self.phase[i])
+            axes: std::array::from_fn(|i| {
+                let s = &self.sinusoid;
+                WindAxis {
+                    gust: self.gust[i],
+                    ..WindAxis::sinusoid(s.offset[i], s.amplitude[i], s.omega[i], s.phase[i])
+                }
             }),
             gust: Gust {
                 start: self.gust_start,
@@ -102,20 +102,20 @@ static VARIABLES: [Variable<WindDisturbance>; 26] = [
         ["Disturbance torque about body x", "Disturbance torque about body y", "Disturbance torque about body z"], d),
     parameter(["D_x_offset", "D_y_offset", "D_z_offset"], 100, defaults::DISTURBANCE_OFFSET, NM, [UNBOUNDED; 3],
         ["Constant part of D_x (paper: 1)", "Constant part of D_y (paper: 1)", "Constant part of D_z (paper: 1)"],
-        offset),
+        sinusoid.offset),
     parameter(["D_x_amplitude", "D_y_amplitude", "D_z_amplitude"], 103, defaults::DISTURBANCE_AMPLITUDE, NM,
         [UNBOUNDED; 3],
         ["Amplitude of the sinusoid amplitude*sin(omega*t + phase) in D_x (paper: 0.5)",
          "Amplitude of the sinusoid in D_y (paper: 0.4)", "Amplitude of the sinusoid in D_z (paper: 1)"],
-        amplitude),
+        sinusoid.amplitude),
     parameter(["D_x_omega", "D_y_omega", "D_z_omega"], 106, defaults::DISTURBANCE_OMEGA, RAD_S, [UNBOUNDED; 3],
         ["Angular frequency of the sinusoid in D_x (paper: 2)", "Angular frequency of the sinusoid in D_y (paper: 1)",
          "Angular frequency of the sinusoid in D_z (paper: 1.6)"],
-        omega),
+        sinusoid.omega),
     parameter(["D_x_phase", "D_y_phase", "D_z_phase"], 109, defaults::DISTURBANCE_PHASE, RAD, [UNBOUNDED; 3],
         ["Phase of the sinusoid in D_x (paper: pi/2, a cosine)", "Phase of the sinusoid in D_y (paper: 0)",
          "Phase of the sinusoid in D_z (paper: pi/2, a cosine)"],
-        phase),
+        sinusoid.phase),
     parameter(["D_x_gust", "D_y_gust", "D_z_gust"], 112, [0.0; 3], NM, [UNBOUNDED; 3],
         ["Peak of the (1 - cos) gust in D_x: peak*(1 - cos(2*pi*(t - gust_start)/gust_duration))/2 during the gust",
          "Peak of the (1 - cos) gust in D_y", "Peak of the (1 - cos) gust in D_z"],
@@ -151,7 +151,6 @@ impl CoSimModel for WindDisturbance {
         self.wind().validate().map_err(|e| invalid(e.to_string()))?;
         self.turbulence = self.fresh_turbulence().map_err(invalid)?;
         self.table = self.load_table(env).map_err(invalid)?;
-        self.t = env.start_time;
         Ok(Vec::new())
     }
 
@@ -165,15 +164,15 @@ impl CoSimModel for WindDisturbance {
         self.d = d;
     }
 
-    fn update_outputs(&mut self) -> Result<(), ModelError> {
-        let mut d = self.wind().torque(self.t);
+    fn update_outputs(&mut self, t: f64) -> Result<(), ModelError> {
+        let mut d = self.wind().torque(t);
         if let Some(turbulence) = &self.turbulence {
             for (d, x) in d.iter_mut().zip(turbulence.torque()) {
                 *d += x;
             }
         }
         if let Some(table) = &self.table {
-            for (d, x) in d.iter_mut().zip(table.at(self.t).iter()) {
+            for (d, x) in d.iter_mut().zip(table.at(t).iter()) {
                 *d += x;
             }
         }
@@ -181,11 +180,10 @@ impl CoSimModel for WindDisturbance {
         Ok(())
     }
 
-    fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
+    fn do_step(&mut self, _t: f64, h: f64) -> Result<(), ModelError> {
         if let Some(turbulence) = &mut self.turbulence {
             turbulence.advance(h);
         }
-        self.t = t + h;
         Ok(())
     }
 
@@ -193,9 +191,6 @@ impl CoSimModel for WindDisturbance {
     /// turbulence exists exactly when a σ is non-zero and the table when `csv_file` is set; restored
     /// turbulence and tables must be what their parameters and the table format allow.
     fn validate_state(&self, restored: Restored) -> Result<(), String> {
-        if !self.t.is_finite() {
-            return Err(format!("time t = {} is not finite", self.t));
-        }
         if restored.initialized {
             self.wind().validate().map_err(|e| e.to_string())?;
         }

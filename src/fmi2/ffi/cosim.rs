@@ -90,7 +90,7 @@ pub unsafe fn do_step<M: CoSimModel>(
                     .map_err(|e| ("computing the outputs before the step", e))
                     .and_then(|()| inst.model.do_step(t, h).map_err(|e| ("the step", e)))
                     .and_then(|()| {
-                        inst.outputs_after_step()
+                        inst.outputs_after_step(t + h)
                             .map_err(|e| ("checking the outputs after the step", e))
                     });
                 match result {

@@ -92,6 +92,24 @@ pub fn value_at(signals: &Signal3, t: f64) -> Vector3<f64> {
     Vector3::new(signals[0].value(t), signals[1].value(t), signals[2].value(t))
 }
 
+/// The coefficients of three sinusoids offset + amplitude·sin(ω·t + phase), one per axis: the
+/// parameters of the AttitudeReference and WindDisturbance FMUs (and, in [`defaults`], the paper's
+/// command and disturbance).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Sinusoids {
+    pub offset: [f64; 3],
+    pub amplitude: [f64; 3],
+    pub omega: [f64; 3],
+    pub phase: [f64; 3],
+}
+
+impl Sinusoids {
+    /// The three signals ([`sinusoids`]).
+    pub fn signals(&self) -> Signal3 {
+        sinusoids(self.offset, self.amplitude, self.omega, self.phase)
+    }
+}
+
 /// Per axis i: offset + amplitude·sin(ω·t + phase), or the constant `offset` where the amplitude
 /// is zero.
 pub fn sinusoids(offset: [f64; 3], amplitude: [f64; 3], omega: [f64; 3], phase: [f64; 3]) -> Signal3 {
