@@ -153,3 +153,16 @@ def test_the_ssp_runs_in_libcosim_and_regulates():
             x_d = observer.last_real_values(names["reference"], command)
             worst = max(worst, max(abs(a - b) for a, b in zip(x, x_d)))
     assert math.degrees(worst) < 2.0, f"attitude error up to {math.degrees(worst):.3f} deg after 5 s"
+
+
+def test_the_ssp_runs_in_fmpy_and_regulates():
+    """fmpy's own SSP runner on dist/paper-simulation.ssp (its connections also lag one step): 10 s at
+    1 ms, the attitude within 2 deg of the command from 5 s on."""
+    from fmpy.ssp.simulation import simulate_ssp
+
+    r = simulate_ssp(str(DIST / "paper-simulation.ssp"), stop_time=10.0, step_size=1e-3)
+    late = r["time"] >= 5.0
+    worst = max(float(np.max(np.abs(r[f"plant.{x}"][late] - r[f"reference.{x}_ref"][late])))
+                for x in ("phi", "theta", "psi"))
+    assert math.degrees(worst) < 2.0, f"attitude error up to {math.degrees(worst):.3f} deg after 5 s"
+    assert np.all(r["controller.M_x"] != 0.0), "the controller never acted"
