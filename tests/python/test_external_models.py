@@ -165,4 +165,4 @@ def test_the_ssp_runs_in_fmpy_and_regulates():
     worst = max(float(np.max(np.abs(r[f"plant.{x}"][late] - r[f"reference.{x}_ref"][late])))
                 for x in ("phi", "theta", "psi"))
     assert math.degrees(worst) < 2.0, f"attitude error up to {math.degrees(worst):.3f} deg after 5 s"
-    assert np.all(r["controller.M_x"] != 0.0), "the controller never acted"
+    assert np.abs(r["controller.M_x"]).max() > 0.1, "the controller never acted"
