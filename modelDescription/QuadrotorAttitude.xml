@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorAttitude" guid="{2ec3cc6b-7e1a-49b5-ba1f-d5b15649cbc5}" description="Quadrotor rigid-body attitude dynamics, eq. (1) of &apos;USDE-based Continuous Sliding Mode Control for Quadrotor Attitude Regulation&apos;" author="the quadrotor-fmu contributors" version="0.1.0" copyright="Copyright (c) 2026 the quadrotor-fmu contributors" license="MIT OR Apache-2.0" generationTool="quadrotor-fmu 0.1.0 (Rust FMI 2.0 export runtime)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorAttitude" guid="{7a94d2c1-5e3b-4f60-8b1d-9c2e4a6f0d83}" description="Quadrotor rigid-body attitude dynamics, eq. (1) of &apos;USDE-based Continuous Sliding Mode Control for Quadrotor Attitude Regulation&apos;" author="the quadrotor-fmu contributors" version="0.1.0" copyright="Copyright (c) 2026 the quadrotor-fmu contributors" license="MIT OR Apache-2.0" generationTool="quadrotor-fmu 0.1.0 (Rust FMI 2.0 export runtime)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadrotorAttitude" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -31,7 +31,7 @@
   <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
-    <ScalarVariable name="phi" valueReference="0" description="Roll angle phi, Theta_1 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="phi" valueReference="0" description="Roll angle phi, Theta_1 of eq. (1); continuous, never wrapped (as integrators and plots want)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 2 -->
@@ -39,7 +39,7 @@
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 3 -->
-    <ScalarVariable name="psi" valueReference="2" description="Yaw angle psi, Theta_3 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="psi" valueReference="2" description="Yaw angle psi, Theta_3 of eq. (1); continuous, never wrapped" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 4 -->

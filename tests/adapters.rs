@@ -33,6 +33,14 @@ fn set_integer<M: CoSimModel>(m: &mut M, name: &str, x: i32) {
     }
 }
 
+fn set_bool<M: CoSimModel>(m: &mut M, name: &str, x: bool) {
+    let v = M::variables().iter().find(|v| v.name == name).unwrap();
+    match &v.access {
+        Access::Boolean { set: Some(set), .. } => set(m, x),
+        _ => panic!("{name} is not a settable Boolean"),
+    }
+}
+
 fn get_real<M: CoSimModel>(m: &M, name: &str) -> f64 {
     let v = M::variables()
         .iter()
@@ -170,4 +178,29 @@ fn controller_reports_singular_measurement_and_changes_nothing() {
         );
         assert_eq!(get_real(&ctrl, "M_y"), before_out);
     }
+}
+
+/// Issue #15, item 1: with `wrap_angle_errors` (the default) the yaw error of a +179 deg command at
+/// -179 deg is 2 deg, not -358 deg, and the torque turns the short way; off, the paper's raw
+/// difference. Within pi the command is passed as it is.
+#[test]
+fn attitude_errors_are_taken_the_shortest_way_round() {
+    let run = |wrap: bool| {
+        let mut ctrl = instantiate::<UsdeSmcController>();
+        set_bool(&mut ctrl, "wrap_angle_errors", wrap);
+        set_real(&mut ctrl, "psi", (-179f64).to_radians());
+        set_real(&mut ctrl, "psi_ref", 179f64.to_radians());
+        ctrl.exit_initialization(&Environment::default()).unwrap();
+        ctrl.update_outputs(0.0).unwrap();
+        (get_real(&ctrl, "e_3").to_degrees(), get_real(&ctrl, "M_z"))
+    };
+    let (e_wrapped, m_wrapped) = run(true);
+    let (e_raw, m_raw) = run(false);
+    assert!((e_wrapped - 2.0).abs() < 1e-9, "{e_wrapped}");
+    assert!((e_raw + 358.0).abs() < 1e-9, "{e_raw}");
+    assert!(m_wrapped < 0.0 && m_raw > 0.0, "M_z {m_wrapped} vs {m_raw}");
+    assert!(
+        m_raw.abs() > 10.0 * m_wrapped.abs(),
+        "the long way round takes a much larger torque"
+    );
 }

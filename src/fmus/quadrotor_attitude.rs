@@ -56,7 +56,8 @@ variables! {
 static VARIABLES: [Variable<QuadrotorAttitude>; 25] = [
     // Outputs: Θ and Ω of eq. (1).
     output(["phi", "theta", "psi"], 0, RAD,
-        ["Roll angle phi, Theta_1 of eq. (1)", "Pitch angle theta, Theta_2 of eq. (1)", "Yaw angle psi, Theta_3 of eq. (1)"],
+        ["Roll angle phi, Theta_1 of eq. (1); continuous, never wrapped (as integrators and plots want)",
+         "Pitch angle theta, Theta_2 of eq. (1)", "Yaw angle psi, Theta_3 of eq. (1); continuous, never wrapped"],
         outputs.attitude),
     output(["p", "q", "r"], 3, RAD_S,
         ["Body roll rate p, Omega_1 of eq. (1)", "Body pitch rate q, Omega_2 of eq. (1)", "Body yaw rate r, Omega_3 of eq. (1)"],
@@ -99,7 +100,7 @@ static VARIABLES: [Variable<QuadrotorAttitude>; 25] = [
 impl CoSimModel for QuadrotorAttitude {
     identity!(
         "QuadrotorAttitude",
-        "{2ec3cc6b-7e1a-49b5-ba1f-d5b15649cbc5}",
+        "{7a94d2c1-5e3b-4f60-8b1d-9c2e4a6f0d83}",
         "Quadrotor rigid-body attitude dynamics, eq. (1) of 'USDE-based Continuous Sliding Mode Control for Quadrotor Attitude Regulation'",
         direct_feedthrough: false,
         table: VARIABLES

@@ -9,10 +9,11 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::table::{identity, variables, KGM2, NM, PER_S, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
-use crate::fmi2::model::{CoSimModel, Environment, ModelError, Restored, Variable, Warnings};
+use super::table::{identity, row, variables, KGM2, NM, PARAMETER, PER_S, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
+use crate::fmi2::model::{Access, CoSimModel, Environment, ModelError, Restored, Start, Variable, Warnings};
 use crate::model::controller::{Controller, ControllerKind};
 use crate::model::defaults;
+use crate::model::kinematics::wrap_angle;
 use crate::model::params;
 use crate::model::plant::AttitudeState;
 use crate::model::reaching_law::ReachingLaw;
@@ -45,6 +46,8 @@ pub struct UsdeSmcController {
     ctrl: Option<Controller>,
     /// False until the first `fmi2DoStep`: until then the USDE is re-initialised at the current measurement.
     primed: bool,
+    /// Whether the attitude errors are taken the shortest way round, in (−π, π].
+    wrap_angle_errors: bool,
 }
 
 impl UsdeSmcController {
@@ -93,9 +96,21 @@ impl UsdeSmcController {
         }
     }
 
+    /// The command the law sees. With `wrap_angle_errors`, an angle command more than π away from
+    /// the measurement is moved by whole turns to the measurement's side (so e = x₁ − x₁ᵈ is the
+    /// shortest way round, in (−π, π]); a command within π is passed as it is, bit for bit.
     fn command(&self) -> Command {
+        let mut x_d = self.x_d;
+        if self.wrap_angle_errors {
+            for (x_d, x) in x_d.iter_mut().zip(self.attitude) {
+                let e = x - *x_d;
+                if e.abs() > std::f64::consts::PI {
+                    *x_d = x - wrap_angle(e);
+                }
+            }
+        }
         Command {
-            x_d: Vector3::from(self.x_d),
+            x_d: Vector3::from(x_d),
             x_d_dot: Vector3::from(self.x_d_dot),
             x_d_ddot: Vector3::from(self.x_d_ddot),
         }
@@ -103,7 +118,7 @@ impl UsdeSmcController {
 }
 
 variables! {
-static VARIABLES: [Variable<UsdeSmcController>; 50] = [
+static VARIABLES: [Variable<UsdeSmcController>; 51] = [
     // Inputs: measurement (x_1 = Theta, Omega) and command x_1^d with its derivatives.
     input(["phi", "theta", "psi"], 0, [0.0; 3], RAD, [UNBOUNDED; 3],
         ["Measured roll angle phi, x_11", "Measured pitch angle theta, x_12 (|theta| < 89 deg, Assumption 1)",
@@ -175,13 +190,18 @@ static VARIABLES: [Variable<UsdeSmcController>; 50] = [
          tuned gains (src/model): 1 = CNTSMC with a sliding-mode observer, 2 = CNTSMC with a super-twisting observer, \
          3 = the SMC with an RBF-NN estimator, 4 = PX4-style cascade PID, 5 = INDI (uses k and I_nom)",
         controller),
+    row("wrap_angle_errors", 220,
+        "Take each attitude error e = x - x_ref the shortest way round, in (-pi, pi] (a yaw command of +179 deg at -179 deg \
+         is 2 deg away, not 358 deg); false: the raw difference, as in the paper",
+        PARAMETER, Some(Start::Boolean(true)), None,
+        Access::Boolean { get: |m| m.wrap_angle_errors, set: Some(|m, v| m.wrap_angle_errors = v) }),
 ];
 }
 
 impl CoSimModel for UsdeSmcController {
     identity!(
         "UsdeSmcController",
-        "{daf74bdb-d029-4d8d-ae8e-e74a76d4ebc4}",
+        "{c0f5e6a3-71d2-4b8e-9a4c-3e2d1f0b7a65}",
         "USDE-based continuous sliding mode attitude controller with a double hyperbolic reaching law (eqs. 5, 9, 13, 18, 20)",
         direct_feedthrough: true,
         table: VARIABLES

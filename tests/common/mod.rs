@@ -289,7 +289,11 @@ pub fn model_description(name: &str) -> (String, Vec<Var>) {
             variability: attr(head, "variability").unwrap_or_else(|| "continuous".into()),
             start: attr(body, "start")
                 .filter(|_| ty != Ty::String)
-                .map(|s| s.parse().expect("start number")),
+                .map(|s| match s.as_str() {
+                    "true" => 1.0,
+                    "false" => 0.0,
+                    number => number.parse().expect("start number"),
+                }),
             min: attr(body, "min").map(|s| s.parse().expect("min number")),
         });
     }
@@ -1047,7 +1051,11 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(fmi2FMUstate, Shadow)>) -> Res
             Op::SetBoolean { var, x } => {
                 let vr = vr_of(*var);
                 // SAFETY: live instance, one element.
-                (unsafe { (api.set_boolean)(inst.c, &vr, 1, x) }, Err_) // no Boolean variables
+                let s = unsafe { (api.set_boolean)(inst.c, &vr, 1, x) };
+                // The Boolean variables (the controller's wrap_angle_errors) are fixed parameters.
+                let ok = pick(*var).is_some_and(|v| v.ty == Ty::Boolean && v.is_parameter())
+                    && matches!(before.phase, Phase::Instantiated | Phase::Init);
+                (s, if ok { Ok_ } else { Err_ })
             }
             Op::GetReal { var } => {
                 let vr = vr_of(*var);
@@ -1077,7 +1085,9 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(fmi2FMUstate, Shadow)>) -> Res
                 let vr = vr_of(*var);
                 let mut v = 0;
                 // SAFETY: live instance, one element.
-                (unsafe { (api.get_boolean)(inst.c, &vr, 1, &mut v) }, Err_)
+                let s = unsafe { (api.get_boolean)(inst.c, &vr, 1, &mut v) };
+                let known = pick(*var).is_some_and(|v| v.ty == Ty::Boolean);
+                (s, if known && readable { Ok_ } else { Err_ })
             }
             Op::GetString { var } => {
                 let vr = vr_of(*var);

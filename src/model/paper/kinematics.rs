@@ -100,6 +100,21 @@ pub fn initial_euler_rates(meas: &super::state::AttitudeState) -> Vector3<f64> {
     }
 }
 
+/// `x` wrapped into (−π, π]: the shortest-way angle with the same direction modulo 2π.
+pub fn wrap_angle(x: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if (-PI..=PI).contains(&x) && x != -PI {
+        return x;
+    }
+    let w = x - TAU * ((x + PI) / TAU).floor();
+    // `w` is in [−π, π); −π is the same angle as π.
+    if w == -PI {
+        PI
+    } else {
+        w
+    }
+}
+
 /// Largest |θ| at which the Euler model is still integrated: beyond it W is numerically singular.
 pub const THETA_LIMIT: f64 = 89.0 * std::f64::consts::PI / 180.0;
 
@@ -111,6 +126,17 @@ pub fn cos_theta_ok(theta: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn angles_wrap_into_minus_pi_exclusive_to_pi() {
+        use std::f64::consts::PI;
+        assert_eq!(wrap_angle(0.3), 0.3, "within (-pi, pi]: unchanged, bit for bit");
+        assert_eq!(wrap_angle(PI), PI);
+        assert_eq!(wrap_angle(-PI), PI);
+        assert!((wrap_angle((-358f64).to_radians()) - 2f64.to_radians()).abs() < 1e-12);
+        assert!((wrap_angle(3.0 * PI + 0.1) - (-PI + 0.1)).abs() < 1e-12);
+        assert!((wrap_angle(-7.0 * PI - 0.2) - (PI - 0.2)).abs() < 1e-12);
+    }
     use approx::assert_relative_eq;
 
     #[test]
