@@ -15,6 +15,7 @@ Usage (after `cargo build-fmu` has written dist/*.fmu):
 
 import argparse
 import math
+import sys
 import tempfile
 from pathlib import Path
 
@@ -65,9 +66,16 @@ def main():
     parser.add_argument("--gain-units", type=int, default=0, choices=[0, 1],
                         help="controller gains act on errors in rad (0) or deg (1)")
     args = parser.parse_args()
+    fmu_dir = Path(args.fmu_dir)
+    for name in ("QuadrotorAttitude", "UsdeSmcController"):
+        if not (fmu_dir / f"{name}.fmu").is_file():
+            print(f"error: {fmu_dir / name}.fmu not found: build the FMUs with `cargo build-fmu` (or "
+                  "`bash scripts/run.sh`) in the repository root, or pass --fmu-dir", file=sys.stderr)
+            return 1
 
     with tempfile.TemporaryDirectory() as tmp:
-        run(Path(args.fmu_dir), Path(tmp), args)
+        run(fmu_dir, Path(tmp), args)
+    return 0
 
 
 def run(fmu_dir, tmp, args):
@@ -114,4 +122,4 @@ def run(fmu_dir, tmp, args):
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

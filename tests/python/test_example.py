@@ -29,3 +29,12 @@ def test_example_runs_and_matches_the_harness(fmu_paths, closed_loop_factory):
     e_deg = np.degrees(row[1 + 6 + 9: 1 + 6 + 12])
     np.testing.assert_allclose(printed, e_deg, atol=2e-9)  # printed with 9 decimals
     assert np.max(np.abs(printed)) > 1e-4  # a real, non-zero error is printed
+
+
+def test_examples_without_fmus_say_how_to_get_them_in_one_line(tmp_path):
+    """Issue #15, item 5: no FMUs where the example looks -> one line saying how to build them, no traceback."""
+    proc = subprocess.run([sys.executable, str(EXAMPLE), "--fmu-dir", str(tmp_path)],
+                          cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 1
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "cargo build-fmu" in lines[0] and "Traceback" not in proc.stderr, proc.stderr
