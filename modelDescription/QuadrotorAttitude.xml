@@ -141,12 +141,12 @@
       <Unknown index="6" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="1"/>
-      <Unknown index="2"/>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
+      <Unknown index="1" dependencies="19" dependenciesKind="dependent"/>
+      <Unknown index="2" dependencies="20" dependenciesKind="dependent"/>
+      <Unknown index="3" dependencies="21" dependenciesKind="dependent"/>
+      <Unknown index="4" dependencies="22" dependenciesKind="dependent"/>
+      <Unknown index="5" dependencies="23" dependenciesKind="dependent"/>
+      <Unknown index="6" dependencies="24" dependenciesKind="dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -47,6 +47,32 @@ fn external_model_descriptions_are_current() {
     check::<WindDisturbance>();
 }
 
+/// Issue #15, item 6: the plant's outputs depend at initialisation only on their initial-value
+/// parameters (so OMSimulator and other masters see no algebraic loop with the controller).
+#[test]
+fn plant_initial_unknowns_state_their_true_dependencies() {
+    let xml = model_description::<QuadrotorAttitude>();
+    let names: Vec<&str> = QuadrotorAttitude::variables().iter().map(|v| v.name).collect();
+    let index = |n: &str| names.iter().position(|v| *v == n).unwrap() + 1;
+    let initial = &xml[xml.find("<InitialUnknowns>").unwrap()..xml.find("</InitialUnknowns>").unwrap()];
+    for x in ["phi", "theta", "psi", "p", "q", "r"] {
+        let row = format!(
+            r#"<Unknown index="{}" dependencies="{}" dependenciesKind="dependent"/>"#,
+            index(x),
+            index(&format!("{x}_0"))
+        );
+        assert!(initial.contains(&row), "{x}: {row} not in {initial}");
+    }
+    // The controller's outputs still depend on every known at initialisation (inputs included).
+    let ctrl = model_description::<UsdeSmcController>();
+    let ctrl_initial = &ctrl[ctrl.find("<InitialUnknowns>").unwrap()..];
+    assert!(!ctrl_initial
+        .split("</InitialUnknowns>")
+        .next()
+        .unwrap()
+        .contains("dependencies="));
+}
+
 /// The external-model FMUs' outputs are named exactly like the inputs they feed (wiring by name).
 #[test]
 fn external_model_outputs_are_named_like_the_inputs_they_feed() {

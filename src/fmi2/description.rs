@@ -188,7 +188,7 @@ pub fn model_description_at<M: CoSimModel>(generation_date_and_time: Option<&str
     write_log_categories(&mut x);
     write_default_experiment::<M>(&mut x);
     write_model_variables(&mut x, vars);
-    write_model_structure(&mut x, vars, M::DIRECT_FEEDTHROUGH);
+    write_model_structure(&mut x, vars, M::DIRECT_FEEDTHROUGH, M::initial_dependencies);
     x.close("fmiModelDescription");
 
     let mut text = String::from_utf8(x.w.into_inner()).expect("quick-xml writes UTF-8");
@@ -319,8 +319,14 @@ fn write_type_element<M>(x: &mut Xml, v: &Variable<M>) {
 ///   point are the inputs: `dependencies=""` without direct feedthrough, else every input with
 ///   `dependenciesKind="dependent"` (the runtime cannot know a finer structure).
 /// - `<InitialUnknowns>`: outputs with initial approx/calculated and calculated parameters, in
-///   index order, `dependencies` omitted (= may depend on every known; always correct).
-fn write_model_structure<M>(x: &mut Xml, vars: &[Variable<M>], direct_feedthrough: bool) {
+///   index order, with the model's [`CoSimModel::initial_dependencies`] where it states them, else
+///   `dependencies` omitted (= may depend on every known; always correct).
+fn write_model_structure<M>(
+    x: &mut Xml,
+    vars: &[Variable<M>],
+    direct_feedthrough: bool,
+    initial_dependencies: fn(&str) -> Option<&'static [&'static str]>,
+) {
     let index_of = |i: usize| (i + 1).to_string();
     let inputs: Vec<String> = vars
         .iter()
@@ -353,7 +359,28 @@ fn write_model_structure<M>(x: &mut Xml, vars: &[Variable<M>], direct_feedthroug
     if !initial_unknowns.is_empty() {
         x.open("InitialUnknowns", &[]);
         for i in initial_unknowns {
-            x.empty("Unknown", &[("index", &index_of(i))]);
+            let idx = index_of(i);
+            match initial_dependencies(vars[i].name) {
+                None => x.empty("Unknown", &[("index", &idx)]),
+                Some(names) => {
+                    let deps: Vec<String> = names
+                        .iter()
+                        .map(|n| {
+                            let k = vars.iter().position(|v| v.name == *n);
+                            index_of(k.unwrap_or_else(|| {
+                                panic!("initial dependency {n:?} of {} is no variable", vars[i].name)
+                            }))
+                        })
+                        .collect();
+                    let kinds = vec!["dependent"; deps.len()].join(" ");
+                    let deps = deps.join(" ");
+                    let mut attrs = vec![("index", idx.as_str()), ("dependencies", deps.as_str())];
+                    if !kinds.is_empty() {
+                        attrs.push(("dependenciesKind", kinds.as_str()));
+                    }
+                    x.empty("Unknown", &attrs);
+                }
+            }
         }
         x.close("InitialUnknowns");
     }

@@ -266,6 +266,15 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
         Ok(Vec::new())
     }
 
+    /// The knowns (inputs and parameters, by variable name) that the initial value of the output
+    /// `output` depends on, for `<InitialUnknowns>`; `None` (the default): every known, which is what
+    /// FMI 2.0 reads into an absent `dependencies` attribute. Stating them lets a master order the
+    /// initialisation of a loop without an algebraic-loop iteration (e.g. a plant whose outputs start
+    /// at its initial-value parameters, not at its inputs). Unknown names panic at XML generation.
+    fn initial_dependencies(_output: &str) -> Option<&'static [&'static str]> {
+        None
+    }
+
     /// Checks the step `[t, t + h)` before anything is computed. `Err` rejects it as a usage error
     /// (`fmi2Error`, instance unchanged): e.g. a step that would need more internal work than the
     /// model's documented cap, so that no `fmi2DoStep` runs unboundedly long. `Ok` may carry advice

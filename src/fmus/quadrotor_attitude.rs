@@ -135,6 +135,20 @@ impl CoSimModel for QuadrotorAttitude {
         Ok(())
     }
 
+    /// Θ and Ω start at Θ(0) and Ω(0): at initialisation each output depends on its initial-value
+    /// parameter only, never on the inputs (so a master sees no algebraic loop with the controller).
+    fn initial_dependencies(output: &str) -> Option<&'static [&'static str]> {
+        Some(match output {
+            "phi" => &["phi_0"],
+            "theta" => &["theta_0"],
+            "psi" => &["psi_0"],
+            "p" => &["p_0"],
+            "q" => &["q_0"],
+            "r" => &["r_0"],
+            _ => return None,
+        })
+    }
+
     /// Refuses a step that would need more than [`MAX_SUBSTEPS`](crate::model::plant::MAX_SUBSTEPS)
     /// RK4 substeps.
     fn check_step(&self, _t: f64, h: f64) -> Result<Warnings, String> {
