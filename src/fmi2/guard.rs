@@ -22,6 +22,15 @@ pub enum Failure {
     Discard(String),
 }
 
+impl Failure {
+    /// The message, whatever the kind of failure.
+    pub fn into_message(self) -> String {
+        match self {
+            Failure::Usage(m) | Failure::Model(m) | Failure::Discard(m) => m,
+        }
+    }
+}
+
 /// What an entry point body returns.
 pub type Outcome = Result<fmi2Status, Failure>;
 

@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::logger::Logger;
-use super::model::{Access, Causality, CoSimModel, ModelError, Start};
+use super::model::{Access, Causality, CoSimModel, ModelError, Start, Variability};
 use super::reals::RealSlots;
 use super::state::Phase;
 use super::values::{non_finite_outputs, VarIndex};
@@ -81,6 +81,8 @@ pub struct Instance<M: CoSimModel> {
     real_outputs: Box<[RealGetter<M>]>,
     /// The hot path of `fmi2GetReal` / `fmi2SetReal`.
     pub(crate) reals: RealSlots<M>,
+    /// Whether the table has tunable parameters (else no set after initialisation is tuning).
+    has_tunable: bool,
     /// The texts the last `fmi2GetString` handed out (they must outlive the call).
     pub(crate) strings: Vec<std::ffi::CString>,
     /// `fmuResourceLocation` as given (NULL or empty → `None`).
@@ -110,6 +112,7 @@ impl<M: CoSimModel> Instance<M> {
                 })
                 .collect(),
             reals: RealSlots::build(M::variables()),
+            has_tunable: M::variables().iter().any(|v| v.variability == Variability::Tunable),
             strings: Vec::new(),
             resource_location,
             visible,
@@ -185,16 +188,18 @@ impl<M: CoSimModel> Instance<M> {
     /// Runs `set` (which writes values and says whether a parameter was among them), then, if that
     /// happened after initialisation, the model's [`CoSimModel::tuned`] hook. A refusal there puts
     /// the model and the staleness flag back as they were and becomes the returned `Err`; warnings
-    /// are logged (`fmi2Warning` is then the status). `tunable` says whether the values may include
-    /// parameters settable now (only then is a backup taken).
+    /// are logged (`fmi2Warning` is then the status). `vrs` are the `ty` value references being
+    /// set: a backup is taken only if they include parameters and the model is running (then only
+    /// tunable parameters pass the checks); a model without tunable parameters pays one flag test.
     pub fn set_values(
         &mut self,
         func: &str,
-        tunable: bool,
+        ty: super::values::VarType,
+        vrs: &[u32],
         set: impl FnOnce(&mut Self) -> Result<bool, String>,
     ) -> Result<fmi_sys::fmi2::fmi2Status, String> {
-        let backup =
-            (tunable && self.rt.phase == Phase::StepComplete).then(|| (self.model.clone(), self.rt.outputs_stale));
+        let tuning = self.has_tunable && self.rt.phase == Phase::StepComplete && self.any_parameter(ty, vrs);
+        let backup = tuning.then(|| (self.model.clone(), self.rt.outputs_stale));
         let parameter = set(self)?;
         self.values_set(parameter);
         let (Some((model, stale)), true) = (backup, parameter) else {
@@ -216,8 +221,8 @@ impl<M: CoSimModel> Instance<M> {
         }
     }
 
-    /// Whether any of `vrs` names a `ty` parameter (whose setting after initialisation is tuning).
-    pub fn any_parameter(&self, ty: super::values::VarType, vrs: &[u32]) -> bool {
+    /// Whether any of `vrs` names a `ty` parameter.
+    fn any_parameter(&self, ty: super::values::VarType, vrs: &[u32]) -> bool {
         let vars = M::variables();
         vrs.iter().any(|&vr| {
             self.index

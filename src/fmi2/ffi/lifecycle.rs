@@ -73,8 +73,8 @@ pub unsafe fn instantiate<M: CoSimModel>(
     });
     match result {
         Ok(Ok(c)) => c,
-        Ok(Err(Failure::Usage(msg) | Failure::Model(msg) | Failure::Discard(msg))) => {
-            logger.error(&format!("fmi2Instantiate: {msg}; returning NULL"));
+        Ok(Err(failure)) => {
+            logger.error(&format!("fmi2Instantiate: {}; returning NULL", failure.into_message()));
             null_mut()
         }
         Err(panic) => {
@@ -138,21 +138,13 @@ unsafe fn try_instantiate<M: CoSimModel>(
         );
     }
     if fmu_type != fmi2Type_fmi2CoSimulation {
-        let what = if fmu_type == fmi2Type_fmi2ModelExchange {
-            "fmi2ModelExchange".to_owned()
-        } else {
-            format!("unknown value {fmu_type}")
-        };
         return usage(format!(
-            "fmuType {what} is not supported: '{}' implements FMI 2.0 Co-Simulation only",
+            "fmuType {} is not supported: '{}' implements FMI 2.0 Co-Simulation only",
+            type_name(fmu_type),
             M::MODEL_IDENTIFIER
         ));
     }
-    let guid = guid.map_err(|e| match e {
-        Failure::Usage(m) | Failure::Model(m) | Failure::Discard(m) => {
-            Failure::Usage(format!("{m} (expected GUID {})", M::GUID))
-        }
-    })?;
+    let guid = guid.map_err(|e| Failure::Usage(format!("{} (expected GUID {})", e.into_message(), M::GUID)))?;
     if guid != M::GUID {
         return usage(format!(
             "GUID mismatch: expected {}, got {guid:?} (modelDescription.xml and binary differ)",
@@ -251,14 +243,14 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
     }
 }
 
-/// The name of an `fmi2Type` value for call traces.
+/// The name of an `fmi2Type` value for traces and messages.
 fn type_name(t: fmi2Type) -> String {
     if t == fmi2Type_fmi2CoSimulation {
         "fmi2CoSimulation".to_owned()
     } else if t == fmi2Type_fmi2ModelExchange {
         "fmi2ModelExchange".to_owned()
     } else {
-        t.to_string()
+        format!("unknown value {t}")
     }
 }
 

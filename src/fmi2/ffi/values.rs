@@ -15,7 +15,7 @@ use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
 use super::super::instance::Instance;
 use super::super::logger::c_text;
 use super::super::model::{Access, Causality, CoSimModel, Variable, MAX_STRING_LEN};
-use super::super::state::{Func, Phase};
+use super::super::state::Func;
 use super::super::values::{
     check_known, check_real, check_settable, get_all, list_bounded, resolve, set_all, Checked, Rejection, VarType,
 };
@@ -122,8 +122,7 @@ unsafe fn set_typed<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display
                     return Ok(fmi2Status_fmi2OK);
                 }
                 let phase = inst.rt.phase;
-                let tunable = phase == Phase::StepComplete && inst.any_parameter(ty, vrs);
-                inst.set_values(func.name(), tunable, |inst| match T::write(inst, vrs, values) {
+                inst.set_values(func.name(), ty, vrs, |inst| match T::write(inst, vrs, values) {
                     Some(parameter) => Ok(parameter),
                     None => set_all(&mut inst.model, &inst.index, phase, ty, vrs, values, setter),
                 })
@@ -332,9 +331,7 @@ pub unsafe fn set_string<M: CoSimModel>(
                     Ok(var)
                 };
                 let text = |k: usize, p: fmi2String| -> Result<&str, String> {
-                    let text = c_str(p, &format!("value[{k}]")).map_err(|e| match e {
-                        Failure::Usage(m) | Failure::Model(m) | Failure::Discard(m) => m,
-                    })?;
+                    let text = c_str(p, &format!("value[{k}]")).map_err(Failure::into_message)?;
                     if text.len() > MAX_STRING_LEN {
                         return Err(format!(
                             "value[{k}] has {} bytes, more than the {MAX_STRING_LEN} a String value may have",
@@ -358,8 +355,7 @@ pub unsafe fn set_string<M: CoSimModel>(
                     .map(|(k, (&vr, &p))| Ok((variable(vr)?, text(k, p)?)))
                     .collect::<Result<_, String>>()
                     .map_err(Failure::Usage)?;
-                let tunable = phase == Phase::StepComplete && inst.any_parameter(VarType::String, vrs);
-                inst.set_values(Func::SetString.name(), tunable, |inst| {
+                inst.set_values(Func::SetString.name(), VarType::String, vrs, |inst| {
                     let mut parameter = false;
                     for (var, value) in applied {
                         if let Access::String { set: Some(set), .. } = var.access {
