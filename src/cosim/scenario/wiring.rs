@@ -17,7 +17,7 @@ use crate::cosim::master::{Master, Recording};
 use crate::cosim::slave::Slave;
 use crate::cosim::CosimError;
 use crate::model::command_generator::CommandAxis;
-use crate::model::reference::{command_at, Signal};
+use crate::model::reference::command_at;
 use crate::model::scenario::{Scenario, Signal3Source};
 use crate::model::smc::Command;
 
@@ -126,16 +126,9 @@ fn set_wind(m: &mut Master, scn: &Scenario, d_scale: f64) -> Result<(), CosimErr
     };
     let slave = m.slave_mut(WIND)?;
     for (a, signal) in ["D_x", "D_y", "D_z"].iter().zip(signals) {
-        let (offset, amplitude, omega, phase) = match *signal {
-            Signal::Constant { value } => (value, 0.0, 0.0, 0.0),
-            Signal::Sinusoid {
-                offset,
-                amplitude,
-                omega,
-                phase,
-            } => (offset, amplitude, omega, phase),
-            Signal::Step { .. } => return Err(unsupported(format!("the step disturbance {a}"))),
-        };
+        let (offset, amplitude, omega, phase) = signal
+            .sinusoid_coefficients()
+            .ok_or_else(|| unsupported(format!("the step disturbance {a}")))?;
         for (what, v) in [
             ("offset", offset * d_scale),
             ("amplitude", amplitude * d_scale),

@@ -124,19 +124,11 @@ impl CommandAxis {
     /// The axis that reproduces a scenario command signal (a step signal has no prefilter here and
     /// is not representable: `None`).
     pub fn from_signal(signal: &Signal) -> Option<Self> {
-        match *signal {
-            Signal::Constant { value } => Some(Self::constant(value)),
-            Signal::Sinusoid {
-                offset,
-                amplitude,
-                omega,
-                phase,
-            } => Some(Self {
-                offset,
-                ..Self::sinusoid(amplitude, omega, phase)
-            }),
-            Signal::Step { .. } => None,
-        }
+        let (offset, amplitude, omega, phase) = signal.sinusoid_coefficients()?;
+        Some(Self {
+            offset,
+            ..Self::sinusoid(amplitude, omega, phase)
+        })
     }
 }
 

@@ -79,14 +79,9 @@ impl Wind {
     /// [`disturbance::paper_simulation`] (cosines as phase π/2); no gust (start 0, duration 1 s
     /// when one is given a peak).
     pub fn paper_simulation() -> Self {
-        let axis = |s: Signal| match s {
-            Signal::Sinusoid {
-                offset,
-                amplitude,
-                omega,
-                phase,
-            } => WindAxis::sinusoid(offset, amplitude, omega, phase),
-            other => unreachable!("the paper's disturbance is sinusoidal, not {other:?}"),
+        let axis = |s: Signal| {
+            let (offset, amplitude, omega, phase) = s.sinusoid_coefficients().expect("the paper's D is sinusoidal");
+            WindAxis::sinusoid(offset, amplitude, omega, phase)
         };
         Wind {
             axes: disturbance::paper_simulation().map(axis),

@@ -67,6 +67,21 @@ impl Signal {
         }
     }
 
+    /// (offset, amplitude, ω, phase) of the sinusoid offset + amplitude·sin(ω·t + phase) this signal
+    /// is (a constant: amplitude 0); `None` for a step.
+    pub fn sinusoid_coefficients(&self) -> Option<(f64, f64, f64, f64)> {
+        match *self {
+            Signal::Constant { value } => Some((value, 0.0, 0.0, 0.0)),
+            Signal::Sinusoid {
+                offset,
+                amplitude,
+                omega,
+                phase,
+            } => Some((offset, amplitude, omega, phase)),
+            Signal::Step { .. } => None,
+        }
+    }
+
     pub fn value(&self, t: f64) -> f64 {
         self.eval(t).0
     }
