@@ -2,13 +2,55 @@
 //!
 //! `cargo run --release --example reference_trace -- DIR` writes `DIR/paper-simulation-rad.csv` and
 //! `DIR/paper-simulation-deg.csv` (column `time`, then columns named as the FMU variables) and
-//! `DIR/paper-simulation-metrics.json` (Table 2's indices for both gain-unit conventions).
+//! `DIR/paper-simulation-metrics.json` (Table 2's indices for both gain-unit conventions), and
+//! `DIR/paper-simulation-tuned.csv` with `DIR/paper-simulation-tuned.json`: 20 s in rad whose gains
+//! switch at 10 s to [`TUNED`] (the reference of a master tuning the controller FMU between steps).
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use quadrotor_fmu::model::closed_loop::{run, Scenario, Trace};
-use quadrotor_fmu::model::smc::GainUnits;
+use quadrotor_fmu::model::closed_loop::{run, GainSwitch, Scenario, Trace};
+use quadrotor_fmu::model::reaching_law::ReachingLaw;
+use quadrotor_fmu::model::smc::{GainUnits, SmcParams};
+
+/// The gain switch of the tuned reference: at [`TUNED_AT`] the controller FMU's tunable parameters
+/// of these names take these values.
+const TUNED_AT: f64 = 10.0;
+const TUNED: [(&str, f64); 6] = [
+    ("k1_1", 5.0),
+    ("k1_3", 2.0),
+    ("k2_2", 1.0),
+    ("mu_1", 3.0),
+    ("b", 0.2),
+    ("k", 0.02),
+];
+
+/// Sets the gain of `p` that the controller FMU's tunable parameter `name` is (`a`, `b`, `k`, or a
+/// per-axis `k1_i`, `k2_i`, `k3_i`, `mu_i`).
+fn set_gain(p: &mut SmcParams, name: &str, value: f64) {
+    fn dhrl(law: &mut ReachingLaw) -> [&mut f64; 4] {
+        match law {
+            ReachingLaw::Dhrl { a, b, k1, k2 } => [a, b, k1, k2],
+            _ => unreachable!("Table 1's reaching law is the DHRL"),
+        }
+    }
+    match name.split_once('_') {
+        None if name == "k" => p.k = value,
+        None => {
+            let which = if name == "a" { 0 } else { 1 };
+            p.reaching.iter_mut().for_each(|law| *dhrl(law)[which] = value);
+        }
+        Some((group, axis)) => {
+            let i = axis.parse::<usize>().expect("axis 1..3") - 1;
+            match group {
+                "k1" => *dhrl(&mut p.reaching[i])[2] = value,
+                "k2" => *dhrl(&mut p.reaching[i])[3] = value,
+                "k3" => p.k3[i] = value,
+                _ => p.mu[i] = value,
+            }
+        }
+    }
+}
 
 fn csv(trace: &Trace) -> String {
     let mut out = String::from(
@@ -66,6 +108,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     metrics.push('}');
     std::fs::write(dir.join("paper-simulation-metrics.json"), metrics)?;
+
+    let mut scn = Scenario::paper_simulation(GainUnits::Rad);
+    scn.duration = 2.0 * TUNED_AT;
+    let mut gains = scn.controller.clone();
+    TUNED
+        .iter()
+        .for_each(|&(name, value)| set_gain(&mut gains, name, value));
+    scn.gain_schedule = vec![GainSwitch { at: TUNED_AT, gains }];
+    std::fs::write(dir.join("paper-simulation-tuned.csv"), csv(&run(&scn)?))?;
+    let gains: Vec<String> = TUNED.iter().map(|(n, v)| format!("\"{n}\": {v:e}")).collect();
+    std::fs::write(
+        dir.join("paper-simulation-tuned.json"),
+        format!(
+            "{{\"at\": {TUNED_AT:e}, \"duration\": {:e}, \"gains\": {{{}}}}}",
+            scn.duration,
+            gains.join(", ")
+        ),
+    )?;
     println!("wrote {}", dir.display());
     Ok(())
 }

@@ -5,7 +5,8 @@ use quadrotor_fmu::fmi2::fmu_state::Snapshot;
 use quadrotor_fmu::fmi2::instance::{fresh_model, RuntimeState};
 use quadrotor_fmu::fmi2::model::{Access, CoSimModel, Environment};
 use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
-use quadrotor_fmu::model::closed_loop::{run, Scenario};
+use quadrotor_fmu::model::closed_loop::{run, GainSwitch, Scenario, Trace};
+use quadrotor_fmu::model::reaching_law::ReachingLaw;
 use quadrotor_fmu::model::reference::command_at;
 use quadrotor_fmu::model::smc::GainUnits;
 
@@ -57,47 +58,138 @@ const REFS: [&str; 3] = ["phi_ref", "theta_ref", "psi_ref"];
 const REFS_DOT: [&str; 3] = ["phi_ref_dot", "theta_ref_dot", "psi_ref_dot"];
 const REFS_DDOT: [&str; 3] = ["phi_ref_ddot", "theta_ref_ddot", "psi_ref_ddot"];
 
+/// Tunable gains set between two steps, by name, and the step index before which they are set.
+struct Tuning<'a> {
+    at_step: usize,
+    gains: &'a [(&'a str, f64)],
+}
+
+/// Drives both adapters through the canonical master step of design.md §3 and asserts that every
+/// sample equals the library closed loop `reference` bit for bit; `tuning` sets gains between steps
+/// as a master does in `StepComplete` (value setters, then the `tuned` hook).
+fn assert_adapters_reproduce(scn: &Scenario, code: i32, tuning: Option<Tuning>, reference: &Trace) {
+    let units = scn.controller.units;
+    // The tables' start values are Section IV-A and Table 1, so only the unit convention is set.
+    let mut plant: QuadrotorAttitude = instantiate();
+    let mut ctrl: UsdeSmcController = instantiate();
+    set_integer(&mut ctrl, "gain_units", code);
+    assert!(plant.exit_initialization(&Environment::default()).unwrap().is_empty());
+    assert!(ctrl.exit_initialization(&Environment::default()).unwrap().is_empty());
+    let h = scn.step;
+    for (n, sample) in reference.samples.iter().enumerate() {
+        let t = n as f64 * h;
+        if let Some(tuning) = tuning.as_ref().filter(|tuning| tuning.at_step == n) {
+            for &(name, value) in tuning.gains {
+                set_real(&mut ctrl, name, value);
+            }
+            assert_eq!(ctrl.tuned(), Ok(Vec::new()));
+        }
+        plant.update_outputs(0.0).unwrap();
+        for name in PLANT_OUT {
+            set_real(&mut ctrl, name, get_real(&plant, name));
+        }
+        let cmd = command_at(&scn.command, t);
+        for i in 0..3 {
+            set_real(&mut ctrl, REFS[i], cmd.x_d[i]);
+            set_real(&mut ctrl, REFS_DOT[i], cmd.x_d_dot[i]);
+            set_real(&mut ctrl, REFS_DDOT[i], cmd.x_d_ddot[i]);
+        }
+        ctrl.update_outputs(0.0).unwrap();
+        let d = scn.disturbance.at(t);
+        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+            let m = get_real(&ctrl, &format!("M_{axis}"));
+            assert_eq!(m, sample.control.m[i], "{units:?} t={t} M_{axis}");
+            set_real(&mut plant, &format!("M_{axis}"), m);
+            set_real(&mut plant, &format!("D_{axis}"), d[i]);
+        }
+        assert_eq!(get_real(&ctrl, "G_hat_2"), sample.control.g_hat.y);
+        assert_eq!(get_real(&ctrl, "s_3"), sample.control.s.z);
+        assert_eq!(get_real(&plant, "theta"), sample.state.attitude.y);
+        plant.do_step(t, h).unwrap();
+        ctrl.do_step(t, h).unwrap();
+    }
+}
+
 #[test]
 fn adapters_reproduce_the_library_closed_loop_bit_for_bit() {
     for (units, code) in [(GainUnits::Rad, 0), (GainUnits::Deg, 1)] {
         let mut scn = Scenario::paper_simulation(units);
         scn.duration = 10.0;
-        let reference = run(&scn).unwrap();
-
-        // The tables' start values are Section IV-A and Table 1, so only the unit convention is set.
-        let mut plant: QuadrotorAttitude = instantiate();
-        let mut ctrl: UsdeSmcController = instantiate();
-        set_integer(&mut ctrl, "gain_units", code);
-        assert!(plant.exit_initialization(&Environment::default()).unwrap().is_empty());
-        assert!(ctrl.exit_initialization(&Environment::default()).unwrap().is_empty());
-        let h = scn.step;
-        for (n, sample) in reference.samples.iter().enumerate() {
-            let t = n as f64 * h;
-            plant.update_outputs(0.0).unwrap();
-            for name in PLANT_OUT {
-                set_real(&mut ctrl, name, get_real(&plant, name));
-            }
-            let cmd = command_at(&scn.command, t);
-            for i in 0..3 {
-                set_real(&mut ctrl, REFS[i], cmd.x_d[i]);
-                set_real(&mut ctrl, REFS_DOT[i], cmd.x_d_dot[i]);
-                set_real(&mut ctrl, REFS_DDOT[i], cmd.x_d_ddot[i]);
-            }
-            ctrl.update_outputs(0.0).unwrap();
-            let d = scn.disturbance.at(t);
-            for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-                let m = get_real(&ctrl, &format!("M_{axis}"));
-                assert_eq!(m, sample.control.m[i], "{units:?} t={t} M_{axis}");
-                set_real(&mut plant, &format!("M_{axis}"), m);
-                set_real(&mut plant, &format!("D_{axis}"), d[i]);
-            }
-            assert_eq!(get_real(&ctrl, "G_hat_2"), sample.control.g_hat.y);
-            assert_eq!(get_real(&ctrl, "s_3"), sample.control.s.z);
-            assert_eq!(get_real(&plant, "theta"), sample.state.attitude.y);
-            plant.do_step(t, h).unwrap();
-            ctrl.do_step(t, h).unwrap();
-        }
+        assert_adapters_reproduce(&scn, code, None, &run(&scn).unwrap());
     }
+}
+
+/// Issue #15, item 2: gains tuned between two steps act from that step on, exactly like a library
+/// run whose gains switch there (including k, whose memoised e^(-h/k) must be recomputed), and the
+/// run differs from the untuned one from the switch on, not before.
+#[test]
+fn tuned_gains_act_like_a_library_gain_switch() {
+    let gains = [
+        ("k1_1", 5.0),
+        ("k2_2", 1.0),
+        ("k3_3", 2.5),
+        ("mu_1", 3.0),
+        ("a", 2.0),
+        ("b", 0.2),
+        ("k", 0.02),
+    ];
+    let mut scn = Scenario::paper_simulation(GainUnits::Rad);
+    scn.duration = 4.0;
+    let untuned = run(&scn).unwrap();
+    let mut switched = scn.controller.clone();
+    switched.reaching[0] = ReachingLaw::Dhrl {
+        a: 2.0,
+        b: 0.2,
+        k1: 5.0,
+        k2: 2.0,
+    };
+    switched.reaching[1] = ReachingLaw::Dhrl {
+        a: 2.0,
+        b: 0.2,
+        k1: 2.5,
+        k2: 1.0,
+    };
+    switched.reaching[2] = ReachingLaw::Dhrl {
+        a: 2.0,
+        b: 0.2,
+        k1: 4.0,
+        k2: 3.0,
+    };
+    (switched.k3[2], switched.mu[0], switched.k) = (2.5, 3.0, 0.02);
+    scn.gain_schedule = vec![GainSwitch {
+        at: 2.0,
+        gains: switched,
+    }];
+    let tuned = run(&scn).unwrap();
+
+    let at_step = 2000;
+    assert_eq!(tuned.samples[..at_step], untuned.samples[..at_step]);
+    assert_ne!(tuned.samples[at_step].control.m, untuned.samples[at_step].control.m);
+    assert_adapters_reproduce(&scn, 0, Some(Tuning { at_step, gains: &gains }), &tuned);
+}
+
+#[test]
+fn invalid_tuned_gains_are_refused_with_a_message() {
+    let mut ctrl: UsdeSmcController = instantiate();
+    ctrl.exit_initialization(&Environment::default()).unwrap();
+    set_real(&mut ctrl, "a", 0.0);
+    let err = ctrl.tuned().unwrap_err();
+    assert!(err.contains("a = 0"), "{err}");
+    set_real(&mut ctrl, "a", 3.0);
+    set_real(&mut ctrl, "k3_2", 0.4);
+    let warnings = ctrl.tuned().unwrap();
+    assert!(warnings.len() == 1 && warnings[0].contains("k3_2"), "{warnings:?}");
+
+    // A controller mode that reads none of the gains says that tuning them changes nothing.
+    let mut pid: UsdeSmcController = instantiate();
+    set_integer(&mut pid, "controller", 4);
+    pid.exit_initialization(&Environment::default()).unwrap();
+    set_real(&mut pid, "k1_1", 9.0);
+    let warnings = pid.tuned().unwrap();
+    assert!(
+        warnings.len() == 1 && warnings[0].contains("change nothing"),
+        "{warnings:?}"
+    );
 }
 
 #[test]
@@ -203,4 +295,33 @@ fn attitude_errors_are_taken_the_shortest_way_round() {
         m_raw.abs() > 10.0 * m_wrapped.abs(),
         "the long way round takes a much larger torque"
     );
+}
+
+/// Each tunable gain's description says which controller modes read it, and that list is
+/// `ControllerKind::gains_read` (the source the tuning warnings use too).
+#[test]
+fn gain_descriptions_name_the_controller_modes_that_read_them() {
+    use quadrotor_fmu::fmi2::model::Variability;
+    use quadrotor_fmu::model::controller::ControllerKind;
+    let mut tunable = 0;
+    for v in UsdeSmcController::variables()
+        .iter()
+        .filter(|v| v.variability == Variability::Tunable)
+    {
+        tunable += 1;
+        let group = v.name.split('_').next().unwrap();
+        let readers: Vec<String> = ControllerKind::ALL
+            .iter()
+            .filter(|k| k.gains_read().contains(&group))
+            .map(|k| k.code().to_string())
+            .collect();
+        let said = format!("Used by controller modes {}.", readers.join(" and "));
+        assert!(
+            v.description.contains(&said),
+            "{}: {:?} does not say {said:?}",
+            v.name,
+            v.description
+        );
+    }
+    assert_eq!(tunable, 15);
 }

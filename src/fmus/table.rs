@@ -34,6 +34,10 @@ pub const fn row<M>(
 /// `causality="parameter" variability="fixed" initial="exact"`.
 pub const PARAMETER: (Causality, Variability, Option<Initial>) =
     (Causality::Parameter, Variability::Fixed, Some(Initial::Exact));
+/// `causality="parameter" variability="tunable" initial="exact"`: settable between steps too (the
+/// model's `CoSimModel::tuned` validates and applies it).
+pub const TUNABLE: (Causality, Variability, Option<Initial>) =
+    (Causality::Parameter, Variability::Tunable, Some(Initial::Exact));
 /// `causality="input" variability="continuous"` (start required).
 pub const INPUT: (Causality, Variability, Option<Initial>) = (Causality::Input, Variability::Continuous, None);
 
@@ -80,7 +84,7 @@ pub const POSITIVE: (Option<f64>, Option<f64>) = (Some(0.0), None);
 /// An adapter's variable table, written once per variable group.
 ///
 /// Each entry is one of
-/// - `input(NAMES, VR, START, UNIT, BOUNDS, DESCRIPTIONS, field)` or `parameter(…)` with the same
+/// - `input(NAMES, VR, START, UNIT, BOUNDS, DESCRIPTIONS, field)`, `parameter(…)` or `tunable(…)` with the same
 ///   arguments: with `NAMES` and `DESCRIPTIONS` three literals `[x, y, z]`, three rows, one per axis
 ///   i = 0, 1, 2: value reference `VR + i`, start value `START[i]` (a model default array), range
 ///   `BOUNDS[i]` (`(min, max)`), accessor `m.field[i]`; with a single literal name, one row of
@@ -128,6 +132,7 @@ macro_rules! variables {
     };
     (@settable input, $($args:tt)*) => { variables!(@real $crate::fmus::table::INPUT, $($args)*) };
     (@settable parameter, $($args:tt)*) => { variables!(@real $crate::fmus::table::PARAMETER, $($args)*) };
+    (@settable tunable, $($args:tt)*) => { variables!(@real $crate::fmus::table::TUNABLE, $($args)*) };
     (@real $triple:expr, $name:expr, $vr:expr, $start:expr, $unit:expr, $bounds:expr, $desc:expr, $get:expr, $set:expr) => {
         $crate::fmus::table::bounded(
             $crate::fmus::table::row($name, $vr, $desc, $triple, Some($crate::fmi2::model::Start::Real($start)), $unit,

@@ -32,7 +32,7 @@ pub struct UsdeSmcController {
     k: f64,
     inertia_nominal: [f64; 3],
     gain_units: i32,
-    /// Structural parameter: which controller runs ([`ControllerKind::code`]).
+    /// Which controller runs ([`ControllerKind::code`]); fixed for the run.
     controller: i32,
     // Inputs.
     attitude: [f64; 3],
@@ -121,74 +121,118 @@ variables! {
 static VARIABLES: [Variable<UsdeSmcController>; 51] = [
     // Inputs: measurement (x_1 = Theta, Omega) and command x_1^d with its derivatives.
     input(["phi", "theta", "psi"], 0, [0.0; 3], RAD, [UNBOUNDED; 3],
-        ["Measured roll angle phi, x_11", "Measured pitch angle theta, x_12 (|theta| < 89 deg, Assumption 1)",
-         "Measured yaw angle psi, x_13"],
+        ["Measured roll angle phi: the last rotation of the ZYX Euler sequence, about body x (x_11)",
+         "Measured pitch angle theta, about the once-rotated y axis; |theta| must stay below 89 deg, where the \
+          Euler angles become singular (x_12, Assumption 1)",
+         "Measured yaw angle psi, about the Earth-fixed z axis; any value, the error is taken the shortest way \
+          round when wrap_angle_errors (x_13)"],
         attitude),
     input(["p", "q", "r"], 3, [0.0; 3], RAD_S, [UNBOUNDED; 3],
-        ["Measured body rate p, Omega_1", "Measured body rate q, Omega_2", "Measured body rate r, Omega_3"],
+        ["Measured angular rate about body x, roll rate p (Omega_1)",
+         "Measured angular rate about body y, pitch rate q (Omega_2)",
+         "Measured angular rate about body z, yaw rate r (Omega_3)"],
         omega),
     input(["phi_ref", "theta_ref", "psi_ref"], 6, [0.0; 3], RAD, [UNBOUNDED; 3],
-        ["Roll command x_11^d", "Pitch command x_12^d", "Yaw command x_13^d"],
+        ["Roll angle command (x_11^d)", "Pitch angle command (x_12^d)", "Yaw angle command (x_13^d)"],
         x_d),
     input(["phi_ref_dot", "theta_ref_dot", "psi_ref_dot"], 9, [0.0; 3], RAD_S, [UNBOUNDED; 3],
-        ["Roll command rate dx_11^d/dt", "Pitch command rate dx_12^d/dt", "Yaw command rate dx_13^d/dt"],
+        ["Rate of the roll command, 0 for a constant command (dx_11^d/dt)",
+         "Rate of the pitch command, 0 for a constant command (dx_12^d/dt)",
+         "Rate of the yaw command, 0 for a constant command (dx_13^d/dt)"],
         x_d_dot),
     input(["phi_ref_ddot", "theta_ref_ddot", "psi_ref_ddot"], 12, [0.0; 3], RAD_S2, [UNBOUNDED; 3],
-        ["Roll command acceleration d2x_11^d/dt2, eq. (20)", "Pitch command acceleration d2x_12^d/dt2, eq. (20)",
-         "Yaw command acceleration d2x_13^d/dt2, eq. (20)"],
+        ["Acceleration of the roll command, fed forward (d2x_11^d/dt2 of eq. 20)",
+         "Acceleration of the pitch command, fed forward (d2x_12^d/dt2 of eq. 20)",
+         "Acceleration of the yaw command, fed forward (d2x_13^d/dt2 of eq. 20)"],
         x_d_ddot),
     // Outputs: torque M = I* W^-1 tau and diagnostics.
     output(["M_x", "M_y", "M_z"], 100, NM,
-        ["Control torque M_1 = (I* W^-1 tau)_1, body x", "Control torque M_2 = (I* W^-1 tau)_2, body y",
-         "Control torque M_3 = (I* W^-1 tau)_3, body z"],
+        ["Control torque about body x, to apply to the plant: the nominal inertia times the commanded acceleration \
+          (M_1 = (I* W^-1 tau)_1)",
+         "Control torque about body y, to apply to the plant (M_2 = (I* W^-1 tau)_2)",
+         "Control torque about body z, to apply to the plant (M_3 = (I* W^-1 tau)_3)"],
         out.m),
     output(["G_hat_1", "G_hat_2", "G_hat_3"], 103, RAD_S2,
-        ["USDE estimate G_hat_1 of the lumped disturbance, eq. (9)", "USDE estimate G_hat_2 of the lumped disturbance, eq. (9)",
-         "USDE estimate G_hat_3 of the lumped disturbance, eq. (9)"],
+        ["Estimated lumped disturbance of the roll axis: the Euler acceleration not explained by the control, from \
+          model error, coupling and outside torques (USDE estimate G_hat_1, eq. 9)",
+         "Estimated lumped disturbance of the pitch axis (USDE estimate G_hat_2, eq. 9)",
+         "Estimated lumped disturbance of the yaw axis (USDE estimate G_hat_3, eq. 9)"],
         out.g_hat),
     output(["s_1", "s_2", "s_3"], 106, RAD_S,
-        ["Sliding variable s_1 = de_1/dt + mu_1 e_1, eq. (18)", "Sliding variable s_2 = de_2/dt + mu_2 e_2, eq. (18)",
-         "Sliding variable s_3 = de_3/dt + mu_3 e_3, eq. (18)"],
+        ["Sliding variable of the roll axis, de_1/dt + mu_1 e_1; the law drives it to 0 (eq. 18)",
+         "Sliding variable of the pitch axis, de_2/dt + mu_2 e_2 (eq. 18)",
+         "Sliding variable of the yaw axis, de_3/dt + mu_3 e_3 (eq. 18)"],
         out.s),
     output(["e_1", "e_2", "e_3"], 109, RAD,
-        ["Tracking error e_1 = x_11 - x_11^d", "Tracking error e_2 = x_12 - x_12^d", "Tracking error e_3 = x_13 - x_13^d"],
+        ["Roll tracking error phi - phi_ref, in (-pi, pi] when wrap_angle_errors",
+         "Pitch tracking error theta - theta_ref, in (-pi, pi] when wrap_angle_errors",
+         "Yaw tracking error psi - psi_ref, in (-pi, pi] when wrap_angle_errors"],
         out.e),
     output(["tau_1", "tau_2", "tau_3"], 112, RAD_S2,
-        ["Virtual control tau_1 of eq. (20)", "Virtual control tau_2 of eq. (20)", "Virtual control tau_3 of eq. (20)"],
+        ["Commanded roll Euler acceleration (virtual control tau_1 of eq. 20)",
+         "Commanded pitch Euler acceleration (virtual control tau_2 of eq. 20)",
+         "Commanded yaw Euler acceleration (virtual control tau_3 of eq. 20)"],
         out.tau),
-    // Parameters: Table 1 of the paper and I*.
-    parameter("a", 200, defaults::A, None, POSITIVE, "DHRL tanh slope a, eq. (13) (Table 1: 3)", a),
-    parameter("b", 201, defaults::B, None, POSITIVE, "DHRL cosh slope b, eq. (13) (Table 1: 0.1)", b),
-    parameter(["k1_1", "k1_2", "k1_3"], 202, defaults::K1, None, [POSITIVE; 3],
-        ["DHRL gain k_11, eq. (13) (Table 1: 2.5)", "DHRL gain k_12, eq. (13) (Table 1: 2.5)",
-         "DHRL gain k_13, eq. (13) (Table 1: 4)"],
+    // Gains (Table 1), tunable between steps. Units of a, b, k1 depend on gain_units, so they stay undeclared.
+    tunable("a", 200, defaults::A, None, POSITIVE,
+        "Slope of the reaching law's tanh term, how sharply the correction near the sliding surface saturates; \
+         s/rad (gain_units = 0) or s/deg (1). Used by controller modes 0 and 3. Default 3 (a of eq. 13, Table 1)", a),
+    tunable("b", 201, defaults::B, None, POSITIVE,
+        "Slope of the reaching law's cosh term, how fast the correction far from the sliding surface grows; \
+         s/rad (gain_units = 0) or s/deg (1). Used by controller modes 0 and 3. Default 0.1 (b of eq. 13, Table 1)", b),
+    tunable(["k1_1", "k1_2", "k1_3"], 202, defaults::K1, None, [POSITIVE; 3],
+        ["Roll reaching-law gain of the tanh term, dominant near the sliding surface; rad/s2 (gain_units = 0) or \
+          deg/s2 (1). Used by controller modes 0 and 3. Default 2.5 (k_11 of eq. 13, Table 1)",
+         "Pitch reaching-law gain of the tanh term; rad/s2 (gain_units = 0) or deg/s2 (1). Used by controller modes \
+          0 and 3. Default 2.5 (k_12 of eq. 13, Table 1)",
+         "Yaw reaching-law gain of the tanh term; rad/s2 (gain_units = 0) or deg/s2 (1). Used by controller modes \
+          0 and 3. Default 4 (k_13 of eq. 13, Table 1)"],
         k1),
-    parameter(["k2_1", "k2_2", "k2_3"], 205, defaults::K2, None, [POSITIVE; 3],
-        ["DHRL gain k_21, eq. (13) (Table 1: 2)", "DHRL gain k_22, eq. (13) (Table 1: 2)",
-         "DHRL gain k_23, eq. (13) (Table 1: 3)"],
+    tunable(["k2_1", "k2_2", "k2_3"], 205, defaults::K2, PER_S, [POSITIVE; 3],
+        ["Roll reaching-law gain of the |s| cosh(b s) term, dominant far from the sliding surface. Used by \
+          controller modes 0 and 3. Default 2 (k_21 of eq. 13, Table 1)",
+         "Pitch reaching-law gain of the |s| cosh(b s) term. Used by controller modes 0 and 3. Default 2 \
+          (k_22 of eq. 13, Table 1)",
+         "Yaw reaching-law gain of the |s| cosh(b s) term. Used by controller modes 0 and 3. Default 3 \
+          (k_23 of eq. 13, Table 1)"],
         k2),
-    parameter(["k3_1", "k3_2", "k3_3"], 208, defaults::K3, None, [POSITIVE; 3],
-        ["Linear SMC gain k_31, eq. (20) (Table 1: 1; Theorem 3 needs > 0.5)",
-         "Linear SMC gain k_32, eq. (20) (Table 1: 1; Theorem 3 needs > 0.5)",
-         "Linear SMC gain k_33, eq. (20) (Table 1: 1.5; Theorem 3 needs > 0.5)"],
+    tunable(["k3_1", "k3_2", "k3_3"], 208, defaults::K3, PER_S, [POSITIVE; 3],
+        ["Roll linear gain on the sliding variable; above 0.5 for the stability guarantee (a warning otherwise). \
+          Used by controller modes 0 and 3. Default 1 (k_31 of eq. 20, Table 1; Theorem 3)",
+         "Pitch linear gain on the sliding variable; above 0.5 for the stability guarantee. Used by controller \
+          modes 0 and 3. Default 1 (k_32 of eq. 20, Table 1; Theorem 3)",
+         "Yaw linear gain on the sliding variable; above 0.5 for the stability guarantee. Used by controller \
+          modes 0 and 3. Default 1.5 (k_33 of eq. 20, Table 1; Theorem 3)"],
         k3),
-    parameter(["mu_1", "mu_2", "mu_3"], 211, defaults::MU, PER_S, [POSITIVE; 3],
-        ["Sliding surface slope mu_1, eq. (18) (Table 1: 2)", "Sliding surface slope mu_2, eq. (18) (Table 1: 2)",
-         "Sliding surface slope mu_3, eq. (18) (Table 1: 2)"],
+    tunable(["mu_1", "mu_2", "mu_3"], 211, defaults::MU, PER_S, [POSITIVE; 3],
+        ["Roll sliding-surface slope: on the surface the error decays like exp(-mu_1 t). Used by controller modes \
+          0 and 3. Default 2 (mu_1 of eq. 18, Table 1)",
+         "Pitch sliding-surface slope. Used by controller modes 0 and 3. Default 2 (mu_2 of eq. 18, Table 1)",
+         "Yaw sliding-surface slope. Used by controller modes 0 and 3. Default 2 (mu_3 of eq. 18, Table 1)"],
         mu),
-    parameter("k", 214, defaults::K, S, POSITIVE,
-        "USDE filter time constant k, eq. (5) (Table 1: 0.05; Theorem 3 needs k < 1)", k),
+    tunable("k", 214, defaults::K, S, POSITIVE,
+        "Time constant of the disturbance estimator's low-pass filters: smaller follows disturbances faster and \
+         passes more noise; below 1 s for the stability guarantee (a warning otherwise), and the communication \
+         step should not exceed it. Used by controller modes 0 and 5. Default 0.05 s (k of eq. 5, Table 1; Theorem 3)",
+        k),
+    // Fixed for the run.
     parameter(["I_xx_nom", "I_yy_nom", "I_zz_nom"], 215, defaults::INERTIA_NOMINAL, KGM2, [POSITIVE; 3],
-        ["Nominal inertia I*_x (Section IV-A: 0.23)", "Nominal inertia I*_y (Section IV-A: 0.21)",
-         "Nominal inertia I*_z (Section IV-A: 0.39)"],
+        ["Nominal inertia about body x that the controller assumes (the plant's may differ). Used by every \
+          controller mode. Default 0.23 (I*_x, Section IV-A)",
+         "Nominal inertia about body y that the controller assumes. Used by every controller mode. Default 0.21 \
+          (I*_y, Section IV-A)",
+         "Nominal inertia about body z that the controller assumes. Used by every controller mode. Default 0.39 \
+          (I*_z, Section IV-A)"],
         inertia_nominal),
     integer("gain_units", 218, GainUnits::Rad.code(),
-        "Unit in which the gains act on the errors: 0 = rad (e in rad, s in rad/s), 1 = deg (e in deg, s in deg/s); the paper does not say",
+        "Unit in which the gains act on the errors: 0 = rad (e in rad, s in rad/s), 1 = deg (e in deg, s in deg/s); \
+         the paper does not say. Used by controller modes 0 and 3",
         gain_units),
     integer("controller", 219, 0,
-        "Structural parameter, which controller runs: 0 = the paper's USDE-based SMC with the DHRL; baselines with their \
-         tuned gains (src/model): 1 = CNTSMC with a sliding-mode observer, 2 = CNTSMC with a super-twisting observer, \
-         3 = the SMC with an RBF-NN estimator, 4 = PX4-style cascade PID, 5 = INDI (uses k and I_nom)",
+        "Which controller runs, fixed for the run: 0 = the USDE-based sliding-mode controller (the paper's); \
+         baselines with their own fixed gains: 1 = nonsingular terminal SMC with a sliding-mode observer, \
+         2 = the same with a super-twisting observer, 3 = the paper's SMC with a neural-network estimator, \
+         4 = PX4-style cascade PID, 5 = incremental nonlinear dynamic inversion (INDI)",
         controller),
     row("wrap_angle_errors", 220,
         "Take each attitude error e = x - x_ref the shortest way round, in (-pi, pi] (a yaw command of +179 deg at -179 deg \
@@ -201,7 +245,7 @@ static VARIABLES: [Variable<UsdeSmcController>; 51] = [
 impl CoSimModel for UsdeSmcController {
     identity!(
         "UsdeSmcController",
-        "{c0f5e6a3-71d2-4b8e-9a4c-3e2d1f0b7a65}",
+        "{7b1590d1-66c3-4d48-b18a-e6a8c493672e}",
         "USDE-based continuous sliding mode attitude controller with a double hyperbolic reaching law (eqs. 5, 9, 13, 18, 20)",
         direct_feedthrough: true,
         table: VARIABLES
@@ -245,6 +289,30 @@ impl CoSimModel for UsdeSmcController {
         };
         self.out = out.map_err(|e: ControlError| ModelError::Error(e.to_string()))?;
         Ok(())
+    }
+
+    /// Tunable gains set between steps: the running controller switches to them, keeping its states
+    /// ([`Controller::retune`]); invalid gains are refused (the runtime keeps the previous values).
+    fn tuned(&mut self) -> Result<Warnings, String> {
+        let params = self.params().map_err(|e| e.to_string())?;
+        let kind = self.kind().map_err(|e| e.to_string())?;
+        let Some(ctrl) = self.ctrl.as_mut() else {
+            return Ok(Vec::new());
+        };
+        let mut warnings: Warnings = ctrl
+            .retune(&params)
+            .map_err(|e| format!("invalid parameter: {e}"))?
+            .iter()
+            .map(|w| w.to_string())
+            .collect();
+        if kind.gains_read().is_empty() {
+            warnings.push(format!(
+                "controller mode {} ({}) reads none of the tunable gains: the new values are kept but change nothing",
+                kind.code(),
+                kind.name()
+            ));
+        }
+        Ok(warnings)
     }
 
     fn validate_state(&self, restored: Restored) -> Result<(), String> {

@@ -54,6 +54,18 @@ impl ControllerKind {
         usize::try_from(code).ok().and_then(|i| Self::ALL.get(i).copied())
     }
 
+    /// The tunable gains of [`SmcParams`] this controller reads, by FMU parameter group (`k1` stands
+    /// for `k1_1..3`). I* and the gain units are read by every controller; the baselines' own gains
+    /// are fixed at their tuned values.
+    pub fn gains_read(self) -> &'static [&'static str] {
+        match self {
+            ControllerKind::UsdeSmc => &["a", "b", "k1", "k2", "k3", "mu", "k"],
+            ControllerKind::NnSmc => &["a", "b", "k1", "k2", "k3", "mu"],
+            ControllerKind::Indi => &["k"],
+            ControllerKind::CntsmcSmo | ControllerKind::CntsmcSto | ControllerKind::CascadePid => &[],
+        }
+    }
+
     /// Short name used in reports and results.json.
     pub fn name(self) -> &'static str {
         match self {
@@ -148,6 +160,20 @@ impl Controller {
             (Controller::CascadePid(c), Controller::CascadePid(e)) => c.check_restored(e),
             (Controller::Indi(c), Controller::Indi(e)) => c.check_restored(e),
             _ => Err("the controller kind does not match the 'controller' parameter".into()),
+        }
+    }
+
+    /// Switches to the gains of `smc` mid-run (a tuning between two samples), keeping every internal
+    /// state: the reaching law, k3, mu and k act from the next `output`/`advance` on, a changed k from
+    /// the next filter update (the USDE's memoised e^(−h/k) is recomputed). I* and the gain units
+    /// are structural and stay as the controller was built; controllers that read none of these
+    /// gains ([`ControllerKind::gains_read`]) are left unchanged. On `Err` nothing is changed.
+    pub fn retune(&mut self, smc: &SmcParams) -> Result<Vec<ParamWarning>, ParamError> {
+        match self {
+            Controller::UsdeSmc(c) => c.retune(smc),
+            Controller::NnSmc(c) => c.retune(smc),
+            Controller::Indi(c) => c.retune(smc.k).map(|()| Vec::new()),
+            Controller::Cntsmc(_) | Controller::CascadePid(_) => Ok(Vec::new()),
         }
     }
 

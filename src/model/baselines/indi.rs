@@ -76,6 +76,17 @@ impl Indi {
         Ok(c)
     }
 
+    /// Changes the filter constant k mid-run, keeping the filter states (acts from the next sample).
+    pub fn retune(&mut self, k: f64) -> Result<(), ParamError> {
+        let params = IndiParams {
+            k,
+            ..self.params.clone()
+        };
+        params.validate()?;
+        self.params = params;
+        Ok(())
+    }
+
     pub fn reset(&mut self, _meas: &AttitudeState) {
         self.omega_dot_f = Vector3::zeros();
         self.m_f = Vector3::zeros();

@@ -134,6 +134,14 @@ impl NnSmc {
         Ok(())
     }
 
+    /// Switches to the SMC gains of `smc` (reaching law, k3, mu), keeping I*, the units and the weights.
+    pub fn retune(&mut self, smc: &SmcParams) -> Result<Vec<ParamWarning>, ParamError> {
+        let params = self.smc.with_gains_of(smc);
+        let warnings = params.validate()?;
+        self.smc = params;
+        Ok(warnings)
+    }
+
     pub fn reset(&mut self) {
         for w in &mut self.weights {
             w.iter_mut().for_each(|x| *x = 0.0);

@@ -17,7 +17,10 @@ use crate::model::reference::command_at;
 use crate::model::smc::{Command, ControlError, ControlOutput};
 
 /// The loop's inputs, where they are defined (re-exported for the loop's callers).
-pub use super::{noise::MeasurementNoise, scenario::Scenario};
+pub use super::{
+    noise::MeasurementNoise,
+    scenario::{GainSwitch, Scenario},
+};
 
 /// One sample of the closed loop, all SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -107,11 +110,16 @@ fn run_loop(
     let n = scn.n_steps();
     let mut samples = Vec::with_capacity(n);
     let mut measured = first;
+    let mut switches = scn.gain_schedule.iter().peekable();
+    let mut warnings = warnings;
     for i in 0..n {
         let t = i as f64 * scn.step;
         let state = plant.state;
         if i > 0 {
             measured = measure(&state);
+        }
+        while let Some(switch) = switches.next_if(|s| s.at < t + 0.5 * scn.step) {
+            warnings.extend(ctrl.retune(&switch.gains)?);
         }
         let command = command_at(&scn.command, t);
         let control = ctrl

@@ -33,6 +33,16 @@ impl Signal3Source {
     }
 }
 
+/// A switch of the controller's gains at time `at` [s]: from the sample nearest to `at` on, the
+/// controller runs with the gains (reaching law, k3, mu, k) of `gains` ([`Controller::retune`]).
+///
+/// [`Controller::retune`]: crate::model::controller::Controller::retune
+#[derive(Debug, Clone, PartialEq)]
+pub struct GainSwitch {
+    pub at: f64,
+    pub gains: SmcParams,
+}
+
 /// Everything needed to run one closed loop.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -52,6 +62,9 @@ pub struct Scenario {
     pub controller_kind: ControllerKind,
     /// Controller parameters: Table 1 and I* (the baselines take I*, the unit convention and k from here).
     pub controller: SmcParams,
+    /// Gain switches during the run, in time order (a tuning as an FMI master does it between two
+    /// steps; empty for the paper's scenarios).
+    pub gain_schedule: Vec<GainSwitch>,
     /// Additive Gaussian measurement noise (seeded), if on.
     pub noise: Option<MeasurementNoise>,
     /// Sample (communication) step h [s].
@@ -77,6 +90,7 @@ impl Scenario {
             disturbance: Signal3Source::Analytic(disturbance::paper_simulation()),
             controller_kind: ControllerKind::UsdeSmc,
             controller: SmcParams::table1(units),
+            gain_schedule: Vec::new(),
             noise: None,
             step: defaults::STEP,
             duration: defaults::DURATION,

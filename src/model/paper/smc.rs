@@ -126,6 +126,19 @@ impl SmcParams {
 }
 
 impl SmcParams {
+    /// These parameters with the gains (reaching law, k3, mu, k) of `other`; I* and the gain units
+    /// stay (they are structural: the plant model and the meaning of the gains).
+    pub fn with_gains_of(&self, other: &SmcParams) -> SmcParams {
+        SmcParams {
+            reaching: other.reaching,
+            k3: other.k3,
+            mu: other.mu,
+            k: other.k,
+            inertia_nominal: self.inertia_nominal,
+            units: self.units,
+        }
+    }
+
     /// The surface (18) and the control law (20) for the estimate `g_hat`: returns (s, τ), SI.
     pub fn law(&self, cmd: &Command, tr: &Tracking, g_hat: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
         let c = self.units.scale();
@@ -270,6 +283,16 @@ impl UsdeSmc {
             &expected.params,
         )?;
         self.usde.check_restored(&expected.usde)
+    }
+
+    /// Switches to the gains of `smc` (reaching law, k3, mu, k), keeping I*, the gain units and the
+    /// USDE's filter states ([`crate::model::controller::Controller::retune`]).
+    pub fn retune(&mut self, smc: &SmcParams) -> Result<Vec<ParamWarning>, ParamError> {
+        let params = self.params.with_gains_of(smc);
+        let warnings = params.validate()?;
+        self.usde.set_k(params.k)?;
+        self.params = params;
+        Ok(warnings)
     }
 
     /// Re-initialises the USDE at a measurement (e.g. after an FMI reset).

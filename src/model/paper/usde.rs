@@ -81,6 +81,18 @@ impl Usde {
         self.k
     }
 
+    /// Changes the filter constant k mid-run (a tuning), keeping the filter states. The next
+    /// [`Usde::update`] discretises with the new k (the memoised e^(−Ts/k) is dropped); until then the
+    /// estimate keeps the k_d of the last update, which belongs to the filter states it divides.
+    pub fn set_k(&mut self, k: f64) -> Result<(), ParamError> {
+        params::positive("k", k)?;
+        if k != self.k {
+            self.k = k;
+            self.discretisation = Discretisation::default();
+        }
+        Ok(())
+    }
+
     /// Re-initialises the filters at `x2_0` (x₂ᶠ = x₂(0), τᶠ = 0).
     pub fn reset(&mut self, x2_0: Vector3<f64>) {
         self.x2f = x2_0;
@@ -213,6 +225,28 @@ mod tests {
             usde.update(&x2, &tau, TS).unwrap();
             x2 += tau * TS;
         }
+    }
+
+    /// A new k (a tuning between samples) keeps the filter states and the k_d that belongs to them
+    /// for the next estimate, and the next update discretises eq. (5) with e^(-Ts/k_new), not with
+    /// the memo of the old k.
+    #[test]
+    fn a_new_filter_constant_acts_from_the_next_update() {
+        let (x2, tau) = (Vector3::new(0.3, -0.2, 0.1), Vector3::new(1.0, 2.0, -1.0));
+        let mut usde = Usde::new(K, Vector3::zeros()).unwrap();
+        for _ in 0..10 {
+            usde.update(&x2, &tau, TS).unwrap();
+        }
+        let before = usde.clone();
+        usde.set_k(0.02).unwrap();
+        assert_eq!((usde.x2f, usde.tau_f), (before.x2f, before.tau_f));
+        assert_eq!(usde.estimate(&x2), before.estimate(&x2));
+        usde.update(&x2, &tau, TS).unwrap();
+        let alpha = (-TS / 0.02f64).exp();
+        let expected = before.x2f * alpha + x2 * (1.0 - alpha);
+        assert!((usde.x2f - expected).norm() < 1e-15, "{} vs {expected}", usde.x2f);
+        assert!((usde.k_d - TS / (1.0 - alpha)).abs() < 1e-12);
+        assert!(usde.set_k(0.0).is_err() && usde.k() == 0.02);
     }
 
     #[test]
