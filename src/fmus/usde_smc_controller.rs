@@ -380,3 +380,71 @@ impl CoSimModel for UsdeSmcController {
         Ok(())
     }
 }
+
+/// What the paper's closed loop (Section IV-A, gains in rad) does at a communication step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoopBehaviour {
+    /// Every attitude error stays within the 2° band over the last 30 s of the 60 s run.
+    Tracks,
+    /// Bounded, but an error leaves the 2° band (a sustained oscillation).
+    LimitCycle,
+    /// The loop fails (gimbal lock, the plant's discard) or an error exceeds 30°.
+    Diverges,
+}
+
+impl LoopBehaviour {
+    /// From the largest |e| [deg] over the last 30 s.
+    pub fn classify(worst_error_deg: f64) -> Self {
+        match worst_error_deg {
+            e if e < 2.0 => LoopBehaviour::Tracks,
+            e if e < 30.0 => LoopBehaviour::LimitCycle,
+            _ => LoopBehaviour::Diverges,
+        }
+    }
+}
+
+/// One measured point of the step-size guidance in the FMU's documentation.
+#[derive(Debug, Clone, Copy)]
+pub struct StepLimit {
+    /// Communication step [s].
+    pub h: f64,
+    /// Whether the controller gets the measurement of the previous communication point (a master
+    /// that exchanges all values once per step) rather than the current one (design.md §3).
+    pub one_step_delayed: bool,
+    pub behaviour: LoopBehaviour,
+}
+
+/// Measured with the Rust master on the paper scenario (tests/step_limits.rs checks every entry):
+/// the largest step that tracks and the first that does not, in both connection orders.
+pub const STEP_LIMITS: [StepLimit; 6] = [
+    StepLimit {
+        h: 0.100,
+        one_step_delayed: false,
+        behaviour: LoopBehaviour::Tracks,
+    },
+    StepLimit {
+        h: 0.150,
+        one_step_delayed: false,
+        behaviour: LoopBehaviour::LimitCycle,
+    },
+    StepLimit {
+        h: 0.300,
+        one_step_delayed: false,
+        behaviour: LoopBehaviour::Diverges,
+    },
+    StepLimit {
+        h: 0.025,
+        one_step_delayed: true,
+        behaviour: LoopBehaviour::Tracks,
+    },
+    StepLimit {
+        h: 0.030,
+        one_step_delayed: true,
+        behaviour: LoopBehaviour::LimitCycle,
+    },
+    StepLimit {
+        h: 0.040,
+        one_step_delayed: true,
+        behaviour: LoopBehaviour::Diverges,
+    },
+];

@@ -19,7 +19,7 @@ use crate::model::noise::MeasurementNoise;
 use crate::model::scenario::Scenario;
 use crate::model::smc::GainUnits;
 
-pub use wiring::{build_master, FmuSet, LoopWiring, CONTROLLER, PLANT, REFERENCE, WIND};
+pub use wiring::{build_master, build_master_with, Connection, FmuSet, LoopWiring, CONTROLLER, PLANT, REFERENCE, WIND};
 
 /// A scenario file, read: the typed scenario and what only the file says.
 #[derive(Debug, Clone)]

@@ -158,9 +158,30 @@ fn set_all(m: &mut Master, inst: &str, table: &[params::Param], scn: &Scenario) 
     Ok(())
 }
 
+/// How the master connects the plant's outputs to the controller within a communication point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Connection {
+    /// design.md §3: the controller reads the plant's outputs at t_n (plant visited first).
+    Canonical,
+    /// The controller is visited first and so gets the measurement of t_(n-1): one step of delay in
+    /// the loop, as in masters that exchange all values once per step (e.g. libcosim's fixed-step
+    /// algorithm). For measuring how much step size such masters can afford.
+    OneStepDelayed,
+}
+
 /// Loads the FMUs, sets every parameter from `scn` (the disturbance scaled by `d_scale`) and wires
 /// the canonical closed loop of design.md §3.
 pub fn build_master(scn: &Scenario, fmus: &FmuSet, d_scale: f64) -> Result<LoopWiring, CosimError> {
+    build_master_with(scn, fmus, d_scale, Connection::Canonical)
+}
+
+/// [`build_master`] with the plant → controller connection `connection`.
+pub fn build_master_with(
+    scn: &Scenario,
+    fmus: &FmuSet,
+    d_scale: f64,
+    connection: Connection,
+) -> Result<LoopWiring, CosimError> {
     let mut m = Master::new();
     if let Some(path) = &fmus.reference {
         m.add(Slave::load(path, REFERENCE)?);
@@ -170,8 +191,17 @@ pub fn build_master(scn: &Scenario, fmus: &FmuSet, d_scale: f64) -> Result<LoopW
         m.add(Slave::load(path, WIND)?);
         set_wind(&mut m, scn, d_scale)?;
     }
-    m.add(Slave::load(&fmus.plant, PLANT)?);
-    m.add(Slave::load(&fmus.controller, CONTROLLER)?);
+    let (plant, controller) = (
+        Slave::load(&fmus.plant, PLANT)?,
+        Slave::load(&fmus.controller, CONTROLLER)?,
+    );
+    if connection == Connection::Canonical {
+        m.add(plant);
+        m.add(controller);
+    } else {
+        m.add(controller);
+        m.add(plant);
+    }
     set_all(&mut m, PLANT, &params::plant(), scn)?;
     set_all(&mut m, CONTROLLER, &params::controller(), scn)?;
     m.slave_mut(CONTROLLER)?
