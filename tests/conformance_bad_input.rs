@@ -1166,7 +1166,7 @@ fn controller_values(c: &mut Catalogue) {
         ERROR,
         &[
             "fmi2GetReal",
-            "theta = 90.000 deg violates Assumption 1",
+            "theta = 90.000 deg is at or beyond the gimbal limit |theta| < 89 deg",
             "instance unchanged",
         ],
         false,

@@ -89,8 +89,16 @@ pub unsafe fn with_instance<M: CoSimModel>(
         inst.logger.call(|| format!("{}({})", func.name(), trace()));
         let phase = inst.rt.phase;
         if !func.is_allowed_in(phase) {
+            // A master that ignores fmi2Discard (fmpy's simulate_fmu does) lands here next: say why.
+            let after_discard = if phase == Phase::StepFailed {
+                "; the last fmi2DoStep returned fmi2Discard (its reason is the logStatusDiscard message before \
+                 this one) and the master went on as if it had succeeded: after a discard, restore a saved FMU \
+                 state (fmi2SetFMUstate) and retry, or end the run with fmi2Terminate or fmi2Reset"
+            } else {
+                ""
+            };
             return usage(format!(
-                "not allowed in state {phase:?} (allowed in: {})",
+                "not allowed in state {phase:?} (allowed in: {}){after_discard}",
                 func.allowed_list()
             ));
         }

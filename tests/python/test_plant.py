@@ -128,3 +128,23 @@ def test_defaults_are_section_iv_a(fmus, plant_factory):
     assert values["I_xx"] == 0.262 and values["I_yy"] == 0.178 and values["I_zz"] == 0.486
     # The outputs at t = 0 are the initial state Θ(0) = [5, 5, 35] deg, Ω(0) = 0.
     assert out.get() == pytest.approx([5 * DEG, 5 * DEG, 35 * DEG, 0.0, 0.0, 0.0], rel=1e-15, abs=0)
+
+
+def test_simulate_fmu_after_a_gimbal_lock_discard_names_the_cause(fmu_paths):
+    """fmpy's simulate_fmu does not stop at fmi2Discard and sets the next inputs: that call fails, and
+    its message says a discarded step came first (whose own message names the gimbal lock)."""
+    from fmpy import simulate_fmu
+
+    messages = []
+
+    def logger(env, instance, status, category, message):
+        messages.append((status, message.decode()))
+
+    inputs = np.array([(0.0, 0.0), (10.0, 0.0)], dtype=[("time", float), ("M_y", float)])
+    with pytest.raises(Exception):
+        simulate_fmu(str(fmu_paths[PLANT]), start_values={"theta_0": math.radians(80), "q_0": 1.0},
+                     stop_time=10.0, output_interval=0.1, input=inputs, logger=logger)
+    discards = [m for s, m in messages if s == 2]
+    errors = [m for s, m in messages if s == 3]
+    assert discards and "gimbal lock" in discards[0], messages
+    assert errors and "returned fmi2Discard" in errors[0] and "fmi2SetFMUstate" in errors[0], messages

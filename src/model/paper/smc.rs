@@ -224,8 +224,8 @@ pub struct ControlOutput {
 /// Why the control law could not be evaluated.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ControlError {
-    #[error("measured pitch angle theta = {theta_deg:.3} deg violates Assumption 1 (|theta| < 90 deg): W(phi, theta) is singular")]
-    Singular { theta_deg: f64 },
+    #[error("measured pitch angle theta = {theta_deg:.3} deg is at or beyond the gimbal limit |theta| < {limit_deg:.0} deg, where the Euler kinematics W(phi, theta) become singular (Assumption 1): the controller cannot compute a torque")]
+    Singular { theta_deg: f64, limit_deg: f64 },
     #[error("controller input {name} is not finite")]
     NotFinite { name: &'static str },
 }
@@ -332,6 +332,7 @@ pub fn tracking_trig(meas: &AttitudeState, cmd: &Command) -> Result<(Tracking, T
     if !kinematics::cos_theta_ok(meas.attitude.y) {
         return Err(ControlError::Singular {
             theta_deg: meas.attitude.y.to_degrees(),
+            limit_deg: kinematics::THETA_LIMIT.to_degrees(),
         });
     }
     let trig = (meas.attitude.x.sin_cos(), meas.attitude.y.sin_cos());
