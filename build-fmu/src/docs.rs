@@ -1,8 +1,14 @@
-//! `documentation/index.html` of an FMU, generated from its adapter's variable table.
+//! `documentation/index.html` of an FMU: a guide for readers who never saw the paper (build-fmu/docs/,
+//! with the gain table's "read by" column and the step-size table generated from the adapters' data),
+//! the reference result with its plot, and the variable table generated from the adapter's table.
 
 use quadrotor_fmu::fmi2::description::unit_label;
 use quadrotor_fmu::fmi2::model::{CoSimModel, Start};
-use quadrotor_fmu::fmi2::rules::{causality_name, type_name};
+use quadrotor_fmu::fmi2::rules::{causality_name, type_name, variability_name};
+use quadrotor_fmu::fmus::usde_smc_controller::{LoopBehaviour, STEP_LIMITS};
+use quadrotor_fmu::model::controller::ControllerKind;
+
+use crate::reference;
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -21,58 +27,140 @@ fn start_text(s: Option<Start>) -> String {
     }
 }
 
-const STEP_SEMANTICS: &str = "<p>Co-Simulation, any communication step h &gt; 0 (<code>canHandleVariableCommunicationStepSize</code>). \
-Inputs are held constant over each step [t, t+h). The canonical closed-loop step of a master, at each communication point t: \
-get the plant outputs &rarr; set the controller inputs (measurement and command at t) &rarr; get the controller torque M \
-&rarr; set the plant inputs M and D(t) &rarr; <code>fmi2DoStep</code> both over [t, t+h).</p>\
-<p><b>QuadrotorAttitude</b> integrates eq. (1) exactly to t+h (classical RK4, substeps no longer than <code>h_max</code>); \
-its outputs have no direct feedthrough. It returns <code>fmi2Discard</code> when the pitch angle reaches &plusmn;89&deg; (gimbal lock). \
-The work of one step is capped at 100&nbsp;000 substeps, so h &le; 100&nbsp;000&middot;<code>h_max</code> (100 s at the default \
-h_max = 1 ms; h_max &ge; 1 &micro;s): a longer step, e.g. one given in nanoseconds by mistake, is refused with <code>fmi2Error</code> \
-naming h, h_max and the cap, and the instance is left unchanged.</p>\
-<p><b>AttitudeReference</b> and <b>WindDisturbance</b> have no inputs: their outputs at a communication point t are the command \
-(with closed-form first and second derivatives) and the disturbance torque at t, named exactly like the controller's command inputs \
-and the plant's disturbance inputs, so a master wires them by name and reads them first. WindDisturbance sums sinusoids, a (1 &minus; cos) \
-gust, a seeded Gauss&ndash;Markov turbulence (discretised exactly: its statistics do not depend on h) and a CSV table \
-<code>time,D_x,D_y,D_z</code> (<code>csv_file</code>, absolute or relative to the FMU's resources folder; at most 4 MiB and 20&nbsp;000 rows, \
-read at initialisation; a missing or malformed file fails it with the file and the line).</p>\
-<p>Every FMU accepts a serialized FMU state (<code>fmi2DeSerializeFMUstate</code>, at most 1 MiB) only if it passes the same checks \
-as parameters and initial values (finite, within bounds, every size and derived quantity what the parameters imply); \
-otherwise <code>fmi2Error</code> with a message naming the field, and nothing changes.</p>\
-<p><b>UsdeSmcController</b>: M is a direct-feedthrough function of the current inputs and the USDE filter states (read M after \
-setting the inputs at t, no extra delay); <code>fmi2DoStep(t, h)</code> advances the USDE filters (5) over [t, t+h) with those \
-inputs and that M, discretised exactly (e<sup>&minus;h/k</sup>). Works for any h in [0.1 ms, 10 ms]. \
-The double hyperbolic reaching law is implemented in its odd form &minus;k1&middot;tanh(a&middot;s) &minus; k2&middot;s&middot;cosh(b&middot;s): \
-eq. (13) as printed (with |s|) would push s away from zero for s &lt; 0.</p>";
+const CONVENTIONS: &str = include_str!("../docs/conventions.html");
+
+/// The hand-written part of FMU `name`'s page.
+fn guide(name: &str) -> String {
+    match name {
+        "QuadrotorAttitude" => [
+            include_str!("../docs/QuadrotorAttitude.html"),
+            CONVENTIONS,
+            &step_sizes(),
+        ]
+        .concat(),
+        "UsdeSmcController" => [
+            &gains(include_str!("../docs/UsdeSmcController.html")),
+            CONVENTIONS,
+            &step_sizes(),
+        ]
+        .concat(),
+        "AttitudeReference" => include_str!("../docs/AttitudeReference.html").to_owned(),
+        "WindDisturbance" => include_str!("../docs/WindDisturbance.html").to_owned(),
+        other => panic!("no documentation for {other}"),
+    }
+}
+
+/// Fills the gain table's `{gains_<group>}` cells with the modes that read the group.
+fn gains(page: &str) -> String {
+    let mut page = page.to_owned();
+    for group in ["a", "b", "k1", "k2", "k3", "mu", "k"] {
+        let modes: Vec<String> = ControllerKind::ALL
+            .iter()
+            .filter(|kind| kind.gains_read().contains(&group))
+            .map(|kind| format!("{} ({})", kind.code(), kind.name()))
+            .collect();
+        page = page.replace(&format!("{{gains_{group}}}"), &modes.join(", "));
+    }
+    assert!(!page.contains("{gains_"), "an unfilled gain cell");
+    page
+}
+
+/// The measured step-size limits of the closed loop (checked by tests/step_limits.rs).
+fn step_sizes() -> String {
+    let mut rows = String::new();
+    for order in [false, true] {
+        let cells: Vec<String> = STEP_LIMITS
+            .iter()
+            .filter(|l| l.one_step_delayed == order)
+            .map(|l| {
+                let what = match l.behaviour {
+                    LoopBehaviour::Tracks => "tracks (errors within 2&deg;)",
+                    LoopBehaviour::LimitCycle => "limit cycle (bounded, errors beyond 2&deg;)",
+                    LoopBehaviour::Diverges => "diverges (gimbal lock, fmi2Discard)",
+                };
+                format!("h = {} ms: {what}", l.h * 1e3)
+            })
+            .collect();
+        let name = if order {
+            "one-step-delayed: the controller gets the measurement of the previous communication point (masters that \
+             exchange all values once per step, e.g. libcosim's fixed-step algorithm)"
+        } else {
+            "canonical: plant outputs at t &rarr; controller inputs &rarr; torque at t &rarr; plant inputs &rarr; both step"
+        };
+        rows.push_str(&format!("<tr><td>{name}</td><td>{}</td></tr>\n", cells.join("<br>")));
+    }
+    format!(
+        "<h2>Communication step size</h2>\n<p>The paper runs at h = 1 ms; anything up to 10 ms behaves the same. How far the closed \
+         loop of the paper's scenario (plant + controller with the default parameters, 60 s) can go, measured with this project's \
+         Rust master on these FMUs (the largest step that still tracks over the last 30 s and the first that does not):</p>\n\
+         <table><tr><th>connection order</th><th>measured</th></tr>\n{rows}</table>\n\
+         <p>Stay well inside these limits: they are for this scenario, and a stronger disturbance or other gains move them.</p>\n"
+    )
+}
+
+/// The reference-result section (`None`: the FMU was packaged without one, the linux64 library being absent).
+fn reference_section(name: &str, files: Option<&reference::Files>) -> String {
+    let Some(files) = files else {
+        return "<h2>Reference result</h2>\n<p>Not included in this build (packaged without the linux64 binary).</p>\n"
+            .into();
+    };
+    let interval = reference::INTERVAL;
+    let (input_link, input_arg) = match files.input {
+        Some(_) => (
+            format!(
+                "the inputs it saw in the paper's closed loop, <a href=\"{name}_in.csv\"><code>{name}_in.csv</code></a>, and "
+            ),
+            format!(", input=read_csv(\"documentation/{name}_in.csv\")"),
+        ),
+        None => (String::new(), String::new()),
+    };
+    format!(
+        "<h2>Reference result</h2>\n<p>To check a master against this FMU: {input_link}the outputs the FMU gives with them, \
+         <a href=\"{name}_ref.csv\"><code>{name}_ref.csv</code></a>, over {duration} s with communication steps of \
+         {ms} ms and the default parameters. The inputs of each row are set at its time before the step that starts there; \
+         the outputs of each row are read at its time after the step that ends there (the first row after initialisation): \
+         the order of fmpy's <code>simulate_fmu</code>, which reproduces the file exactly:</p>\n\
+         <pre>from fmpy import simulate_fmu\nfrom fmpy.util import read_csv\n\
+         result = simulate_fmu(\"{name}.fmu\", stop_time={duration}, output_interval={interval}{input_arg})</pre>\n\
+         <p><img src=\"{name}_ref.png\" alt=\"plot of the reference result\" style=\"max-width:100%\"></p>\n",
+        duration = reference::DURATION,
+        ms = interval * 1e3,
+    )
+}
 
 /// The HTML page for FMU `M`.
-pub fn index_html<M: CoSimModel>() -> String {
+pub fn index_html<M: CoSimModel>(reference: Option<&reference::Files>) -> String {
     let mut rows = String::new();
     for v in M::variables() {
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(v.name),
             v.value_reference,
             causality_name(v.causality),
+            variability_name(v.variability),
             type_name(&v.access),
             v.unit.map_or_else(|| "1".to_owned(), unit_label),
             escape(&start_text(v.start)),
             escape(v.description)
         ));
     }
+    let name = M::MODEL_IDENTIFIER;
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name}</title>\n\
-<style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}table{{border-collapse:collapse}}\
-td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body>\n\
+<style>body{{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.4}}table{{border-collapse:collapse}}\
+td,th{{border:1px solid #999;padding:2px 6px;text-align:left;vertical-align:top}}pre{{background:#f4f4f4;padding:6px}}</style></head><body>\n\
 <h1>{name}</h1>\n<p>{desc}</p>\n\
-<p>FMI 2.0 Co-Simulation FMU built by quadrotor-fmu. GUID <code>{guid}</code>. Units are SI (angles in rad with display unit deg).</p>\n\
-<p>Reference: <i>USDE-based Continuous Sliding Mode Control for Quadrotor Attitude Regulation: Method and Application</i> \
-(unknown system dynamics estimator, double hyperbolic reaching law); equation numbers below refer to that paper.</p>\n\
-<h2>Step semantics</h2>\n{STEP_SEMANTICS}\n\
-<h2>Variables</h2>\n<table><tr><th>name</th><th>value reference</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n\
-{rows}</table>\n</body></html>\n",
-        name = escape(M::MODEL_IDENTIFIER),
+<p>FMI 2.0 Co-Simulation FMU built by quadrotor-fmu. GUID <code>{guid}</code>.</p>\n\
+{guide}\
+{reference}\
+<h2>Variables</h2>\n<table><tr><th>name</th><th>value reference</th><th>causality</th><th>variability</th><th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n\
+{rows}</table>\n\
+<h2>The paper</h2>\n<p>The controller and the scenario are those of <i>USDE-based Continuous Sliding Mode Control for Quadrotor \
+Attitude Regulation: Method and Application</i>; equation, table and section numbers in parentheses refer to it. You do not \
+need it to use these FMUs.</p>\n</body></html>\n",
         desc = escape(M::DESCRIPTION),
         guid = escape(M::GUID),
+        guide = guide(name),
+        reference = reference_section(name, reference),
     )
 }

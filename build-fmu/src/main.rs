@@ -1,6 +1,7 @@
 //! `cargo build-fmu`: builds the FMU shared libraries in release mode for every platform (linux64 with
 //! glibc 2.17, win64, darwin64 universal x86_64 + arm64; see build/), regenerates each
-//! `modelDescription/<Name>.xml` from its adapter's variable table, writes `documentation/index.html`,
+//! `modelDescription/<Name>.xml` from its adapter's variable table, writes `documentation/` (index.html and
+//! the reference result the built FMU gives, see reference.rs),
 //! zips `dist/<Name>.fmu` and validates every archive by importing it with the `fmi` crate.
 //!
 //! Options: `--out DIR` (default `dist`), `--platform LIST` (comma-separated subset of
@@ -14,6 +15,7 @@ mod build;
 mod docs;
 mod package;
 mod platform;
+mod reference;
 mod ssp;
 mod stamp;
 mod tools;
@@ -107,9 +109,22 @@ fn package_one<M: CoSimModel>(cx: &build::Context, opts: &Options, date: Option<
     let binaries: Vec<(String, &Path)> = libraries.iter().map(|(i, l)| (i.clone(), l.as_path())).collect();
     let packaged_xml = quadrotor_fmu::fmi2::model_description_at::<M>(date);
     let fmu = opts.out.join(format!("{name}.fmu"));
-    package::write_fmu(&fmu, &packaged_xml, &binaries, &docs::index_html::<M>())?;
-    // The import check loads the linux64 library, the one this machine can run.
+    let index = |reference| vec![("index.html".to_owned(), docs::index_html::<M>(reference).into_bytes())];
+    package::write_fmu(&fmu, &packaged_xml, &binaries, index(None))?;
+    // The import check and the reference result load the linux64 library, the one this machine can
+    // run; the reference result comes from that very FMU, which is then packaged again with it.
     if opts.platforms.contains(&Platform::Linux64) {
+        validate::validate::<M>(&fmu)?;
+        let scratch = cx.target_dir.join("reference-results");
+        std::fs::create_dir_all(&scratch).map_err(|e| format!("{}: {e}", scratch.display()))?;
+        let files = reference::files::<M>(&fmu, &scratch)?;
+        let mut documentation = index(Some(&files));
+        if let Some(input) = &files.input {
+            documentation.push((format!("{name}_in.csv"), input.clone().into_bytes()));
+        }
+        documentation.push((format!("{name}_ref.csv"), files.result.into_bytes()));
+        documentation.push((format!("{name}_ref.png"), files.plot_png));
+        package::write_fmu(&fmu, &packaged_xml, &binaries, documentation)?;
         validate::validate::<M>(&fmu)?;
     }
     Ok(fmu)

@@ -1,5 +1,5 @@
 //! Writes the FMU archive: modelDescription.xml, binaries/<platform>/<Name>.<ext> per platform built,
-//! documentation/index.html.
+//! documentation/ (index.html and the reference result).
 
 use std::io::Write;
 use std::path::Path;
@@ -8,8 +8,13 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
 /// Zips one FMU at `fmu` from its XML, its shared libraries (path inside the archive, file on disk)
-/// and its documentation page.
-pub fn write_fmu(fmu: &Path, xml: &str, binaries: &[(String, &Path)], index_html: &str) -> Result<(), String> {
+/// and its documentation files (name inside `documentation/`, contents).
+pub fn write_fmu(
+    fmu: &Path,
+    xml: &str,
+    binaries: &[(String, &Path)],
+    documentation: Vec<(String, Vec<u8>)>,
+) -> Result<(), String> {
     let mut entries: Vec<(String, Vec<u8>)> = vec![("modelDescription.xml".into(), xml.as_bytes().to_vec())];
     for (inside, library) in binaries {
         let bytes = std::fs::read(library).map_err(|e| {
@@ -20,7 +25,11 @@ pub fn write_fmu(fmu: &Path, xml: &str, binaries: &[(String, &Path)], index_html
         })?;
         entries.push((inside.clone(), bytes));
     }
-    entries.push(("documentation/index.html".into(), index_html.as_bytes().to_vec()));
+    entries.extend(
+        documentation
+            .into_iter()
+            .map(|(name, bytes)| (format!("documentation/{name}"), bytes)),
+    );
     write_zip(fmu, entries)
 }
 
