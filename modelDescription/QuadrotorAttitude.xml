@@ -31,99 +31,99 @@
   <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
-    <ScalarVariable name="phi" valueReference="0" description="Roll angle phi, Theta_1 of eq. (1); continuous, never wrapped (as integrators and plots want)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="phi" valueReference="0" description="Roll angle phi, the last rotation of the Z-Y-X Euler sequence (about body x); continuous, never wrapped, as integrators and plots want (Theta_1 of eq. 1)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 2 -->
-    <ScalarVariable name="theta" valueReference="1" description="Pitch angle theta, Theta_2 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="theta" valueReference="1" description="Pitch angle theta, about the once-rotated y axis; a step reaching |theta| = 89 deg is discarded (gimbal lock) (Theta_2 of eq. 1)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 3 -->
-    <ScalarVariable name="psi" valueReference="2" description="Yaw angle psi, Theta_3 of eq. (1); continuous, never wrapped" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="psi" valueReference="2" description="Yaw angle psi, about the Earth-fixed z axis; continuous, never wrapped (Theta_3 of eq. 1)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="p" valueReference="3" description="Body roll rate p, Omega_1 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="p" valueReference="3" description="Angular rate about body x, roll rate p (Omega_1 of eq. 1)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="q" valueReference="4" description="Body pitch rate q, Omega_2 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q" valueReference="4" description="Angular rate about body y, pitch rate q (Omega_2 of eq. 1)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 6 -->
-    <ScalarVariable name="r" valueReference="5" description="Body yaw rate r, Omega_3 of eq. (1)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="r" valueReference="5" description="Angular rate about body z, yaw rate r (Omega_3 of eq. 1)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="M_x" valueReference="10" description="Control torque M_1 about body x, eq. (1)" causality="input" variability="continuous">
+    <ScalarVariable name="M_x" valueReference="10" description="Control torque about body x, from the controller, held over the step (M_1 of eq. 1)" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="M_y" valueReference="11" description="Control torque M_2 about body y, eq. (1)" causality="input" variability="continuous">
+    <ScalarVariable name="M_y" valueReference="11" description="Control torque about body y, from the controller, held over the step (M_2 of eq. 1)" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="M_z" valueReference="12" description="Control torque M_3 about body z, eq. (1)" causality="input" variability="continuous">
+    <ScalarVariable name="M_z" valueReference="12" description="Control torque about body z, from the controller, held over the step (M_3 of eq. 1)" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="D_x" valueReference="13" description="Disturbance torque D_1 about body x, eq. (1)" causality="input" variability="continuous">
+    <ScalarVariable name="D_x" valueReference="13" description="Disturbance torque about body x (wind, from your model), held over the step (D_1 of eq. 1)" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="D_y" valueReference="14" description="Disturbance torque D_2 about body y, eq. (1)" causality="input" variability="continuous">
+    <ScalarVariable name="D_y" valueReference="14" description="Disturbance torque about body y (wind, from your model), held over the step (D_2 of eq. 1)" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="D_z" valueReference="15" description="Disturbance torque D_3 about body z, eq. (1)" causality="input" variability="continuous">
+    <ScalarVariable name="D_z" valueReference="15" description="Disturbance torque about body z (wind, from your model), held over the step (D_3 of eq. 1)" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="I_xx" valueReference="100" description="True inertia I_xx = I*_x + Delta I_x (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_xx" valueReference="100" description="Moment of inertia about body x of the simulated vehicle (the controller assumes its own, nominal, value). Default 0.262 = 0.23 + 0.032 (I*_x + Delta I_x, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0.0" start="0.262"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="I_yy" valueReference="101" description="True inertia I_yy = I*_y + Delta I_y (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_yy" valueReference="101" description="Moment of inertia about body y. Default 0.178 = 0.21 - 0.032 (I*_y + Delta I_y, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0.0" start="0.178"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="I_zz" valueReference="102" description="True inertia I_zz = I*_z + Delta I_z (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_zz" valueReference="102" description="Moment of inertia about body z. Default 0.486 = 0.39 + 0.096 (I*_z + Delta I_z, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0.0" start="0.486"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="I_xy" valueReference="103" description="Product of inertia I_xy of the true inertia I (0: principal axes)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_xy" valueReference="103" description="Off-diagonal entry xy of the inertia tensor, with the tensor sign I_xy = -integral(x y dm) (flip the sign of a CAD product of inertia); 0: principal axes" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" start="0.0"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="I_xz" valueReference="104" description="Product of inertia I_xz of the true inertia I (0: principal axes)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_xz" valueReference="104" description="Off-diagonal entry xz of the inertia tensor, I_xz = -integral(x z dm); 0: principal axes" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" start="0.0"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="I_yz" valueReference="105" description="Product of inertia I_yz of the true inertia I (0: principal axes)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_yz" valueReference="105" description="Off-diagonal entry yz of the inertia tensor, I_yz = -integral(y z dm); 0: principal axes" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" start="0.0"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="phi_0" valueReference="110" description="Initial roll angle phi(0), Theta(0) of Section IV-A (5 deg)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="phi_0" valueReference="110" description="Initial roll angle. Default 5 deg (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="0.08726646259971647"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="theta_0" valueReference="111" description="Initial pitch angle theta(0), Theta(0) of Section IV-A (5 deg); |theta| &lt; 89 deg" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="theta_0" valueReference="111" description="Initial pitch angle, |theta| &lt; 89 deg. Default 5 deg (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="-1.5533430342749535" max="1.5533430342749535" start="0.08726646259971647"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="psi_0" valueReference="112" description="Initial yaw angle psi(0), Theta(0) of Section IV-A (35 deg)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="psi_0" valueReference="112" description="Initial yaw angle. Default 35 deg (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="0.6108652381980153"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="p_0" valueReference="113" description="Initial body rate p(0), Omega(0) of Section IV-A" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="p_0" valueReference="113" description="Initial angular rate about body x. Default 0 (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="q_0" valueReference="114" description="Initial body rate q(0), Omega(0) of Section IV-A" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="q_0" valueReference="114" description="Initial angular rate about body y. Default 0 (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="r_0" valueReference="115" description="Initial body rate r(0), Omega(0) of Section IV-A" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="r_0" valueReference="115" description="Initial angular rate about body z. Default 0 (Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 25 -->

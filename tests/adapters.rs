@@ -325,3 +325,41 @@ fn gain_descriptions_name_the_controller_modes_that_read_them() {
     }
     assert_eq!(tunable, 15);
 }
+
+/// A description that quotes its default ("Default 2.5", "Default 5 deg", "Default 0.05 s") quotes the
+/// start value the table declares (the defaults are written once, in src/model/paper/defaults.rs).
+#[test]
+fn descriptions_quote_the_declared_defaults() {
+    use quadrotor_fmu::fmi2::model::Start;
+    fn check<M: CoSimModel>() -> usize {
+        let mut quoted = 0;
+        for v in M::variables() {
+            let Some((_, rest)) = v.description.split_once("Default ") else {
+                continue;
+            };
+            let number: String = rest
+                .chars()
+                .take_while(|c| c.is_ascii_digit() || *c == '.' || *c == '-')
+                .collect();
+            let said: f64 = number
+                .parse()
+                .unwrap_or_else(|_| panic!("{}: no number after 'Default'", v.name));
+            let said = if rest[number.len()..].starts_with(" deg") {
+                said.to_radians()
+            } else {
+                said
+            };
+            let Some(Start::Real(start)) = v.start else {
+                panic!("{} quotes a default but has no Real start", v.name)
+            };
+            assert!(
+                (said - start).abs() <= 1e-12 * start.abs().max(1.0),
+                "{}: says {said}, start {start}",
+                v.name
+            );
+            quoted += 1;
+        }
+        quoted
+    }
+    assert_eq!(check::<QuadrotorAttitude>() + check::<UsdeSmcController>(), 27);
+}

@@ -53,3 +53,32 @@ fn the_documented_step_limits_are_what_the_loop_does() {
         assert_eq!(got, limit.behaviour, "{connection:?} at h = {} s: {detail}", limit.h);
     }
 }
+
+/// The README's sentence on the step limits is the measured table's.
+#[test]
+fn the_readme_states_the_measured_limits() {
+    let ms = |delayed: bool| -> Vec<f64> {
+        let limits: Vec<_> = STEP_LIMITS.iter().filter(|l| l.one_step_delayed == delayed).collect();
+        let behaviours: Vec<_> = limits.iter().map(|l| l.behaviour).collect();
+        assert_eq!(
+            behaviours,
+            [
+                LoopBehaviour::Tracks,
+                LoopBehaviour::LimitCycle,
+                LoopBehaviour::Diverges
+            ]
+        );
+        limits.iter().map(|l| (l.h * 1e3).round()).collect()
+    };
+    let (c, d) = (ms(false), ms(true));
+    let sentence = format!(
+        "in the canonical order the loop tracks at h = {} ms, limit-cycles at {} ms and diverges at {} ms; with \
+         one-step-delayed connections it tracks at {} ms, limit-cycles at {} ms and diverges at {} ms.",
+        c[0], c[1], c[2], d[0], d[1], d[2]
+    );
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    assert!(
+        readme.replace('\n', " ").contains(&sentence),
+        "README.md does not say: {sentence}"
+    );
+}
