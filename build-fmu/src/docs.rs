@@ -105,14 +105,15 @@ fn reference_section(name: &str, files: Option<&reference::Files>) -> String {
             .into();
     };
     let interval = reference::INTERVAL;
-    let (input_link, input_arg) = match files.input {
+    let (input_link, input_arg, import) = match files.input {
         Some(_) => (
             format!(
                 "the inputs it saw in the paper's closed loop, <a href=\"{name}_in.csv\"><code>{name}_in.csv</code></a>, and "
             ),
             format!(", input=read_csv(\"documentation/{name}_in.csv\")"),
+            "from fmpy.util import read_csv\n",
         ),
-        None => (String::new(), String::new()),
+        None => (String::new(), String::new(), ""),
     };
     format!(
         "<h2>Reference result</h2>\n<p>To check a master against this FMU: {input_link}the outputs the FMU gives with them, \
@@ -120,9 +121,20 @@ fn reference_section(name: &str, files: Option<&reference::Files>) -> String {
          {ms} ms and the default parameters. The inputs of each row are set at its time before the step that starts there; \
          the outputs of each row are read at its time after the step that ends there (the first row after initialisation): \
          the order of fmpy's <code>simulate_fmu</code>, which reproduces the file exactly:</p>\n\
-         <pre>from fmpy import simulate_fmu\nfrom fmpy.util import read_csv\n\
+         <pre>from fmpy import simulate_fmu\n{import}\
          result = simulate_fmu(\"{name}.fmu\", stop_time={duration}, output_interval={interval}{input_arg})</pre>\n\
-         <p><img src=\"{name}_ref.png\" alt=\"plot of the reference result\" style=\"max-width:100%\"></p>\n",
+         {open_loop}<p><img src=\"{name}_ref.png\" alt=\"plot of the reference result\" style=\"max-width:100%\"></p>\n",
+        open_loop = if files.input.is_some() {
+            format!(
+                "<p>The FMU runs alone here, its inputs replayed from the loop every {} ms instead of reacting to it, so \
+                 its outputs drift away from the closed loop's (the plant's attitude by tens of degrees over the minute, \
+                 nothing correcting it): the files check how a master feeds, steps and reads the FMU, not the closed \
+                 loop.</p>\n",
+                interval * 1e3
+            )
+        } else {
+            String::new()
+        },
         duration = reference::DURATION,
         ms = interval * 1e3,
     )

@@ -199,8 +199,13 @@ fn draw<M: CoSimModel>(png: &Path, outputs: &[&str], rows: &[Vec<f64>]) -> Resul
                 .collect(),
         })
         .collect();
+    let inputs = if M::variables().iter().any(|v| v.causality == Causality::Input) {
+        "inputs from the Section IV-A closed loop"
+    } else {
+        "default parameters, Section IV-A"
+    };
     let title = format!(
-        "{}: reference result (inputs from the Section IV-A closed loop, {} ms steps)",
+        "{}: reference result ({inputs}, {} ms steps)",
         M::MODEL_IDENTIFIER,
         INTERVAL * 1e3
     );
