@@ -1,6 +1,10 @@
 //! The main command: builds the FMUs if needed, runs a scenario through them with the Rust
 //! co-simulation master, prints Table 2's indices beside the paper's, and writes
 //! `out/<scenario>/` (CSV time series and PNG plots like Figs. 5–7).
+//!
+//! The CSV holds exactly what the master recorded — the scenario's `record` (`wired` by default,
+//! `all` in scenarios/paper-simulation.toml), or `--record` — plus the true lumped disturbance
+//! `G_1..3` computed from the wired signals. The Fig. 7-like plot shows Ĝ only when it was recorded.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -10,7 +14,7 @@ use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use quadrotor_fmu::cosim::output::{plot, write_csv, Panel, Series, BLUE, GREEN, RED};
 use quadrotor_fmu::cosim::run::{exit_code, run, RunResult};
-use quadrotor_fmu::cosim::scenario::ScenarioFile;
+use quadrotor_fmu::cosim::scenario::{Record, ScenarioFile};
 use quadrotor_fmu::model::metrics::format_table2;
 use quadrotor_fmu::model::smc::GainUnits;
 
@@ -35,6 +39,10 @@ struct Cli {
     /// Turn on the scenario's measurement noise.
     #[arg(long)]
     noise: bool,
+    /// What to record and write to the CSV, overriding the scenario's `record`: `wired` (the signals
+    /// between the FMUs and e_1..3) or `all` (also every other FMU output: G_hat, s, tau).
+    #[arg(long, value_parser = parse_record)]
+    record: Option<Record>,
     /// Do not write the PNG plots.
     #[arg(long)]
     no_plots: bool,
@@ -45,6 +53,10 @@ struct Cli {
 
 fn parse_units(s: &str) -> Result<GainUnits, String> {
     GainUnits::parse(s)
+}
+
+fn parse_record(s: &str) -> Result<Record, String> {
+    Record::parse(s)
 }
 
 /// Newest modification time of the files the FMUs are built from.
@@ -119,6 +131,13 @@ fn write_outputs(dir: &Path, r: &RunResult, plots: bool) -> Result<(), String> {
     let command = cols(["phi_ref", "theta_ref", "psi_ref"], f64::to_degrees);
     let m = cols(["M_x", "M_y", "M_z"], |x| x);
     let g_hat = cols(["G_hat_1", "G_hat_2", "G_hat_3"], |x| x);
+    // Fig. 7 shows the USDE's estimate beside the true G when it was recorded (`record = "all"`).
+    let with_g_hat = [("true G", RED, &g), ("USDE G_hat", BLUE, &g_hat)];
+    let disturbance = if r.recording.column("G_hat_1").is_some() {
+        &with_g_hat[..]
+    } else {
+        &with_g_hat[..1]
+    };
     // (file, title, panel labels, series: legend, colour, one curve per axis), like Figs. 5-7.
     type Curves<'a> = [(&'a str, plotters::style::RGBColor, &'a [Vec<f64>; 3])];
     let figures: [(&str, String, [&str; 3], &Curves); 3] = [
@@ -138,7 +157,7 @@ fn write_outputs(dir: &Path, r: &RunResult, plots: bool) -> Result<(), String> {
             "disturbance",
             format!("{}: USDE estimate vs lumped disturbance (gains in {label})", scn.name),
             ["G_1 [rad/s2]", "G_2 [rad/s2]", "G_3 [rad/s2]"],
-            &[("true G", RED, &g), ("USDE G_hat", BLUE, &g_hat)],
+            disturbance,
         ),
     ];
     for (file, title, y_labels, curves) in figures {
@@ -166,6 +185,9 @@ fn main_inner(cli: Cli) -> Result<(), String> {
     let mut file = ScenarioFile::load(&cli.scenario).map_err(|e| e.to_string())?;
     if cli.noise {
         file.enable_noise().map_err(|e| e.to_string())?;
+    }
+    if let Some(record) = cli.record {
+        file.record = record;
     }
     let scn = &file.scenario;
     if !cli.no_build {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use quadrotor_fmu::cosim::run::{run, RunResult};
 use quadrotor_fmu::cosim::scenario::validate::parse;
-use quadrotor_fmu::cosim::scenario::ScenarioFile;
+use quadrotor_fmu::cosim::scenario::{Record, ScenarioFile};
 use quadrotor_fmu::model::closed_loop::{self, MeasurementNoise, Scenario as LibScenario, Trace};
 use quadrotor_fmu::model::smc::GainUnits;
 
@@ -85,6 +85,8 @@ fn noisy_fmu_closed_loop_equals_noisy_library_closed_loop() {
         });
         file.enable_noise().unwrap();
         file.scenario.duration = 10.0;
+        // Ĝ, s and τ are compared too: record every output (paper-experiment.toml records the wired default).
+        file.record = Record::All;
         for units in GainUnits::ALL {
             let fmu = run(&file, &fmu_dir(), units, |_| {}).expect("noisy FMU run");
             let lib = closed_loop::run(&file.with_units(units)).expect("noisy library run");
@@ -162,10 +164,10 @@ fn bad_scenario_files_name_file_line_and_field() {
     check(
         "k = 0.05",
         "kk = 0.05",
-        &["unknown parameter `kk`", "[controller]", "line 30"],
+        &["unknown parameter `kk`", "[controller]", "line 31"],
     );
     check("I_zz = 0.486", "I_zz = 0.486\nphi_0 = 0.1", &["[initial]", "phi_0"]);
-    check("k = 0.05", "k = 0.05\ncontroller = 9", &["`controller` = 9", "line 31"]);
+    check("k = 0.05", "k = 0.05\ncontroller = 9", &["`controller` = 9", "line 32"]);
 }
 
 /// A scenario file becomes the typed scenario: angles in rad, parameters on their fields, and what

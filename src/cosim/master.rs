@@ -7,6 +7,14 @@
 //! every slave has been read. Then every slave does `fmi2DoStep(t_n, h)`. With the order
 //! [plant, controller] this is exactly: get plant outputs → set controller inputs → get M → set plant
 //! M and D(t_n) → step both — correct because the plant has no direct feedthrough.
+//!
+//! Fewer calls where the `ModelStructure` allows: an input that would be set before its slave is
+//! read is set with the late inputs instead (one `fmi2SetReal` per slave and step) when no output
+//! the master reads from that slave depends on it and it carries no noise (so the noise draws keep
+//! their order). The plant's D(t_n) thus goes with M: two `fmi2SetReal` per step, not three.
+//!
+//! Recorded columns that are inputs fed by a noise-free connection or an external signal are taken
+//! from the value the master sets (its source), not read back from the slave.
 
 use std::collections::HashMap;
 
@@ -21,6 +29,16 @@ enum Source {
     Output { slave: usize, slot: usize },
     /// External signal number `index`.
     External(usize),
+}
+
+impl Source {
+    /// The value at this step: from the externals or the output cache.
+    fn value(self, ext: &[f64], cache: &[f64]) -> f64 {
+        match self {
+            Source::Output { slot, .. } => cache[slot],
+            Source::External(i) => ext[i],
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -64,7 +82,8 @@ pub struct Master {
     links: Vec<Link>,
     /// (slave, vr) of every value read at each step; links and columns point into it.
     reads: Vec<(usize, u32)>,
-    columns: Vec<(String, usize)>,
+    /// Recorded columns: name, slave, value reference (resolved to a source when the run starts).
+    columns: Vec<(String, usize, u32)>,
     externals: Vec<String>,
     /// The noise of noisy connections: one draw per noisy input per step, in the order the inputs
     /// were connected (see [`crate::model::noise`]).
@@ -157,13 +176,61 @@ impl Master {
 
     /// Records `what` (`"instance.variable"`) under the column name `column`.
     pub fn record(&mut self, what: &str, column: &str) -> Result<(), CosimError> {
-        if column == "time" || self.columns.iter().any(|(c, _)| c == column) {
+        if column == "time" || self.columns.iter().any(|(c, ..)| c == column) {
             return Err(CosimError::Wiring(format!("column {column:?} is recorded twice")));
         }
         let (s, vr) = self.resolve(what)?;
-        let slot = self.slot(s, vr);
-        self.columns.push((column.to_owned(), slot));
+        self.columns.push((column.to_owned(), s, vr));
         Ok(())
+    }
+
+    /// Where recorded column (slave, vr) takes its value: the source of a noise-free connection or
+    /// external signal into it, else a value read from the slave.
+    fn recorded_source(&mut self, slave: usize, vr: u32) -> Source {
+        let fed = self
+            .links
+            .iter()
+            .find(|l| l.slave == slave && l.vr == vr && l.noise_std == 0.0);
+        match fed {
+            Some(link) => link.source,
+            None => Source::Output {
+                slave,
+                slot: self.slot(slave, vr),
+            },
+        }
+    }
+
+    /// The source of every recorded column and the per-slave step plan (which resolves every value
+    /// read, so the columns come first).
+    fn prepare(&mut self) -> (Vec<Source>, Plan) {
+        let columns = self.columns.clone();
+        let recorded = columns
+            .iter()
+            .map(|(_, slave, vr)| self.recorded_source(*slave, *vr))
+            .collect();
+        (recorded, Plan::new(self))
+    }
+
+    /// How [`Master::run`] will set the inputs, per slave in visiting order: (instance name, value
+    /// references set before the slave is read, value references set after every slave has been
+    /// read), each non-empty list being one `fmi2SetReal` per step.
+    pub fn input_schedule(&mut self) -> Vec<(String, Vec<u32>, Vec<u32>)> {
+        let (_, plan) = self.prepare();
+        self.slaves
+            .iter()
+            .zip(plan.slaves)
+            .map(|(s, p)| (s.name().to_owned(), p.early.vrs, p.late.vrs))
+            .collect()
+    }
+
+    /// The value references read from each slave per step (one `fmi2GetReal` each when not empty).
+    pub fn read_schedule(&mut self) -> Vec<(String, Vec<u32>)> {
+        let (_, plan) = self.prepare();
+        self.slaves
+            .iter()
+            .zip(plan.slaves)
+            .map(|(s, p)| (s.name().to_owned(), p.read_vrs))
+            .collect()
     }
 
     /// Seeds the noise generator of noisy connections (seed 0 if never called).
@@ -190,17 +257,17 @@ impl Master {
             s.exit_initialization(t0)?;
         }
         // Everything a step needs is allocated here, once: the loop below allocates nothing.
-        let mut plan = Plan::new(self);
+        let columns = self.columns.clone();
+        let (recorded, mut plan) = self.prepare();
         let mut ext = vec![0.0; self.externals.len()];
         let mut cache = vec![0.0; self.reads.len()];
         let width = self.columns.len() + 1;
         let mut rec = Recording {
             columns: std::iter::once("time".to_owned())
-                .chain(self.columns.iter().map(|(c, _)| c.clone()))
+                .chain(columns.into_iter().map(|(c, ..)| c))
                 .collect(),
             data: Vec::with_capacity(width * n_steps),
         };
-        let recorded: Vec<usize> = self.columns.iter().map(|(_, slot)| *slot).collect();
         let noise = self.noise.get_or_insert_with(|| Gaussian::new(0));
         for n in 0..n_steps {
             let t = t0 + n as f64 * h;
@@ -218,7 +285,8 @@ impl Master {
                 sp.late.apply(slave, &ext, &cache, noise, t)?;
             }
             rec.data.push(t);
-            rec.data.extend(recorded.iter().map(|slot| cache[*slot]));
+            rec.data
+                .extend(recorded.iter().map(|source| source.value(&ext, &cache)));
             for s in &mut self.slaves {
                 s.do_step(t, h)?;
             }
@@ -264,11 +332,7 @@ impl InputGroup {
             return Ok(());
         }
         for (v, &(source, noise_std)) in self.values.iter_mut().zip(&self.sources) {
-            let x = match source {
-                Source::Output { slot, .. } => cache[slot],
-                Source::External(i) => ext[i],
-            };
-            *v = noise.add_to(x, noise_std);
+            *v = noise.add_to(source.value(ext, cache), noise_std);
         }
         slave.set_real(&self.vrs, &self.values, t)
     }
@@ -276,9 +340,10 @@ impl InputGroup {
 
 /// Precomputed per-slave work of one step.
 struct SlavePlan {
-    /// Inputs set before the slave is read (external or earlier source).
+    /// Inputs set before the slave is read (an external or earlier source that a read output may
+    /// depend on, or a noisy one).
     early: InputGroup,
-    /// Inputs set after all slaves are read (same or later source).
+    /// Inputs set after all slaves are read (same or later source, or no read output depends on them).
     late: InputGroup,
     read_vrs: Vec<u32>,
     read_slots: Vec<usize>,
@@ -294,14 +359,6 @@ impl Plan {
     fn new(m: &Master) -> Self {
         let slaves = (0..m.slaves.len())
             .map(|i| {
-                let mine = move |k: &usize| m.links[*k].slave == i;
-                let early = (0..m.links.len()).filter(mine).filter(|k| match m.links[*k].source {
-                    Source::External(_) => true,
-                    Source::Output { slave, .. } => slave < i,
-                });
-                let late = (0..m.links.len())
-                    .filter(mine)
-                    .filter(|k| matches!(m.links[*k].source, Source::Output { slave, .. } if slave >= i));
                 let reads: Vec<(usize, u32)> = m
                     .reads
                     .iter()
@@ -309,9 +366,10 @@ impl Plan {
                     .filter(|(_, r)| r.0 == i)
                     .map(|(k, r)| (k, r.1))
                     .collect();
+                let (early, late) = m.split_inputs(i, &reads);
                 SlavePlan {
-                    early: InputGroup::new(m, early),
-                    late: InputGroup::new(m, late),
+                    early: InputGroup::new(m, early.into_iter()),
+                    late: InputGroup::new(m, late.into_iter()),
                     read_vrs: reads.iter().map(|r| r.1).collect(),
                     read_slots: reads.iter().map(|r| r.0).collect(),
                     got: vec![0.0; reads.len()],
@@ -319,5 +377,24 @@ impl Plan {
             })
             .collect();
         Self { slaves }
+    }
+}
+
+impl Master {
+    /// The links into slave `i`, split into those set before it is read and those set after every
+    /// slave has been read. A link must be early when its source is ready before slave `i` is read
+    /// (an external or an earlier slave) and an output read from slave `i` may depend on it, or it
+    /// carries noise; a link from the same or a later slave must be late.
+    fn split_inputs(&self, i: usize, reads: &[(usize, u32)]) -> (Vec<usize>, Vec<usize>) {
+        let slave = &self.slaves[i];
+        let mine = (0..self.links.len()).filter(|k| self.links[*k].slave == i);
+        mine.partition(|k| {
+            let link = &self.links[*k];
+            let ready = match link.source {
+                Source::External(_) => true,
+                Source::Output { slave, .. } => slave < i,
+            };
+            ready && (link.noise_std != 0.0 || reads.iter().any(|r| slave.depends_on(r.1, link.vr)))
+        })
     }
 }

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use nalgebra::Vector3;
 
 use super::master::Recording;
-use super::scenario::{build_master, FmuSet, ScenarioFile};
+use super::scenario::{build_master_recording, FmuSet, Record, ScenarioFile};
 use super::CosimError;
 use crate::model::metrics::{axis_metrics, AxisMetrics};
 use crate::model::plant::{AttitudePlant, AttitudeState};
@@ -70,14 +70,26 @@ pub fn recording_metrics(rec: &Recording, step: f64) -> Result<[AxisMetrics; 3],
     Ok(std::array::from_fn(|i| axis_metrics(&t, &e[i], &m[i], step)))
 }
 
-/// Runs `scn` through the given FMUs with D scaled by `d_scale`; `progress(n)` after each step.
+/// Runs `scn` through the given FMUs with D scaled by `d_scale`, recording the default
+/// [`Record::Wired`] (enough for the metrics and [`RunResult::g_true`]); `progress(n)` after each step.
 pub fn run_scenario(
     scn: &Scenario,
     fmus: &FmuSet,
     d_scale: f64,
     progress: impl FnMut(usize),
 ) -> Result<RunResult, CosimError> {
-    let mut wiring = build_master(scn, fmus, d_scale)?;
+    run_scenario_recording(scn, fmus, d_scale, Record::Wired, progress)
+}
+
+/// [`run_scenario`] recording `record`.
+pub fn run_scenario_recording(
+    scn: &Scenario,
+    fmus: &FmuSet,
+    d_scale: f64,
+    record: Record,
+    progress: impl FnMut(usize),
+) -> Result<RunResult, CosimError> {
+    let mut wiring = build_master_recording(scn, fmus, d_scale, record)?;
     let recording = wiring.run(scn, progress)?;
     let metrics = recording_metrics(&recording, scn.step)?;
     Ok(RunResult {
@@ -87,14 +99,16 @@ pub fn run_scenario(
     })
 }
 
-/// Runs scenario file `file` with gain units `units` through the FMUs in `fmu_dir`.
+/// Runs scenario file `file` with gain units `units` through the FMUs in `fmu_dir`, recording what
+/// the file asks for (`file.record`).
 pub fn run(
     file: &ScenarioFile,
     fmu_dir: &Path,
     units: GainUnits,
     progress: impl FnMut(usize),
 ) -> Result<RunResult, CosimError> {
-    run_scenario(&file.with_units(units), &file.fmu_paths(fmu_dir), 1.0, progress)
+    let (scn, fmus) = (file.with_units(units), file.fmu_paths(fmu_dir));
+    run_scenario_recording(&scn, &fmus, 1.0, file.record, progress)
 }
 
 /// A command's exit: success, or the error printed as `error: …` and failure.

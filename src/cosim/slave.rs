@@ -9,6 +9,7 @@ use fmi::fmi2::Fmi2Error;
 use fmi::schema::fmi2::{Causality, ScalarVariableElement};
 use fmi::traits::FmiImport;
 
+use super::structure::output_dependencies;
 use super::CosimError;
 
 /// The type of a scalar variable.
@@ -28,6 +29,8 @@ pub struct VarInfo {
     pub causality: Causality,
     /// Declared start value of a Real variable.
     pub start: Option<f64>,
+    /// Position in `<ModelVariables>`, 1-based (the `index` of `<ModelStructure>`).
+    pub index: usize,
 }
 
 /// A loaded FMU instance.
@@ -37,6 +40,9 @@ pub struct Slave {
     _import: Fmi2Import,
     name: String,
     vars: HashMap<String, VarInfo>,
+    /// Output value reference → the value references of the inputs it depends on (`None`: every
+    /// input), from `<ModelStructure><Outputs>` ([`super::structure`]).
+    output_dependencies: HashMap<u32, Option<Vec<u32>>>,
 }
 
 impl Slave {
@@ -52,7 +58,8 @@ impl Slave {
             .model_variables
             .variables
             .iter()
-            .map(|v| {
+            .enumerate()
+            .map(|(i, v)| {
                 let (kind, start) = match &v.elem {
                     ScalarVariableElement::Real(r) => (Kind::Real, r.start),
                     ScalarVariableElement::Integer(_) => (Kind::Integer, None),
@@ -67,17 +74,45 @@ impl Slave {
                         kind,
                         causality,
                         start,
+                        index: i + 1,
                     },
                 )
             })
             .collect();
+        let output_dependencies = dependencies_by_vr(&import).map_err(|message| CosimError::Scenario {
+            path: path.display().to_string(),
+            message,
+        })?;
         let instance = import.instantiate_cs(instance_name, false, false).map_err(load_err)?;
         Ok(Self {
             instance,
             _import: import,
             name: instance_name.to_owned(),
             vars,
+            output_dependencies,
         })
+    }
+
+    /// Whether reading `read` (a value reference) may see the value of input `input`: `false` only
+    /// when `read` is an output whose `ModelStructure` entry lists its dependencies without `input`.
+    /// Anything else (an output without a `dependencies` attribute, a variable that is not an output,
+    /// such as an input read back) counts as depending on it.
+    pub fn depends_on(&self, read: u32, input: u32) -> bool {
+        match self.output_dependencies.get(&read) {
+            Some(Some(inputs)) => inputs.contains(&input),
+            Some(None) | None => true,
+        }
+    }
+
+    /// The names of the variables of causality output, in the order of `<ModelVariables>`.
+    pub fn outputs(&self) -> Vec<String> {
+        let mut outs: Vec<(&String, &VarInfo)> = self
+            .vars
+            .iter()
+            .filter(|(_, v)| v.causality == Causality::Output)
+            .collect();
+        outs.sort_by_key(|(_, v)| v.index);
+        outs.into_iter().map(|(n, _)| n.clone()).collect()
     }
 
     pub fn name(&self) -> &str {
@@ -187,4 +222,25 @@ impl Slave {
             .map(|_| ())
             .map_err(self.fmi("fmi2Terminate", f64::NAN))
     }
+}
+
+/// [`output_dependencies`] of the unpacked modelDescription.xml, by value reference.
+fn dependencies_by_vr(import: &Fmi2Import) -> Result<HashMap<u32, Option<Vec<u32>>>, String> {
+    let file = import.archive_path().join("modelDescription.xml");
+    let xml = std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let vars = &import.model_description().model_variables.variables;
+    let vr = |index: usize| {
+        vars.get(index - 1)
+            .map(|v| v.value_reference)
+            .ok_or_else(|| format!("ModelStructure names variable {index}, but there are {}", vars.len()))
+    };
+    output_dependencies(&xml)?
+        .into_iter()
+        .map(|(output, deps)| {
+            let deps = deps
+                .map(|d| d.into_iter().map(vr).collect::<Result<Vec<_>, _>>())
+                .transpose()?;
+            Ok((vr(output)?, deps))
+        })
+        .collect()
 }

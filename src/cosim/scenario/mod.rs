@@ -19,7 +19,9 @@ use crate::model::noise::MeasurementNoise;
 use crate::model::scenario::Scenario;
 use crate::model::smc::GainUnits;
 
-pub use wiring::{build_master, FmuSet, LoopWiring, CONTROLLER, PLANT, REFERENCE, WIND};
+pub use wiring::{
+    build_master, build_master_recording, FmuSet, LoopWiring, Record, CONTROLLER, PLANT, REFERENCE, WIND,
+};
 
 /// A scenario file, read: the typed scenario and what only the file says.
 #[derive(Debug, Clone)]
@@ -37,6 +39,8 @@ pub struct ScenarioFile {
     pub wind_fmu: Option<Option<PathBuf>>,
     /// The file's `[noise]` section, on or off.
     pub declared_noise: Option<MeasurementNoise>,
+    /// What the master records (field `record`, default [`Record::Wired`]).
+    pub record: Record,
     /// Where the file was read from.
     pub path: PathBuf,
 }

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use serde::Deserialize;
 use toml::Spanned;
 
+use super::wiring::Record;
 use crate::model::reference::Signal;
 use crate::model::smc::GainUnits;
 
@@ -203,6 +204,10 @@ pub struct FileSpec {
     pub command: CommandSpec,
     pub disturbance: DisturbanceSpec,
     pub noise: Option<NoiseSpec>,
+    /// What the master records: `"wired"` (default: the signals the loop passes between the FMUs and
+    /// the metrics' inputs e_1..3) or `"all"` (also every other FMU output: Ĝ, s, τ).
+    #[serde(default)]
+    pub record: Record,
 }
 
 fn both_units() -> Vec<GainUnits> {

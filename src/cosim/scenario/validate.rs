@@ -131,6 +131,7 @@ pub fn parse(text: &str, path: &Path) -> Result<ScenarioFile, CosimError> {
         reference_fmu: (sources.command == SourceSpec::Fmu).then(|| fmus.reference.map(|p| relative(&p))),
         wind_fmu: (sources.disturbance == SourceSpec::Fmu).then(|| fmus.wind.map(|p| relative(&p))),
         declared_noise,
+        record: spec.record,
         path: path.to_path_buf(),
     })
 }

@@ -61,10 +61,35 @@ const COMMAND: [[&str; 3]; 3] = [
 pub const TORQUES: [&str; 3] = ["M_x", "M_y", "M_z"];
 /// Plant inputs of the disturbance torque.
 pub const DISTURBANCES: [&str; 3] = ["D_x", "D_y", "D_z"];
-/// Controller outputs recorded besides M.
-const DIAGNOSTICS: [&str; 12] = [
-    "G_hat_1", "G_hat_2", "G_hat_3", "s_1", "s_2", "s_3", "e_1", "e_2", "e_3", "tau_1", "tau_2", "tau_3",
-];
+/// Controller outputs the metrics of Table 2 need besides M (recorded by default).
+pub const METRIC_INPUTS: [&str; 3] = ["e_1", "e_2", "e_3"];
+
+/// What the master records at each step (scenario field `record`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Record {
+    /// The wired signals — the plant outputs Θ, Ω; the command x₁ᵈ, ẋ₁ᵈ, ẍ₁ᵈ; M; D — and the metrics'
+    /// inputs e_1..3: columns `time, phi, theta, psi, p, q, r, phi_ref, theta_ref, psi_ref,
+    /// phi_ref_dot, …, psi_ref_ddot, M_x, M_y, M_z, D_x, D_y, D_z, e_1, e_2, e_3`. Only e_1..3 are
+    /// read beyond what the loop's connections read anyway.
+    #[default]
+    Wired,
+    /// The wired signals, then every other output of every FMU of the loop (the controller's Ĝ, s
+    /// and τ: `G_hat_1..3, s_1..3, tau_1..3`), named as the variable (`instance.variable` if two
+    /// FMUs share a name).
+    All,
+}
+
+impl Record {
+    /// `"wired"` or `"all"` → the choice.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "wired" => Ok(Record::Wired),
+            "all" => Ok(Record::All),
+            _ => Err(format!("{s:?}: expected wired or all")),
+        }
+    }
+}
 
 /// Which external signal of the master each loop input is (`None`: an FMU computes it).
 #[derive(Debug, Clone, Copy)]
@@ -159,8 +184,18 @@ fn set_all(m: &mut Master, inst: &str, table: &[params::Param], scn: &Scenario) 
 }
 
 /// Loads the FMUs, sets every parameter from `scn` (the disturbance scaled by `d_scale`) and wires
-/// the canonical closed loop of design.md §3.
+/// the canonical closed loop of design.md §3, recording the default [`Record::Wired`].
 pub fn build_master(scn: &Scenario, fmus: &FmuSet, d_scale: f64) -> Result<LoopWiring, CosimError> {
+    build_master_recording(scn, fmus, d_scale, Record::Wired)
+}
+
+/// [`build_master`] recording `record`.
+pub fn build_master_recording(
+    scn: &Scenario,
+    fmus: &FmuSet,
+    d_scale: f64,
+    record: Record,
+) -> Result<LoopWiring, CosimError> {
     let mut m = Master::new();
     if let Some(path) = &fmus.reference {
         m.add(Slave::load(path, REFERENCE)?);
@@ -212,21 +247,46 @@ pub fn build_master(scn: &Scenario, fmus: &FmuSet, d_scale: f64) -> Result<LoopW
     for name in TORQUES {
         m.connect(&format!("{CONTROLLER}.{name}"), &format!("{PLANT}.{name}"))?;
     }
-    let recorded = MEASUREMENTS
-        .iter()
-        .map(|n| (PLANT, *n))
-        .chain(COMMAND[0].iter().map(|n| (CONTROLLER, *n)))
-        .chain(TORQUES.iter().map(|n| (CONTROLLER, *n)))
-        .chain(DISTURBANCES.iter().map(|n| (PLANT, *n)))
-        .chain(DIAGNOSTICS.iter().map(|n| (CONTROLLER, *n)));
-    for (inst, name) in recorded {
-        m.record(&format!("{inst}.{name}"), name)?;
-    }
+    record_columns(&mut m, record)?;
     Ok(LoopWiring {
         master: m,
         externals: Externals { command, d },
         d_scale,
     })
+}
+
+/// Records the wired signals and the metrics' inputs, then for [`Record::All`] every other output.
+fn record_columns(m: &mut Master, record: Record) -> Result<(), CosimError> {
+    let wired = MEASUREMENTS
+        .iter()
+        .map(|n| (PLANT, *n))
+        .chain(COMMAND.iter().flatten().map(|n| (CONTROLLER, *n)))
+        .chain(TORQUES.iter().map(|n| (CONTROLLER, *n)))
+        .chain(DISTURBANCES.iter().map(|n| (PLANT, *n)))
+        .chain(METRIC_INPUTS.iter().map(|n| (CONTROLLER, *n)));
+    let mut names: Vec<String> = Vec::new();
+    for (inst, name) in wired {
+        m.record(&format!("{inst}.{name}"), name)?;
+        names.push(name.to_owned());
+    }
+    if record == Record::All {
+        let outputs: Vec<(String, Vec<String>)> = [REFERENCE, WIND, PLANT, CONTROLLER]
+            .into_iter()
+            .filter_map(|inst| Some((inst.to_owned(), m.slave_mut(inst).ok()?.outputs())))
+            .collect();
+        let shared = |name: &String| outputs.iter().filter(|(_, o)| o.contains(name)).count() > 1;
+        for (inst, outs) in &outputs {
+            for name in outs.iter().filter(|n| !names.contains(n)) {
+                let column = if shared(name) {
+                    format!("{inst}.{name}")
+                } else {
+                    name.clone()
+                };
+                m.record(&format!("{inst}.{name}"), &column)?;
+            }
+        }
+    }
+    Ok(())
 }
 
 impl LoopWiring {
