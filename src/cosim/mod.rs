@@ -26,6 +26,9 @@ use thiserror::Error;
 pub enum CosimError {
     #[error("cannot load FMU {path}: {source}")]
     Load { path: String, source: fmi::Error },
+    /// A modelDescription.xml the master reads itself (its `ModelStructure`) is unreadable or wrong.
+    #[error("FMU {path}: {message}")]
+    Description { path: String, message: String },
     #[error("FMU {fmu} has no variable named {name:?}")]
     UnknownVariable { fmu: String, name: String },
     #[error("variable {fmu}.{name} is {actual}, not {expected}")]

@@ -79,7 +79,7 @@ impl Slave {
                 )
             })
             .collect();
-        let output_dependencies = dependencies_by_vr(&import).map_err(|message| CosimError::Scenario {
+        let output_dependencies = dependencies_by_vr(&import).map_err(|message| CosimError::Description {
             path: path.display().to_string(),
             message,
         })?;
