@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use quadrotor_fmu::cosim::scenario::{build_master_with, Connection, FmuSet, ScenarioFile};
+use quadrotor_fmu::cosim::scenario::{build_master_with, Connection, FmuSet, ScenarioFile, Wiring};
 use quadrotor_fmu::fmus::usde_smc_controller::{LoopBehaviour, STEP_LIMITS};
 use quadrotor_fmu::model::smc::GainUnits;
 
@@ -19,7 +19,16 @@ fn behaviour(connection: Connection, h: f64) -> (LoopBehaviour, String) {
     let mut scn = file.with_units(GainUnits::Rad);
     scn.step = h;
     let fmus = FmuSet::in_dir(&root().join("dist"));
-    let mut wiring = build_master_with(&scn, &fmus, 1.0, connection).expect("FMUs load (run `cargo build-fmu`)");
+    let mut wiring = build_master_with(
+        &scn,
+        &fmus,
+        1.0,
+        Wiring {
+            connection,
+            ..Wiring::default()
+        },
+    )
+    .expect("FMUs load (run `cargo build-fmu`)");
     match wiring.run(&scn, |_| {}) {
         Err(e) => (LoopBehaviour::Diverges, e.to_string()),
         Ok(rec) => {
