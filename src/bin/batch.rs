@@ -3,11 +3,17 @@
 //! ```text
 //! cargo run --release --bin batch -- monte-carlo -n 1000 --seed 1 --inertia-spread 0.2 --disturbance 0.5:1.5
 //! cargo run --release --bin batch -- sweep --inertia 0.8:1.2:5 --disturbance 0.5:1.5:5
+//! cargo run --release --bin batch -- campaign campaigns/inertia-gains.toml --out out/campaign.csv
 //! ```
 //!
 //! Each run varies the plant inertia and the disturbance amplitude of the scenario (default
 //! `scenarios/paper-simulation.toml`) and becomes one CSV row of Table 2 metrics (`--out`, default
 //! `out/batch.csv`). At the end the command prints the runs per second.
+//!
+//! `campaign FILE` runs a campaign file instead (base scenario, distributions and grids, metrics to
+//! keep: [`quadrotor_fmu::cosim::campaign`]), the same file `python -m quadrotor_fmu.campaign` runs on
+//! Dask; the row of each run is the same from both. The scenario, gain-unit and duration options are
+//! the campaign file's then.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -17,6 +23,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use quadrotor_fmu::cosim::batch::{run_batch, write_rows, Design, Grid};
+use quadrotor_fmu::cosim::campaign::Campaign;
 use quadrotor_fmu::cosim::run::exit_code;
 use quadrotor_fmu::cosim::scenario::ScenarioFile;
 use quadrotor_fmu::model::smc::GainUnits;
@@ -69,6 +76,11 @@ enum DesignArg {
         #[arg(long, default_value = "0.5:1.5", value_parser = range)]
         disturbance: (f64, f64),
     },
+    /// Every run of a campaign file (one CSV row per run: run, inputs, metrics, error).
+    Campaign {
+        /// The campaign file (TOML).
+        file: PathBuf,
+    },
 }
 
 fn numbers(s: &str) -> Result<Vec<f64>, String> {
@@ -95,7 +107,86 @@ fn main() -> ExitCode {
     exit_code(run(Cli::parse()))
 }
 
+/// A progress bar of `n` runs with `message`, hidden if `quiet`.
+fn progress_bar(n: usize, message: String, quiet: bool) -> Result<ProgressBar, String> {
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(n as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs ({elapsed}, {per_sec}, eta {eta})")
+            .map_err(|e| e.to_string())?
+            .progress_chars("=> "),
+    );
+    bar.set_message(message);
+    Ok(bar)
+}
+
+fn create_parent(path: &std::path::Path) -> Result<(), String> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    Ok(())
+}
+
+/// `batch campaign FILE`.
+fn run_campaign(
+    file: &std::path::Path,
+    fmu_dir: &std::path::Path,
+    out: &std::path::Path,
+    quiet: bool,
+) -> Result<(), String> {
+    let campaign = Campaign::load(file).map_err(|e| e.to_string())?;
+    let fmus = campaign.fmu_files(fmu_dir);
+    for f in [&fmus.plant, &fmus.controller]
+        .into_iter()
+        .chain(fmus.reference.iter())
+        .chain(fmus.wind.iter())
+    {
+        if !f.is_file() {
+            return Err(format!(
+                "{} is missing: run `cargo build-fmu` or pass --fmu-dir",
+                f.display()
+            ));
+        }
+    }
+    let ids: Vec<u64> = (0..campaign.runs()).collect();
+    let bar = progress_bar(ids.len(), campaign.name.clone(), quiet)?;
+    let start = Instant::now();
+    let rows = campaign.run_all(&ids, &fmus, || bar.inc(1));
+    let wall = start.elapsed().as_secs_f64();
+    bar.finish();
+    create_parent(out)?;
+    quadrotor_fmu::cosim::campaign::csv::write(out, &campaign, &rows).map_err(|e| e.to_string())?;
+    let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
+    println!(
+        "{} runs ({} failed) in {:.2} s on {} threads: {:.1} runs/s; wrote {}",
+        rows.len(),
+        failed,
+        wall,
+        rayon::current_num_threads(),
+        rows.len() as f64 / wall,
+        out.display()
+    );
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<(), String> {
+    if let Some(t) = cli.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()
+            .map_err(|e| e.to_string())?;
+    }
+    let fmu_dir = cli
+        .fmu_dir
+        .clone()
+        .or_else(|| std::env::var_os("QUADROTOR_FMU_DIR").map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from("dist"));
+    if let DesignArg::Campaign { file } = &cli.design {
+        return run_campaign(file, &fmu_dir, &cli.out, cli.quiet);
+    }
     let mut file = ScenarioFile::load(&cli.scenario).map_err(|e| e.to_string())?;
     if let Some(d) = cli.duration {
         file.scenario.duration = d;
@@ -105,16 +196,6 @@ fn run(cli: Cli) -> Result<(), String> {
         Some(s) => GainUnits::parse(s).map_err(|e| format!("--gain-units {e}"))?,
     };
     let scn = &file.scenario;
-    if let Some(t) = cli.threads {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build_global()
-            .map_err(|e| e.to_string())?;
-    }
-    let fmu_dir = cli
-        .fmu_dir
-        .or_else(|| std::env::var_os("QUADROTOR_FMU_DIR").map(PathBuf::from))
-        .unwrap_or_else(|| PathBuf::from("dist"));
     for f in ["QuadrotorAttitude.fmu", "UsdeSmcController.fmu"] {
         if !fmu_dir.join(f).is_file() {
             return Err(format!(
@@ -139,26 +220,16 @@ fn run(cli: Cli) -> Result<(), String> {
             inertia_spread,
             disturbance_scale: disturbance,
         },
+        DesignArg::Campaign { .. } => unreachable!("handled above"),
     };
     let specs = design.runs();
-    let bar = if cli.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(specs.len() as u64)
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs ({elapsed}, {per_sec}, eta {eta})")
-            .map_err(|e| e.to_string())?
-            .progress_chars("=> "),
-    );
-    bar.set_message(format!("{} ({} s, gains in {})", scn.name, scn.duration, units.label()));
+    let message = format!("{} ({} s, gains in {})", scn.name, scn.duration, units.label());
+    let bar = progress_bar(specs.len(), message, cli.quiet)?;
     let start = Instant::now();
     let rows = run_batch(&file, &fmu_dir, units, &specs, || bar.inc(1));
     let wall = start.elapsed().as_secs_f64();
     bar.finish();
-    if let Some(dir) = cli.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
+    create_parent(&cli.out)?;
     write_rows(&cli.out, &rows).map_err(|e| e.to_string())?;
     let failed = rows.iter().filter(|r| r.metrics.is_err()).count();
     let mut per_run: Vec<f64> = rows.iter().map(|r| r.wall).collect();

@@ -16,7 +16,7 @@ use std::time::Instant;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
-use super::run::run_scenario;
+use super::run::{metric_names, metric_values, run_scenario};
 use super::scenario::ScenarioFile;
 use super::CosimError;
 use crate::model::metrics::AxisMetrics;
@@ -168,11 +168,7 @@ pub fn header() -> Vec<String> {
     .collect();
     h.push("disturbance_scale".into());
     h.push("status".into());
-    for axis in 1..=3 {
-        for m in ["std_all_deg", "std_ss_deg", "conv_time_s", "iau", "iadu", "tv"] {
-            h.push(format!("{m}_{axis}"));
-        }
-    }
+    h.extend(metric_names());
     h.push("wall_ms".into());
     h
 }
@@ -194,11 +190,11 @@ pub fn write_rows(path: &Path, rows: &[RunSummary]) -> Result<(), CosimError> {
         match &r.metrics {
             Ok(m) => {
                 rec.push("ok".into());
-                for a in m {
-                    let conv = a.conv_time.map_or(String::new(), |c| c.to_string());
-                    rec.extend([a.std_all.to_string(), a.std_ss.to_string(), conv]);
-                    rec.extend([a.iau, a.iadu, a.tv].iter().map(|x| x.to_string()));
-                }
+                rec.extend(
+                    metric_values(m)
+                        .iter()
+                        .map(|v| v.map_or(String::new(), |x| x.to_string())),
+                );
             }
             Err(e) => {
                 rec.push(e.replace(['\n', '\r'], " "));

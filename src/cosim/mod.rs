@@ -6,11 +6,15 @@
 //! - [`run`]: one run through the FMUs and Table 2's indices of it.
 //! - [`output`]: CSV time series and PNG plots of a run.
 //! - [`batch`]: parameter sweeps and seeded Monte Carlo runs in parallel (rayon), one metrics row per run.
+//! - [`campaign`]: campaign files (base scenario + what varies), shared by `batch` and the Python bindings.
+//! - [`fmu_log`]: the FMUs' messages captured per thread, for the error of a failed run.
 //!
 //! It is the engine of the main command and of the Rust system tests, not a second copy of the model:
 //! everything it simulates comes from the `.fmu` files.
 
 pub mod batch;
+pub mod campaign;
+pub mod fmu_log;
 pub mod master;
 pub mod output;
 pub mod run;

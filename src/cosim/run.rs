@@ -70,6 +70,32 @@ pub fn recording_metrics(rec: &Recording, step: f64) -> Result<[AxisMetrics; 3],
     Ok(std::array::from_fn(|i| axis_metrics(&t, &e[i], &m[i], step)))
 }
 
+/// Stems of the metric columns of batch and campaign outputs; the column is `<stem>_<axis>`, axis 1..3.
+pub const METRIC_STEMS: [&str; 6] = ["std_all_deg", "std_ss_deg", "conv_time_s", "iau", "iadu", "tv"];
+
+/// The metric column names, axis by axis: `std_all_deg_1`, …, `tv_1`, `std_all_deg_2`, …, `tv_3`.
+pub fn metric_names() -> Vec<String> {
+    (1..=3)
+        .flat_map(|axis| METRIC_STEMS.map(|m| format!("{m}_{axis}")))
+        .collect()
+}
+
+/// The values of [`metric_names`], in that order; a convergence time is `None` if |e| never got below 2°.
+pub fn metric_values(m: &[AxisMetrics; 3]) -> Vec<Option<f64>> {
+    m.iter()
+        .flat_map(|a| {
+            [
+                Some(a.std_all),
+                Some(a.std_ss),
+                a.conv_time,
+                Some(a.iau),
+                Some(a.iadu),
+                Some(a.tv),
+            ]
+        })
+        .collect()
+}
+
 /// Runs `scn` through the given FMUs with D scaled by `d_scale`; `progress(n)` after each step.
 pub fn run_scenario(
     scn: &Scenario,

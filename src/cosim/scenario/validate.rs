@@ -19,7 +19,7 @@ use crate::model::scenario::{Scenario, Signal3Source};
 use crate::model::time_table::TimeTable;
 
 /// 1-based line of byte offset `pos` in `text`.
-fn line_of(text: &str, pos: usize) -> usize {
+pub(crate) fn line_of(text: &str, pos: usize) -> usize {
     text[..pos.min(text.len())].bytes().filter(|b| *b == b'\n').count() + 1
 }
 

@@ -38,8 +38,8 @@ impl Gaussian {
         self.state != 0 && self.spare.is_none_or(f64::is_finite)
     }
 
-    /// A uniform variate in (0, 1).
-    fn uniform(&mut self) -> f64 {
+    /// A uniform variate in (0, 1) (campaign sampling, [`crate::cosim`], draws these directly).
+    pub fn uniform(&mut self) -> f64 {
         self.state ^= self.state >> 12;
         self.state ^= self.state << 25;
         self.state ^= self.state >> 27;

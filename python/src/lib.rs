@@ -1,0 +1,225 @@
+//! `quadrotor_fmu._native`: the Rust co-simulation master for Python. Thin on purpose: scenario and
+//! campaign files are parsed, sampled and run by `quadrotor_fmu::cosim`, exactly as the main command
+//! and `batch` do; this module only converts to and from Python objects and releases the GIL while
+//! FMUs run. The Python package (`python/quadrotor_fmu`) wraps it.
+
+mod convert;
+
+use std::path::{Path, PathBuf};
+
+use numpy::IntoPyArray;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use quadrotor_fmu::cosim::campaign::{Campaign, RunRow};
+use quadrotor_fmu::cosim::fmu_log;
+use quadrotor_fmu::cosim::run::{metric_names, metric_values, run};
+use quadrotor_fmu::cosim::scenario::validate::parse;
+use quadrotor_fmu::cosim::scenario::FmuSet;
+use quadrotor_fmu::cosim::CosimError;
+use quadrotor_fmu::model::smc::GainUnits;
+
+create_exception!(
+    _native,
+    FmuError,
+    PyRuntimeError,
+    "A run failed in an FMU or in the master; the message carries what the FMU logged."
+);
+create_exception!(
+    _native,
+    ScenarioError,
+    PyValueError,
+    "A scenario or campaign is invalid; the message names the file, the line and the field."
+);
+
+/// A failure, converted inside the GIL-free section (plain strings, so it crosses threads).
+enum Failure {
+    Scenario(String),
+    Fmu(String),
+}
+
+impl Failure {
+    fn new(e: CosimError, messages: &[String]) -> Self {
+        match e {
+            CosimError::Scenario { .. } | CosimError::Io { .. } => Failure::Scenario(e.to_string()),
+            e => Failure::Fmu(fmu_log::with_messages(e, messages)),
+        }
+    }
+}
+
+impl From<Failure> for PyErr {
+    fn from(f: Failure) -> Self {
+        match f {
+            Failure::Scenario(m) => ScenarioError::new_err(m),
+            Failure::Fmu(m) => FmuError::new_err(m),
+        }
+    }
+}
+
+/// What one simulation returns before it becomes Python objects.
+struct Simulated {
+    name: String,
+    units: GainUnits,
+    columns: Vec<(String, Vec<f64>)>,
+    metrics: Vec<Option<f64>>,
+}
+
+fn simulate_inner(
+    text: &str,
+    path: &Path,
+    fmu_dir: &Path,
+    units: Option<GainUnits>,
+    noise: bool,
+) -> Result<Simulated, Failure> {
+    let mut file = parse(text, path).map_err(|e| Failure::new(e, &[]))?;
+    if noise {
+        file.enable_noise().map_err(|e| Failure::new(e, &[]))?;
+    }
+    let units = units.unwrap_or(file.gain_units[0]);
+    let (result, messages) = fmu_log::capture(|| run(&file, fmu_dir, units, |_| {}));
+    let r = result.map_err(|e| Failure::new(e, &messages))?;
+    let g = r.g_true().map_err(|e| Failure::new(e, &[]))?;
+    let mut columns: Vec<(String, Vec<f64>)> = r
+        .recording
+        .columns
+        .iter()
+        .map(|c| (c.clone(), r.recording.column(c).unwrap_or_default()))
+        .collect();
+    for i in 0..3 {
+        columns.push((format!("G_{}", i + 1), g.iter().map(|x| x[i]).collect()));
+    }
+    Ok(Simulated {
+        name: r.scenario.name.clone(),
+        units,
+        columns,
+        metrics: metric_values(&r.metrics),
+    })
+}
+
+/// Runs a scenario (TOML `text`; `path` names it in errors and anchors its relative paths) through
+/// the FMUs in `fmu_dir`. Returns a dict: `name`, `gain_units`, `columns` (the main command's CSV
+/// header), `series` (one float64 array per column) and `metrics` (name → value or None).
+#[pyfunction]
+#[pyo3(signature = (text, path, fmu_dir, gain_units=None, noise=false))]
+fn simulate<'py>(
+    py: Python<'py>,
+    text: &str,
+    path: PathBuf,
+    fmu_dir: PathBuf,
+    gain_units: Option<&str>,
+    noise: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let units = gain_units
+        .map(GainUnits::parse)
+        .transpose()
+        .map_err(|e| ScenarioError::new_err(format!("gain_units: {e}")))?;
+    let text = text.to_owned();
+    let sim = py.detach(move || simulate_inner(&text, &path, &fmu_dir, units, noise))?;
+    let out = PyDict::new(py);
+    out.set_item("name", sim.name)?;
+    out.set_item("gain_units", sim.units.label())?;
+    let names: Vec<&str> = sim.columns.iter().map(|(n, _)| n.as_str()).collect();
+    out.set_item("columns", PyList::new(py, names)?)?;
+    let series = PyList::empty(py);
+    for (_, v) in sim.columns {
+        series.append(v.into_pyarray(py))?;
+    }
+    out.set_item("series", series)?;
+    let metrics = PyDict::new(py);
+    for (n, v) in metric_names().into_iter().zip(sim.metrics) {
+        metrics.set_item(n, v)?;
+    }
+    out.set_item("metrics", metrics)?;
+    Ok(out)
+}
+
+/// Converts a dict (a scenario or campaign as TOML would hold it) to TOML text.
+#[pyfunction]
+fn dict_to_toml(value: &Bound<'_, PyAny>) -> PyResult<String> {
+    convert::to_toml_text(value)
+}
+
+fn load_campaign(text: &str, path: &Path, scenario_text: Option<&str>) -> PyResult<Campaign> {
+    Campaign::parse(text, path, scenario_text).map_err(|e| Failure::new(e, &[]).into())
+}
+
+/// The standard file names of a campaign's FMUs and where they are.
+fn fmu_files(set: &FmuSet) -> Vec<(&'static str, PathBuf)> {
+    let mut files = vec![
+        ("QuadrotorAttitude.fmu", set.plant.clone()),
+        ("UsdeSmcController.fmu", set.controller.clone()),
+    ];
+    files.extend(set.reference.clone().map(|p| ("AttitudeReference.fmu", p)));
+    files.extend(set.wind.clone().map(|p| ("WindDisturbance.fmu", p)));
+    files
+}
+
+/// A campaign's shape: `name`, `runs`, `inputs`, `metrics`, `seed`, `scenario_text` (the base
+/// scenario, for workers without the files) and `fmus` (standard file name → path under `fmu_dir`).
+#[pyfunction]
+#[pyo3(signature = (text, path, fmu_dir, scenario_text=None))]
+fn campaign_info<'py>(
+    py: Python<'py>,
+    text: &str,
+    path: PathBuf,
+    fmu_dir: PathBuf,
+    scenario_text: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let c = load_campaign(text, &path, scenario_text)?;
+    let out = PyDict::new(py);
+    out.set_item("name", &c.name)?;
+    out.set_item("runs", c.runs())?;
+    out.set_item("inputs", c.input_names())?;
+    out.set_item("metrics", c.metric_names())?;
+    out.set_item("seed", c.seed)?;
+    out.set_item("scenario_text", &c.scenario_text)?;
+    let fmus = PyDict::new(py);
+    for (name, p) in fmu_files(&c.fmu_files(&fmu_dir)) {
+        fmus.set_item(name, p)?;
+    }
+    out.set_item("fmus", fmus)?;
+    Ok(out)
+}
+
+/// Runs the campaign's runs `ids` one after the other with the FMUs unpacked in `fmu_dir` under
+/// their standard names, the GIL released. Returns one tuple per run: (id, inputs, metrics, error,
+/// wall time [s]); metrics is None and error the message (FMU messages included) for a failed run.
+#[pyfunction]
+#[pyo3(signature = (text, path, scenario_text, fmu_dir, ids))]
+fn run_campaign<'py>(
+    py: Python<'py>,
+    text: &str,
+    path: PathBuf,
+    scenario_text: &str,
+    fmu_dir: PathBuf,
+    ids: Vec<u64>,
+) -> PyResult<Bound<'py, PyList>> {
+    let c = load_campaign(text, &path, Some(scenario_text))?;
+    let rows: Vec<RunRow> = py.detach(move || {
+        let fmus = c.fmus_in(&fmu_dir);
+        ids.iter().map(|&id| c.run(id, &fmus)).collect()
+    });
+    let out = PyList::empty(py);
+    for r in rows {
+        let (metrics, error) = match r.outcome {
+            Ok(m) => (Some(m), None),
+            Err(e) => (None, Some(e)),
+        };
+        out.append((r.id, r.inputs, metrics, error, r.wall))?;
+    }
+    Ok(out)
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(dict_to_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign_info, m)?)?;
+    m.add_function(wrap_pyfunction!(run_campaign, m)?)?;
+    m.add("FmuError", m.py().get_type::<FmuError>())?;
+    m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
+    m.add("METRICS", metric_names())?;
+    Ok(())
+}

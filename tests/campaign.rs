@@ -1,0 +1,121 @@
+//! Campaign files (issue #17): parsing with errors that name the field, the run-id → inputs map,
+//! and short runs through the FMUs in dist/ (a gimbal-lock failure carries the FMU's message).
+
+use std::path::PathBuf;
+
+use quadrotor_fmu::cosim::campaign::Campaign;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A campaign file in the repository root's `campaigns/` folder (so `../scenarios/…` resolves).
+fn parse(text: &str) -> Result<Campaign, String> {
+    Campaign::parse(text, &root().join("campaigns").join("test.toml"), None).map_err(|e| e.to_string())
+}
+
+const BASE: &str = "scenario = \"../scenarios/paper-simulation.toml\"\nduration = 0.5\n";
+
+fn error_of(extra: &str) -> String {
+    parse(&format!("{BASE}{extra}")).expect_err("must be refused")
+}
+
+#[test]
+fn bad_campaign_files_name_the_field() {
+    let e = error_of("[vary]\n\"plant.I_qq\" = { uniform = [0.1, 0.2] }\n");
+    assert!(
+        e.contains("line 4") && e.contains("vary.plant.I_qq") && e.contains("I_xx"),
+        "{e}"
+    );
+    let e = error_of("[vary]\n\"plant.I_xx\" = { uniform = [0.3, 0.2] }\n");
+    assert!(e.contains("vary.plant.I_xx") && e.contains("lo ≤ hi"), "{e}");
+    let e = error_of("[vary]\n\"wing.span\" = { normal = [1.0, 0.1] }\n");
+    assert!(e.contains("unknown input `wing.span`"), "{e}");
+    let e = error_of("metrics = [\"iau_1\", \"iau_4\"]\n");
+    assert!(
+        e.contains("line 3") && e.contains("unknown metric `iau_4`") && e.contains("tv_3"),
+        "{e}"
+    );
+    let e = error_of("[grid]\n\"controller.controller\" = [0, 9]\n");
+    assert!(
+        e.contains("grid.controller.controller") && e.contains("not a controller code"),
+        "{e}"
+    );
+    let e = error_of("[grid]\nstep = [0.001, -1.0]\n");
+    assert!(e.contains("grid.step") && e.contains("positive"), "{e}");
+    let e = error_of("samples = 0\n");
+    assert!(e.contains("samples"), "{e}");
+    let e = error_of("noise = \"per_run\"\n");
+    assert!(e.contains("[noise]"), "{e}");
+    let e = error_of("sample = 3\n");
+    assert!(e.contains("unknown field `sample`"), "{e}");
+    let e = parse("scenario = \"nowhere.toml\"\n").unwrap_err();
+    assert!(e.contains("field `scenario`") && e.contains("nowhere.toml"), "{e}");
+}
+
+#[test]
+fn run_ids_map_to_grid_points_and_seeded_draws() {
+    let c = parse(&format!(
+        "{BASE}seed = 3\nsamples = 2\n[grid]\nstep = [0.001, 0.002]\n\"controller.controller\" = [0, 5, 4]\n\
+         [vary]\n\"plant.I_xx\" = {{ uniform = [0.2, 0.3] }}\n\"controller.k\" = {{ normal = [0.05, 0.005], seed = 9 }}\n"
+    ))
+    .unwrap();
+    assert_eq!(c.runs(), 12);
+    assert_eq!(
+        c.input_names(),
+        ["controller.controller", "step", "controller.k", "plant.I_xx"]
+    );
+    // Grid inputs sorted by name, the last fastest; two samples per point.
+    let grid: Vec<[f64; 2]> = (0..12).map(|id| [c.inputs(id)[0], c.inputs(id)[1]]).collect();
+    assert_eq!(grid[0], [0.0, 0.001]);
+    assert_eq!(grid[1], [0.0, 0.001]);
+    assert_eq!(grid[2], [0.0, 0.002]);
+    assert_eq!(grid[4], [5.0, 0.001]);
+    assert_eq!(grid[11], [4.0, 0.002]);
+    // Draws follow from (seed, run id, name): another campaign with the same seed draws the same.
+    let other = parse(&format!(
+        "{BASE}seed = 3\n[vary]\n\"plant.I_xx\" = {{ uniform = [0.2, 0.3] }}\n"
+    ))
+    .unwrap();
+    for id in 0..12 {
+        assert_eq!(other.inputs(id)[0], c.inputs(id)[3]);
+        assert!((0.2..0.3).contains(&c.inputs(id)[3]));
+    }
+    assert_ne!(c.inputs(0)[3], c.inputs(1)[3]);
+    // The scenario of a run has its inputs set.
+    let scn = c.scenario(5);
+    assert_eq!(scn.step, c.inputs(5)[1]);
+    assert_eq!(scn.plant_inertia[(0, 0)], c.inputs(5)[3]);
+    assert_eq!(scn.controller.k, c.inputs(5)[2]);
+    assert_eq!(scn.controller_kind.code() as f64, c.inputs(5)[0]);
+    assert_eq!(scn.duration, 0.5);
+}
+
+fn fmu_dir() -> PathBuf {
+    let dir = root().join("dist");
+    assert!(
+        dir.join("QuadrotorAttitude.fmu").is_file(),
+        "dist/ has no FMUs: run `cargo build-fmu` (or the README's test command)"
+    );
+    dir
+}
+
+#[test]
+fn a_gimbal_lock_run_fails_with_the_fmu_message_and_the_others_run() {
+    let c = parse(&format!(
+        "{BASE}metrics = [\"iau_1\", \"conv_time_s_1\"]\n[grid]\n\"plant.q_0\" = [0.0, 30.0]\n"
+    ))
+    .unwrap();
+    let fmus = c.fmu_files(&fmu_dir());
+    let rows = c.run_all(&[0, 1], &fmus, || {});
+    let ok = rows[0].outcome.as_ref().expect("q_0 = 0 runs");
+    assert_eq!(ok.len(), 2);
+    assert!(ok[0].unwrap() > 0.0, "{ok:?}");
+    let e = rows[1]
+        .outcome
+        .as_ref()
+        .expect_err("q_0 = 30 rad/s pitches past 89 deg");
+    assert!(e.contains("FMU says:") && e.contains("89"), "{e}");
+    // Running a run again gives the same numbers (what batch, Dask and a resume rely on).
+    assert_eq!(c.run(0, &fmus).outcome, rows[0].outcome);
+}
