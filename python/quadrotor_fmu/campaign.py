@@ -1,0 +1,213 @@
+"""Campaigns on Dask: `python -m quadrotor_fmu.campaign campaign.toml [--scheduler tcp://host:8786]`.
+
+The campaign file (base scenario, distributions, grids, metrics; documented in
+src/cosim/campaign/spec.rs and the README) is parsed and sampled in Rust, exactly as
+`batch campaign` does, so every run's inputs follow from (seed, run id) alone and the per-run
+metrics equal batch's. This module only schedules:
+
+- a Dask `LocalCluster` (2 worker processes, one thread each, by default) or the cluster at
+  `--scheduler`; the FMU files are scattered once to every worker (workers need only this package)
+  and unpacked once per worker process;
+- one task per chunk of run ids (`--chunk`, default 1), each running its runs with the GIL released;
+  a killed worker's tasks are rescheduled by Dask;
+- results go to Parquet as batches complete (`quadrotor_fmu.results`), each run id once; an
+  interrupted campaign resumes from the same `--out` and skips the runs already there, and refuses
+  changed FMUs;
+- a progress bar (runs done, rate, ETA) and, at the end, the summary (quantiles, failures).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+import uuid
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from . import _native, default_fmu_dir
+from .results import ResultWriter, ResumeError, read
+from .summary import format_summary, summarize
+
+__all__ = ["run", "main", "ResumeError", "FmuBundle"]
+
+
+@dataclass(frozen=True)
+class FmuBundle:
+    """The campaign's FMU files (standard name -> bytes) and their digest, scattered to workers."""
+
+    digest: str
+    files: dict
+
+
+def fmu_guid(data: bytes) -> str:
+    """The `guid` attribute of an FMU's modelDescription.xml."""
+    import io
+
+    with zipfile.ZipFile(io.BytesIO(data)) as z:
+        xml = z.read("modelDescription.xml").decode("utf-8", "replace")
+    m = re.search(r'\bguid\s*=\s*"([^"]*)"', xml)
+    return m.group(1) if m else ""
+
+
+def project_commit(where: Path) -> str:
+    """The git commit of the checkout at `where` (`-dirty` if it has changes), else $QUADROTOR_FMU_COMMIT
+    or "unknown"."""
+    try:
+        def git(*args):
+            return subprocess.run(["git", *args], cwd=where, capture_output=True, text=True, check=True).stdout
+
+        commit = git("rev-parse", "HEAD").strip()
+        return commit + ("-dirty" if git("status", "--porcelain", "--untracked-files=no").strip() else "")
+    except (OSError, subprocess.CalledProcessError):
+        return os.environ.get("QUADROTOR_FMU_COMMIT", "unknown")
+
+
+# ------------------------------------------------------------------------------------------ worker side
+
+_UNPACKED: dict[str, str] = {}
+
+
+def _fmu_dir(bundle: FmuBundle) -> str:
+    """This worker process's directory with the bundle's FMUs (written once per process)."""
+    d = _UNPACKED.get(bundle.digest)
+    if d is None:
+        d = tempfile.mkdtemp(prefix=f"quadrotor-fmu-{bundle.digest[:12]}-")
+        for name, data in bundle.files.items():
+            Path(d, name).write_bytes(data)
+        _UNPACKED[bundle.digest] = d
+    return d
+
+
+def run_chunk(text: str, path: str, scenario_text: str, bundle: FmuBundle, ids: list[int]) -> list[tuple]:
+    """A Dask task: runs `ids` of the campaign (GIL released) and returns their rows."""
+    return list(_native.run_campaign(text, path, scenario_text, _fmu_dir(bundle), list(ids)))
+
+
+# ------------------------------------------------------------------------------------------ driver side
+
+def _progress(total: int, initial: int, desc: str, enabled: bool):
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, desc=desc, unit="run", disable=not enabled,
+                smoothing=0.1, dynamic_ncols=True, file=sys.stderr)
+
+
+def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, scheduler: str | None = None,
+        client=None, n_workers: int = 2, fmu_dir: str | os.PathLike | None = None, chunk: int = 1,
+        progress: bool = True, on_result: Callable | None = None, print_summary: bool = True) -> dict:
+    """Runs every run of `campaign` not yet in `out` and returns the summary (see `summary.summarize`,
+    plus "out", "new_runs", "duplicates", "wall_s").
+
+    client: an existing `distributed.Client` (else one on `scheduler`, else a new LocalCluster of
+    `n_workers` processes); on_result(done, client): called after each completed task (tests use it
+    to kill a worker or interrupt).
+    """
+    from distributed import Client, LocalCluster, as_completed
+
+    # By its importable name, also under `python -m` (where this module is __main__), so workers
+    # import it instead of receiving a by-value copy with its own empty unpack cache.
+    from quadrotor_fmu.campaign import run_chunk as task
+
+    path = Path(campaign)
+    text = path.read_text()
+    fmu_dir = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
+    info = _native.campaign_info(text, str(path), str(fmu_dir))
+    files = {}
+    for name, p in info["fmus"].items():
+        if not Path(p).is_file():
+            raise FileNotFoundError(f"{p} is missing: run `cargo build-fmu` or pass --fmu-dir")
+        files[name] = Path(p).read_bytes()
+    digest = hashlib.sha256(b"".join(hashlib.sha256(files[n]).digest() for n in sorted(files))).hexdigest()
+    bundle = FmuBundle(digest, files)
+    spec = hashlib.sha256(text.encode() + b"\0" + info["scenario_text"].encode()).hexdigest()
+    meta = {
+        "campaign": info["name"],
+        "runs": info["runs"],
+        "seed": info["seed"],
+        "spec_sha256": spec,
+        "fmu_guids": {n: fmu_guid(b) for n, b in files.items()},
+        "fmu_sha256": {n: hashlib.sha256(b).hexdigest() for n, b in files.items()},
+        "commit": project_commit(Path(__file__).resolve().parent),
+        "campaign_text": text,
+    }
+    out = Path(out) if out is not None else Path("out") / f"{info['name']}.parquet"
+    writer = ResultWriter(out, meta, info["inputs"], info["metrics"])
+    todo = [i for i in range(info["runs"]) if i not in writer.done]
+    chunks = [todo[k:k + chunk] for k in range(0, len(todo), max(1, chunk))]
+    started, new = time.perf_counter(), 0
+    bar = _progress(info["runs"], len(writer.done), info["name"], progress)
+    own_cluster = None
+    try:
+        if chunks:
+            if client is None:
+                if scheduler:
+                    client = Client(scheduler)
+                else:
+                    own_cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                                               dashboard_address=":0")
+                    client = Client(own_cluster)
+                own_client = client
+            else:
+                own_client = None
+            [bundle_future] = client.scatter([bundle], broadcast=True)
+            # Keys unique per call: a resumed campaign on the same client never meets its cancelled tasks.
+            tag = f"{info['name']}-{digest[:8]}-{uuid.uuid4().hex[:8]}"
+            futures = [client.submit(task, text, str(path), info["scenario_text"], bundle_future, ids,
+                                     key=f"quadrotor-fmu-{tag}-{ids[0]}", pure=False, retries=2)
+                       for ids in chunks]
+            try:
+                for done, (_, rows) in enumerate(as_completed(futures, with_results=True), 1):
+                    added = writer.add(rows)
+                    new += added
+                    bar.update(added)
+                    if on_result is not None:
+                        on_result(done, client)
+            except BaseException:
+                client.cancel(futures)  # interrupted: what finished is on disk, a resume does the rest
+                raise
+            if own_client is not None:
+                own_client.close()
+    finally:
+        writer.close()
+        bar.close()
+        if own_cluster is not None:
+            own_cluster.close()
+    summary = summarize(read(out), info["metrics"])
+    summary.update(out=str(out), new_runs=new, duplicates=writer.duplicates,
+                   wall_s=time.perf_counter() - started)
+    if print_summary:
+        print(f"{info['name']}: {new} runs now, {summary['runs']} of {info['runs']} in {out} "
+              f"({summary['wall_s']:.1f} s)")
+        print(format_summary(summary))
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m quadrotor_fmu.campaign", description=__doc__.split("\n")[0])
+    p.add_argument("campaign", help="campaign file (TOML)")
+    p.add_argument("--out", help="results directory of Parquet files (default out/<name>.parquet)")
+    p.add_argument("--scheduler", help="address of a Dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster)")
+    p.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
+    p.add_argument("--fmu-dir", help="directory of the .fmu files (default $QUADROTOR_FMU_DIR or dist)")
+    p.add_argument("--chunk", type=int, default=1, help="runs per Dask task (default 1)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    a = p.parse_args(argv)
+    try:
+        s = run(a.campaign, a.out, scheduler=a.scheduler, n_workers=a.workers, fmu_dir=a.fmu_dir,
+                chunk=a.chunk, progress=not a.no_progress)
+    except (ResumeError, _native.ScenarioError, FileNotFoundError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,101 @@
+"""The Python bindings (issue 17): `quadrotor_fmu.simulate` runs a scenario through the FMUs with the
+Rust master and returns what the main command writes; FMU failures are Python exceptions carrying the
+FMU's message; the GIL is released while the FMUs run."""
+
+from __future__ import annotations
+
+import subprocess
+import threading
+import time
+import tomllib
+
+import numpy as np
+import pytest
+
+import quadrotor_fmu
+from quadrotor_fmu import FmuError, ScenarioError, simulate
+
+from bindings import ROOT, binary
+from conftest import DIST, load_reference
+
+SCENARIO = ROOT / "scenarios" / "paper-simulation.toml"
+
+
+@pytest.fixture(scope="module")
+def main_command_csv(tmp_path_factory):
+    """The main command's CSV of Section IV-A, gains on rad."""
+    out = tmp_path_factory.mktemp("main")
+    subprocess.run([str(binary("quadrotor-fmu")), str(SCENARIO), "--fmu-dir", str(DIST), "--out", str(out),
+                    "--units", "rad", "--no-plots", "--no-build"], check=True, capture_output=True)
+    return load_reference(out / "paper-simulation" / "paper-simulation-rad.csv")
+
+
+def test_simulate_equals_the_main_command_csv(main_command_csv):
+    sim = simulate(SCENARIO, gain_units="rad", fmu_dir=DIST)
+    ref = main_command_csv
+    assert sim.columns == ref.columns
+    assert len(sim["time"]) == len(ref) == 60_000
+    worst = 0.0
+    for c in ref.columns:
+        assert sim[c].dtype == np.float64
+        err = np.abs(sim[c] - ref[c]) / np.maximum(1.0, np.abs(ref[c]))
+        worst = max(worst, float(err.max()))
+    assert worst <= 1e-12, f"simulate differs from the main command's CSV by {worst:e}"
+    # The metrics are Table 2's as the main command computes them (ours in README: std_ss 0.291 deg).
+    assert sim.metrics["std_ss_deg_1"] == pytest.approx(0.291, abs=5e-4)
+    assert sim.metrics["iau_1"] == pytest.approx(60.14, abs=5e-3)
+    assert set(sim.metrics) == set(quadrotor_fmu.METRICS)
+
+
+def test_text_and_dict_scenarios_run_the_same_as_the_file():
+    text = SCENARIO.read_text().replace("duration = 60.0", "duration = 6.0")
+    spec = tomllib.loads(text)
+    a = simulate(text, gain_units="deg", fmu_dir=DIST)
+    b = simulate(spec, gain_units="deg", fmu_dir=DIST)
+    assert a.gain_units == b.gain_units == "deg"
+    assert len(a["time"]) == 6000
+    np.testing.assert_array_equal(a.to_array(), b.to_array())
+    assert a.metrics == b.metrics
+
+
+def test_fmu_failure_is_an_exception_with_the_fmu_message():
+    spec = tomllib.loads(SCENARIO.read_text())
+    spec["duration"] = 1.0
+    spec["initial"]["rates"] = [0.0, 1500.0, 0.0]  # deg/s: pitches past 89 deg within 0.1 s
+    with pytest.raises(FmuError) as e:
+        simulate(spec, fmu_dir=DIST)
+    msg = str(e.value)
+    assert "FMU says:" in msg and "89" in msg, msg
+
+
+def test_bad_scenario_names_the_field():
+    text = SCENARIO.read_text().replace("I_xx = 0.262", "I_qq = 0.262")
+    with pytest.raises(ScenarioError, match=r"line \d+: \[plant\] unknown parameter `I_qq`"):
+        simulate(text, fmu_dir=DIST)
+    with pytest.raises(ScenarioError, match="no-such.toml"):
+        simulate(ROOT / "no-such.toml", fmu_dir=DIST)
+    with pytest.raises(TypeError, match="scenario.plant.I_xx: object has no TOML form"):
+        simulate({"plant": {"I_xx": object()}}, fmu_dir=DIST)
+
+
+def test_the_gil_is_released_while_the_fmus_run():
+    """While a 60 s run goes on in a thread, this thread keeps running Python code: the longest pause
+    between two of its iterations is a fraction of the run (holding the GIL would make it all of it)."""
+    done = threading.Event()
+    result = {}
+
+    def work():
+        t0 = time.perf_counter()
+        result["sim"] = simulate(SCENARIO, gain_units="rad", fmu_dir=DIST)
+        result["run_s"] = time.perf_counter() - t0
+        done.set()
+
+    t = threading.Thread(target=work)
+    last, max_gap = time.perf_counter(), 0.0
+    t.start()
+    while not done.is_set():
+        now = time.perf_counter()
+        max_gap, last = max(max_gap, now - last), now
+    t.join()
+    assert len(result["sim"]["time"]) == 60_000
+    assert max_gap < 0.5 * result["run_s"], f"longest pause {max_gap:.3f} s of a {result['run_s']:.3f} s run"
