@@ -16,7 +16,6 @@ run takes inside the Rust master (the `wall_s` column). Cluster start-up is not 
 from __future__ import annotations
 
 import argparse
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -69,6 +68,21 @@ def fmpy_run(fmu_dir: str, i_xx: float, duration: float, h: float = 1e-3) -> flo
     return iau
 
 
+def batch_wall(spec: Path, out: Path, fmu_dir: Path) -> float:
+    t0 = time.perf_counter()
+    subprocess.run([str(ROOT / "target/release/batch"), "--quiet", "--fmu-dir", str(fmu_dir), "--out", str(out),
+                    "campaign", str(spec)], check=True, capture_output=True)
+    return time.perf_counter() - t0
+
+
+def dask_wall(spec: Path, out: Path, client, fmu_dir: Path) -> float:
+    from quadrotor_fmu import campaign
+
+    t0 = time.perf_counter()
+    campaign.run(spec, out, client=client, fmu_dir=fmu_dir, progress=False, print_summary=False)
+    return time.perf_counter() - t0
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("-n", type=int, default=40, help="runs (default 40)")
@@ -76,47 +90,50 @@ def main() -> int:
     a = p.parse_args()
     from distributed import Client, LocalCluster
 
-    from quadrotor_fmu import campaign, results
+    from quadrotor_fmu import results
 
     fmu_dir = ROOT / "dist"
-    rows = []
+    scenario = (ROOT / "scenarios/paper-simulation.toml").as_posix()
     with tempfile.TemporaryDirectory() as tmp:
-        spec = Path(tmp) / "bench.toml"
-        spec.write_text(CAMPAIGN.format(scenario=(ROOT / "scenarios/paper-simulation.toml").as_posix(),
-                                        duration=a.duration, n=a.n))
-        t0 = time.perf_counter()
-        subprocess.run([str(ROOT / "target/release/batch"), "--quiet", "--fmu-dir", str(fmu_dir),
-                        "--out", str(Path(tmp) / "batch.csv"), "campaign", str(spec)], check=True)
-        t_batch = time.perf_counter() - t0
-        rows.append(("batch (rayon, 2 threads)", t_batch))
+        tmp = Path(tmp)
+        spec, tiny, tiny5 = tmp / "bench.toml", tmp / "tiny.toml", tmp / "tiny5.toml"
+        spec.write_text(CAMPAIGN.format(scenario=scenario, duration=a.duration, n=a.n))
+        tiny.write_text(CAMPAIGN.format(scenario=scenario, duration=0.01, n=a.n))
+        tiny5.write_text(CAMPAIGN.format(scenario=scenario, duration=0.01, n=5 * a.n))
+        t_batch = batch_wall(spec, tmp / "batch.csv", fmu_dir)
+        t_batch_tiny = [batch_wall(f, tmp / f"{f.stem}.csv", fmu_dir) for f in (tiny, tiny5)]
 
         cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
         client = Client(cluster)
         client.run(sys.path.insert, 0, str(ROOT / "examples"))
+        # First on fresh workers (imports, FMU scatter and unpacking), then on the same, warm workers.
+        t_fresh = dask_wall(spec, tmp / "dask0.parquet", client, fmu_dir)
+        t_warm = dask_wall(spec, tmp / "dask1.parquet", client, fmu_dir)
+        t_dask_tiny = [dask_wall(f, tmp / f"{f.stem}.parquet", client, fmu_dir) for f in (tiny, tiny5)]
+        draws = results.read(tmp / "dask1.parquet").column("plant.I_xx").to_pylist()
         t0 = time.perf_counter()
-        campaign.run(spec, Path(tmp) / "dask.parquet", client=client, fmu_dir=fmu_dir, progress=False,
-                     print_summary=False)
-        t_dask = time.perf_counter() - t0
-        rows.append(("Dask LocalCluster, 2 workers, Rust master (bindings)", t_dask))
-        inner = statistics.mean(results.read(Path(tmp) / "dask.parquet").column("wall_s").to_pylist())
-
-        draws = results.read(Path(tmp) / "dask.parquet").column("plant.I_xx").to_pylist()
-        t0 = time.perf_counter()
-        futures = [client.submit(fmpy_run, str(fmu_dir), x, a.duration, pure=False) for x in draws]
-        client.gather(futures)
+        client.gather([client.submit(fmpy_run, str(fmu_dir), x, a.duration, pure=False) for x in draws])
         t_fmpy = time.perf_counter() - t0
-        rows.append(("Dask LocalCluster, 2 workers, fmpy loop", t_fmpy))
         client.close()
         cluster.close()
 
+    rows = [("`batch campaign` (rayon, 2 threads, process start included)", t_batch),
+            ("Dask LocalCluster, 2 workers, Rust master via the bindings, fresh workers", t_fresh),
+            ("the same, a second campaign on the same (warm) workers", t_warm),
+            ("Dask LocalCluster, 2 workers, fmpy loop in each task", t_fmpy)]
     print(f"N = {a.n} runs of {a.duration:g} s at 1 ms (paper scenario, I_xx ~ U(0.22, 0.30))\n")
     print("| runner | wall [s] | runs/s |")
     print("|---|---|---|")
     for name, t in rows:
         print(f"| {name} | {t:.2f} | {a.n / t:.1f} |")
-    overhead = 2 * t_dask / a.n - inner
-    print(f"\nmean run inside the Rust master (Dask path): {inner * 1e3:.1f} ms; "
-          f"Dask overhead per run: {overhead * 1e3:.1f} ms (2 x wall / N - mean run)")
+    # The slope between N and 5N runs of 0.01 s: fixed costs (cluster calls, scatter, summary) drop out.
+    d_dask, d_batch = t_dask_tiny[1] - t_dask_tiny[0], t_batch_tiny[1] - t_batch_tiny[0]
+    overhead = 2 * (d_dask - d_batch) / (4 * a.n)
+    fixed = t_dask_tiny[0] - a.n * d_dask / (4 * a.n)
+    print(f"\nDask overhead per run, 2 workers (slope from {a.n} to {5 * a.n} runs of 0.01 s, warm workers): "
+          f"{overhead * 1e3:.2f} ms of worker time beyond batch's per-run cost; fixed cost per campaign call "
+          f"{fixed:.2f} s (tiny runs: Dask {t_dask_tiny[0]:.2f} / {t_dask_tiny[1]:.2f} s, "
+          f"batch {t_batch_tiny[0]:.2f} / {t_batch_tiny[1]:.2f} s)")
     return 0
 
 

@@ -24,27 +24,18 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
 import time
 import uuid
 import zipfile
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
 from . import _native, default_fmu_dir
 from .results import ResultWriter, ResumeError, read
 from .summary import format_summary, summarize
+from .worker import FmuBundle, run_chunk
 
 __all__ = ["run", "main", "ResumeError", "FmuBundle"]
-
-
-@dataclass(frozen=True)
-class FmuBundle:
-    """The campaign's FMU files (standard name -> bytes) and their digest, scattered to workers."""
-
-    digest: str
-    files: dict
 
 
 def fmu_guid(data: bytes) -> str:
@@ -70,27 +61,6 @@ def project_commit(where: Path) -> str:
         return os.environ.get("QUADROTOR_FMU_COMMIT", "unknown")
 
 
-# ------------------------------------------------------------------------------------------ worker side
-
-_UNPACKED: dict[str, str] = {}
-
-
-def _fmu_dir(bundle: FmuBundle) -> str:
-    """This worker process's directory with the bundle's FMUs (written once per process)."""
-    d = _UNPACKED.get(bundle.digest)
-    if d is None:
-        d = tempfile.mkdtemp(prefix=f"quadrotor-fmu-{bundle.digest[:12]}-")
-        for name, data in bundle.files.items():
-            Path(d, name).write_bytes(data)
-        _UNPACKED[bundle.digest] = d
-    return d
-
-
-def run_chunk(text: str, path: str, scenario_text: str, bundle: FmuBundle, ids: list[int]) -> list[tuple]:
-    """A Dask task: runs `ids` of the campaign (GIL released) and returns their rows."""
-    return list(_native.run_campaign(text, path, scenario_text, _fmu_dir(bundle), list(ids)))
-
-
 # ------------------------------------------------------------------------------------------ driver side
 
 def _progress(total: int, initial: int, desc: str, enabled: bool):
@@ -112,9 +82,6 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
     """
     from distributed import Client, LocalCluster, as_completed
 
-    # By its importable name, also under `python -m` (where this module is __main__), so workers
-    # import it instead of receiving a by-value copy with its own empty unpack cache.
-    from quadrotor_fmu.campaign import run_chunk as task
 
     path = Path(campaign)
     text = path.read_text()
@@ -160,7 +127,7 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
             [bundle_future] = client.scatter([bundle], broadcast=True)
             # Keys unique per call: a resumed campaign on the same client never meets its cancelled tasks.
             tag = f"{info['name']}-{digest[:8]}-{uuid.uuid4().hex[:8]}"
-            futures = [client.submit(task, text, str(path), info["scenario_text"], bundle_future, ids,
+            futures = [client.submit(run_chunk, text, str(path), info["scenario_text"], bundle_future, ids,
                                      key=f"quadrotor-fmu-{tag}-{ids[0]}", pure=False, retries=2)
                        for ids in chunks]
             try:
