@@ -119,3 +119,28 @@ fn a_gimbal_lock_run_fails_with_the_fmu_message_and_the_others_run() {
     // Running a run again gives the same numbers (what batch, Dask and a resume rely on).
     assert_eq!(c.run(0, &fmus).outcome, rows[0].outcome);
 }
+
+#[test]
+fn noise_seeds_come_from_the_grid_or_per_run() {
+    let exp = "scenario = \"../scenarios/paper-experiment.toml\"\nduration = 6.0\n";
+    let grid = parse(&format!("{exp}[grid]\nnoise_seed = [5, 6]\n")).unwrap();
+    assert_eq!(grid.input_names(), ["noise_seed"]);
+    let seeds: Vec<Option<u64>> = (0..2).map(|id| grid.scenario(id).noise.map(|n| n.seed)).collect();
+    assert_eq!(seeds, [Some(5), Some(6)]);
+    let per_run = parse(&format!("{exp}samples = 3\nseed = 1\nnoise = \"per_run\"\n")).unwrap();
+    assert_eq!(per_run.input_names(), ["noise_seed"]);
+    let s3 = per_run.scenario(0).noise.expect("noise on");
+    assert_eq!(s3.seed as f64, per_run.inputs(0)[0]);
+    assert_eq!(
+        per_run.inputs(2)[0],
+        quadrotor_fmu::cosim::campaign::sample::noise_seed(1, 2) as f64
+    );
+    assert!(s3.attitude_std > 0.0);
+    let off = parse(&format!("{exp}noise = \"off\"\n")).unwrap();
+    assert!(off.scenario(0).noise.is_none() && off.input_names().is_empty());
+    // Noisy runs through the FMUs differ by seed and repeat for the same seed.
+    let fmus = grid.fmu_files(&fmu_dir());
+    let rows = grid.run_all(&[0, 1, 0], &fmus, || {});
+    assert_ne!(rows[0].outcome, rows[1].outcome);
+    assert_eq!(rows[0].outcome, rows[2].outcome);
+}
