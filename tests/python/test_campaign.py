@@ -166,3 +166,15 @@ def test_bad_campaign_file_is_a_clear_error(tmp_path):
     with pytest.raises(ScenarioError, match=r"line 4: field `vary.controller.kk`: unknown controller parameter `kk`"):
         run(path, tmp_path / "out.parquet")
     assert campaign.main([str(path), "--no-progress", "--fmu-dir", str(FMU_DIR)]) == 2
+
+
+def test_the_command_line_runs_on_a_given_scheduler(client, spec, tmp_path, capsys):
+    """`python -m quadrotor_fmu.campaign FILE --scheduler ADDRESS`, here the test cluster's address."""
+    path, expected = spec
+    out = tmp_path / "cli.parquet"
+    code = campaign.main([str(path), "--scheduler", client.scheduler.address, "--out", str(out),
+                          "--no-progress", "--fmu-dir", str(FMU_DIR), "--chunk", "5"])
+    assert code == 0
+    assert_same_rows(parquet_rows(results.read(out)), expected)
+    printed = capsys.readouterr().out
+    assert f"{N_RUNS} runs, 0 failed" in printed and "iau_1" in printed
