@@ -1,5 +1,6 @@
-"""The end-of-campaign summary: per-metric quantiles over the runs that succeeded, and the failures
-with their messages (grouped, most frequent first)."""
+"""The end-of-campaign summary: per-metric quantiles over the runs that succeeded (undefined values,
+null or NaN such as std_ss of a run shorter than 5 s, left out), and the failures with their messages
+(grouped, most frequent first)."""
 
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ def summarize(table: pa.Table, metrics: list[str]) -> dict:
     ok = [e is None for e in errors]
     quantiles = {}
     for m in metrics:
-        values = np.array([v for v, good in zip(table.column(m).to_pylist(), ok) if good and v is not None], float)
+        values = np.array([v for v, good in zip(table.column(m).to_pylist(), ok) if good and v is not None and v == v], float)
         quantiles[m] = {q: float(np.quantile(values, q)) for q in QUANTILES} if values.size else {}
     by_message = Counter(e for e in errors if e is not None)
     failures = [(msg, n, [r for r, e in zip(runs, errors) if e == msg][:5]) for msg, n in by_message.most_common()]
