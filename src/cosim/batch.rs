@@ -8,7 +8,8 @@
 //!   draws are made up front from one `StdRng::seed_from_u64(seed)`, so a row depends only on the seed
 //!   and its run number, never on the number of threads or the order in which runs finish.
 //!
-//! A run that fails (e.g. gimbal lock at a large disturbance) becomes a row with its error message.
+//! A run that fails (e.g. gimbal lock at a large disturbance) becomes a row with its error message and
+//! what the FMU logged ([`super::fmu_log`]).
 
 use std::path::Path;
 use std::time::Instant;
@@ -16,6 +17,7 @@ use std::time::Instant;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
+use super::fmu_log;
 use super::run::{metric_names, metric_values, run_scenario};
 use super::scenario::ScenarioFile;
 use super::CosimError;
@@ -122,9 +124,11 @@ pub fn run_one(file: &ScenarioFile, fmu_dir: &Path, units: GainUnits, spec: &Run
         scn.plant_inertia[(k, k)] *= spec.inertia_scale[k];
     }
     let inertia = std::array::from_fn(|k| scn.plant_inertia[(k, k)]);
-    let metrics = run_scenario(&scn, &file.fmu_paths(fmu_dir), spec.disturbance_scale, |_| {})
+    let fmus = file.fmu_paths(fmu_dir);
+    let (result, messages) = fmu_log::capture(|| run_scenario(&scn, &fmus, spec.disturbance_scale, |_| {}));
+    let metrics = result
         .map(|r| r.metrics)
-        .map_err(|e| e.to_string());
+        .map_err(|e| fmu_log::with_messages(e, &messages));
     RunSummary {
         spec: *spec,
         inertia,
