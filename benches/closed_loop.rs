@@ -121,40 +121,9 @@ fn fmu_step_benches(c: &mut Criterion, dir: &Path, lib: &Scenario) {
     let d = lib.disturbance.at(0.0);
 
     // Controller: set 15 inputs, get 3 torques, doStep — what the master does each step.
-    let mut s = Slave::load(&dir.join("UsdeSmcController.fmu"), "controller").unwrap();
-    s.enter_initialization(0.0, 1e9).unwrap();
-    s.exit_initialization(0.0).unwrap();
-    let in_vrs: Vec<u32> = (0..15).collect();
-    let a = plant.state.attitude;
-    let w = plant.state.omega;
-    let inputs = [
-        a.x,
-        a.y,
-        a.z,
-        w.x,
-        w.y,
-        w.z,
-        cmd.x_d.x,
-        cmd.x_d.y,
-        cmd.x_d.z,
-        cmd.x_d_dot.x,
-        cmd.x_d_dot.y,
-        cmd.x_d_dot.z,
-        cmd.x_d_ddot.x,
-        cmd.x_d_ddot.y,
-        cmd.x_d_ddot.z,
-    ];
-    let out_vrs = [100u32, 101, 102];
-    let mut m = [0.0; 3];
-    let mut t = 0.0;
+    let mut fmi = ControllerViaFmi::new(dir, lib);
     g.bench_function("controller via FMI (set 15, get 3, doStep)", |b| {
-        b.iter(|| {
-            s.set_real(&in_vrs, black_box(&inputs), t).unwrap();
-            s.get_real(&out_vrs, &mut m, t).unwrap();
-            s.do_step(t, h).unwrap();
-            t += h;
-            black_box(m)
-        })
+        b.iter(|| black_box(fmi.step()))
     });
     g.bench_function("controller direct (output + advance)", |b| {
         let mut ctrl = ctrl.clone();
@@ -164,7 +133,7 @@ fn fmu_step_benches(c: &mut Criterion, dir: &Path, lib: &Scenario) {
             black_box(o.m)
         })
     });
-    drop(s);
+    drop(fmi);
 
     // Plant: set M = -D and D (zero net torque, so the state stays put), get 6 outputs, doStep.
     let mut p = Slave::load(&dir.join("QuadrotorAttitude.fmu"), "plant").unwrap();
@@ -200,6 +169,61 @@ fn fmu_step_benches(c: &mut Criterion, dir: &Path, lib: &Scenario) {
         })
     });
     g.finish();
+}
+
+/// One controller step via FMI as the master takes it: set the 15 inputs, get the 3 torques, doStep
+/// (the inputs of t = 0 every time: the cost, not the trajectory, is measured).
+struct ControllerViaFmi {
+    slave: Slave,
+    inputs: [f64; 15],
+    t: f64,
+    h: f64,
+}
+
+impl ControllerViaFmi {
+    fn new(dir: &Path, lib: &Scenario) -> ControllerViaFmi {
+        let plant = AttitudePlant::new(lib.plant_inertia, lib.initial, lib.plant_max_substep).unwrap();
+        let cmd = command_at(&lib.command, 0.0);
+        let mut slave = Slave::load(&dir.join("UsdeSmcController.fmu"), "controller").unwrap();
+        slave.enter_initialization(0.0, 1e9).unwrap();
+        slave.exit_initialization(0.0).unwrap();
+        let (a, w) = (plant.state.attitude, plant.state.omega);
+        let mut inputs = [0.0; 15];
+        for (k, v) in [a, w, cmd.x_d, cmd.x_d_dot, cmd.x_d_ddot].iter().enumerate() {
+            inputs[3 * k..3 * k + 3].copy_from_slice(v.as_slice());
+        }
+        ControllerViaFmi {
+            slave,
+            inputs,
+            t: 0.0,
+            h: lib.step,
+        }
+    }
+
+    fn step(&mut self) -> [f64; 3] {
+        const IN_VRS: [u32; 15] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14];
+        const OUT_VRS: [u32; 3] = [100, 101, 102];
+        let mut m = [0.0; 3];
+        self.slave.set_real(&IN_VRS, black_box(&self.inputs), self.t).unwrap();
+        self.slave.get_real(&OUT_VRS, &mut m, self.t).unwrap();
+        self.slave.do_step(self.t, self.h).unwrap();
+        self.t += self.h;
+        m
+    }
+}
+
+/// The controller called directly as the FMU calls it (output + advance), `n` times.
+fn controller_direct(lib: &Scenario, n: usize) -> f64 {
+    let plant = AttitudePlant::new(lib.plant_inertia, lib.initial, lib.plant_max_substep).unwrap();
+    let (mut ctrl, _) = UsdeSmc::new(lib.controller.clone(), &lib.initial).unwrap();
+    let cmd = command_at(&lib.command, 0.0);
+    let mut acc = 0.0;
+    for _ in 0..n {
+        let o = ctrl.output(black_box(&plant.state), black_box(&cmd)).unwrap();
+        ctrl.advance(&o, lib.step).unwrap();
+        acc += o.m.x;
+    }
+    acc
 }
 
 /// Wall time of `f` (its result is dropped after the clock stops).
@@ -267,7 +291,7 @@ fn summary(dir: &Path, cosim: &Scenario, lib: &Scenario) {
     println!("ratio FMU run / library bare loop        = {:.3}", fmu_run / bare);
 }
 
-/// `CLOSED_LOOP_PROFILE=bare|library|fmu` runs the 60 s scenario once without criterion, for
+/// `CLOSED_LOOP_PROFILE=bare|library|fmu|controller-fmi|controller-direct` runs the 60 s scenario once without criterion, for
 /// `valgrind --tool=callgrind` instruction counts (`summary`: only the interleaved summary) (FMU loading included; see docs/PERFORMANCE.md for
 /// the `--toggle-collect` that isolates the stepping loop).
 fn profile(what: &str) {
@@ -283,6 +307,17 @@ fn profile(what: &str) {
             let cosim = paper_scenario();
             let m = master(&cosim, &fmu_dir());
             black_box(run_master(m, &cosim).1);
+        }
+        // One controller step via FMI (set 15, get 3, doStep) and directly, 60 000 times each:
+        // per step = inclusive cost of `ControllerViaFmi::step` / `controller_direct` ÷ 60 000.
+        "controller-fmi" => {
+            let mut fmi = ControllerViaFmi::new(&fmu_dir(), &lib);
+            for _ in 0..lib.n_steps() {
+                black_box(fmi.step());
+            }
+        }
+        "controller-direct" => {
+            black_box(controller_direct(&lib, lib.n_steps()));
         }
         // Bit-exactness guard for optimisations of src/model: a hash of every f64 of both library
         // traces (gain units rad and deg); it must not change when only the speed should.
@@ -307,7 +342,7 @@ fn profile(what: &str) {
         "summary" => {
             summary(&fmu_dir(), &paper_scenario(), &lib);
         }
-        other => panic!("CLOSED_LOOP_PROFILE={other}: expected bare, library, fmu, checksum or summary"),
+        other => panic!("CLOSED_LOOP_PROFILE={other}: expected bare, library, fmu, controller-fmi, controller-direct, checksum or summary"),
     }
 }
 

@@ -56,7 +56,7 @@ fn cycle(fmu: &str, k: usize) {
         let _ = forgotten;
         let gone = i.state();
         i.free_state(gone);
-        assert_eq!(i.set_state(gone), ERROR); // stale: rejected unread
+        assert_eq!(i.set_state(gone), ERROR); // stale: rejected by its retired cell (an invalid read here would fail memcheck)
     }
     assert_eq!(i.terminate(), OK);
     if k % 10 == 5 {
@@ -73,12 +73,12 @@ fn main() {
             cycle(fmu, k);
         }
     }
-    // A stale instance pointer is rejected unread.
+    // A stale instance pointer is rejected by its retired cell, which the FMU keeps: no invalid read.
     let api = api(PLANT);
     let i = Fmu::new(PLANT);
     let c = i.c;
     drop(i);
-    // SAFETY: the FMU must detect the freed instance without dereferencing it.
+    // SAFETY: the FMU must reject the freed instance (its cell says so) without an invalid read.
     assert_eq!(unsafe { (api.do_step)(c, 0.0, 1e-3, 0) }, ERROR);
     eprintln!("valgrind_cycles: {cycles} cycles of each FMU done");
 }

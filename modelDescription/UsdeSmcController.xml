@@ -2,8 +2,14 @@
 <fmiModelDescription fmiVersion="2.0" modelName="UsdeSmcController" guid="{c0f5e6a3-71d2-4b8e-9a4c-3e2d1f0b7a65}" description="USDE-based continuous sliding mode attitude controller with a double hyperbolic reaching law (eqs. 5, 9, 13, 18, 20)" author="the quadrotor-fmu contributors" version="0.1.0" copyright="Copyright (c) 2026 the quadrotor-fmu contributors" license="MIT OR Apache-2.0" generationTool="quadrotor-fmu 0.1.0 (Rust FMI 2.0 export runtime)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="UsdeSmcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
-    <Unit name="s">
-      <BaseUnit s="1"/>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
@@ -17,14 +23,8 @@
       <BaseUnit s="-2" rad="1"/>
       <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
     </Unit>
-    <Unit name="N.m">
-      <BaseUnit kg="1" m="2" s="-2"/>
-    </Unit>
-    <Unit name="kg.m2">
-      <BaseUnit kg="1" m="2"/>
-    </Unit>
-    <Unit name="1/s">
-      <BaseUnit s="-1"/>
+    <Unit name="s">
+      <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>

@@ -8,8 +8,8 @@ fresh instances, and splits the per-step time:
   2. raw        the same six C calls per step through the bare ctypes function pointers, with the
                 value-reference and value arrays preallocated once (the cheapest Python can do);
   3. python     the same Python work per step (command, wind, list building) with no FMU call at all;
-  4. null       six ctypes calls per step of a C function that does nothing (libc `memset(p, 0, 0)`),
-                i.e. the bare ctypes call cost.
+  4. null       the raw loop's six ctypes calls per step, same prototypes and arguments, of a C
+                function that does nothing (libc `labs`), i.e. the bare ctypes call cost.
 
   inside our FMUs   = raw - python - null     (C entry points, the runtime, the math)
   ctypes call cost  = null
@@ -160,22 +160,47 @@ def loop_python(n, h):
     return time.perf_counter() - t0
 
 
-def loop_null(n):
-    """CALLS_PER_STEP ctypes calls per step of a C function that does nothing."""
+def null_like(f):
+    """A no-op C function with the prototype (argtypes, restype) of the ctypes function `f`: libc's
+    `labs`, which reads its first integer argument and ignores the others (x86-64 and arm64 calling
+    conventions let a callee ignore trailing arguments)."""
     libc = ctypes.CDLL(ctypes.util.find_library("c"))
-    f = libc.memset
-    f.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_size_t]
-    f.restype = ctypes.c_void_p
-    buf = (ctypes.c_double * 6)()
+    address = ctypes.cast(libc.labs, ctypes.c_void_p).value
+    return ctypes.CFUNCTYPE(f.restype, *f.argtypes)(address)
+
+
+def loop_null(pair, n, h):
+    """The raw loop's six ctypes calls per step, with the same prototypes and the same arguments,
+    of a C function that does nothing: the ctypes call cost, argument conversion included. (Until
+    issue 16 this called `memset(p, 0, 0)` with three arguments, which left the conversion of four
+    arguments — arrays checked against POINTER types, floats converted to c_double — inside "our
+    FMUs"; that was 2-3 us of the 4.7 us measured there.)"""
+    plant, ctrl = pair.fresh()
+    pv, cv = pair.vr["plant"], pair.vr["ctrl"]
+    u6, u15, u3 = ctypes.c_uint * 6, ctypes.c_uint * 15, ctypes.c_uint * 3
+    plant_out = u6(*[pv[x] for x in STATE])
+    ctrl_in = u15(*[cv[x] for x in STATE + CMD])
+    ctrl_m = u3(*[cv[x] for x in ["M_x", "M_y", "M_z"]])
+    plant_in = u6(*[pv[x] for x in ["M_x", "M_y", "M_z", "D_x", "D_y", "D_z"]])
+    y = (ctypes.c_double * 6)()
+    u = (ctypes.c_double * 15)()
+    m = (ctypes.c_double * 3)()
+    md = (ctypes.c_double * 6)()
+    pc, cc = plant.component, ctrl.component
+    p_get, p_set, p_step = (null_like(f) for f in (plant.dll.fmi2GetReal, plant.dll.fmi2SetReal, plant.dll.fmi2DoStep))
+    c_get, c_set, c_step = (null_like(f) for f in (ctrl.dll.fmi2GetReal, ctrl.dll.fmi2SetReal, ctrl.dll.fmi2DoStep))
+    t = 0.0
     t0 = time.perf_counter()
     for _ in range(n):
-        f(buf, 0, 0)
-        f(buf, 0, 0)
-        f(buf, 0, 0)
-        f(buf, 0, 0)
-        f(buf, 0, 0)
-        f(buf, 0, 0)
-    return time.perf_counter() - t0
+        p_get(pc, plant_out, 6, y)
+        c_set(cc, ctrl_in, 15, u)
+        c_get(cc, ctrl_m, 3, m)
+        p_set(pc, plant_in, 6, md)
+        p_step(pc, t, h, 1)
+        c_step(cc, t, h, 1)
+    dt = time.perf_counter() - t0
+    close(plant, ctrl)
+    return dt
 
 
 def main():
@@ -196,7 +221,7 @@ def main():
             dt, final_raw = loop_raw(pair, n, args.step)
             res["raw"].append(dt)
             res["python"].append(loop_python(n, args.step))
-            res["null"].append(loop_null(n))
+            res["null"].append(loop_null(pair, n, args.step))
             if final_fmpy != final_raw:
                 sys.exit(f"fmpy and raw loops disagree: {final_fmpy} vs {final_raw}")
     us = {k: statistics.median(v) / n * 1e6 for k, v in res.items()}

@@ -1,9 +1,9 @@
 //! The FMU adapters driven through the `CoSimModel` trait (no FFI): start values from the tables,
 //! the canonical master step of design.md §3, and bit-for-bit agreement with the library closed loop.
 
+use quadrotor_fmu::fmi2::contract::{Access, CoSimModel, Environment};
 use quadrotor_fmu::fmi2::fmu_state::Snapshot;
 use quadrotor_fmu::fmi2::instance::{fresh_model, RuntimeState};
-use quadrotor_fmu::fmi2::model::{Access, CoSimModel, Environment};
 use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
 use quadrotor_fmu::model::closed_loop::{run, Scenario};
 use quadrotor_fmu::model::reference::command_at;
@@ -141,7 +141,7 @@ fn plant_reports_gimbal_lock_as_discard() {
     plant.exit_initialization(&Environment::default()).unwrap();
     let err = plant.do_step(0.0, 0.1).unwrap_err();
     assert!(
-        matches!(err, quadrotor_fmu::fmi2::model::ModelError::Discard(_)),
+        matches!(err, quadrotor_fmu::fmi2::contract::ModelError::Discard(_)),
         "{err:?}"
     );
     assert!(err.to_string().contains("gimbal lock"));

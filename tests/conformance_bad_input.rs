@@ -637,7 +637,7 @@ fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
             let s = i.state();
             let mut stale = s;
             i.free_state(s);
-            // SAFETY: the FMU must detect the stale pointer without dereferencing it.
+            // SAFETY: the FMU must reject the stale pointer: its cell (memory the FMU keeps) says it was freed.
             unsafe { (i.api.free_fmu_state)(i.c, &mut stale) }
         },
     );
@@ -678,7 +678,7 @@ fn null_and_foreign_components(c: &mut Catalogue, fmu: &'static str) {
     let stale = Fmu::new(fmu);
     let ptr = stale.c;
     drop(stale);
-    // SAFETY: the FMU must detect a freed instance without dereferencing it.
+    // SAFETY: the FMU must reject a freed instance: its cell (memory the FMU keeps) says it was freed.
     let s = unsafe { (api.do_step)(ptr, 0.0, 1e-3, 0) };
     assert_eq!(s, ERROR);
     // SAFETY: as above; a double free must be ignored.

@@ -213,7 +213,7 @@ fn crc32(bytes: &[fmi2Byte]) -> u32 {
 #[test]
 fn free_instance_frees_states_the_master_forgot() {
     // A master that frees the instance but not its FMU states: no leak (checked by valgrind in
-    // scripts/valgrind.sh), and the stale state pointer is then rejected, not read.
+    // scripts/valgrind.sh), and the stale state pointer is then rejected by its retired cell.
     for fmu in FMUS {
         let i = Fmu::new(fmu);
         i.init();
@@ -223,7 +223,7 @@ fn free_instance_frees_states_the_master_forgot() {
         assert_eq!(j.set_state(forgotten), ERROR);
         j.assert_error(&["already freed"]);
         let mut p = forgotten;
-        // SAFETY: the stale pointer must be detected without being dereferenced.
+        // SAFETY: the stale pointer must be rejected by its retired cell (memory the FMU keeps).
         assert_eq!(unsafe { (j.api.free_fmu_state)(j.c, &mut p) }, ERROR);
         let mut null_state: fmi2FMUstate = null_mut();
         // SAFETY: NULL state: a no-op.

@@ -12,11 +12,11 @@ use std::ptr::{null, null_mut};
 
 use serde::{Deserialize, Serialize};
 
-use quadrotor_fmu::fmi2::ffi::sys::*;
-use quadrotor_fmu::fmi2::model::{
+use quadrotor_fmu::fmi2::contract::{
     file_uri_path, Access, Causality, CoSimModel, Environment, Initial, ModelError, Restored, Start, Unit, Variability,
     Variable, Warnings, MAX_STRING_LEN,
 };
+use quadrotor_fmu::fmi2::ffi::sys::*;
 use quadrotor_fmu::fmi2::{model_description, validate_model, validate_variables};
 
 /// The master-side log capture of the conformance harness (the rest of it is unused here).
@@ -26,6 +26,23 @@ use common::{capture, errors_of, logs_of};
 // ---------------------------------------------------------------------------------------------
 // The toy model
 // ---------------------------------------------------------------------------------------------
+
+/// The toy's units, declared by the adapter (here: the test) as every adapter does.
+const S: Option<Unit> = Some(Unit {
+    name: "s",
+    base: &[("s", 1)],
+    display: None,
+});
+const RAD: Option<Unit> = Some(Unit {
+    name: "rad",
+    base: &[("rad", 1)],
+    display: Some(("deg", 57.29577951308232)),
+});
+const RAD_S: Option<Unit> = Some(Unit {
+    name: "rad/s",
+    base: &[("s", -1), ("rad", 1)],
+    display: Some(("deg/s", 57.29577951308232)),
+});
 
 /// Failure modes selected by the Integer parameter `mode`.
 const MODE_PANIC: i32 = 1;
@@ -113,7 +130,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
             Causality::Parameter,
             Variability::Fixed,
             Some(TAU0),
-            Some(Unit::S),
+            S,
             |m| m.tau,
             Some(|m, x| m.tau = x),
         )
@@ -124,7 +141,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         Causality::Parameter,
         Variability::Fixed,
         Some(Y00),
-        Some(Unit::Rad),
+        RAD,
         |m| m.y0,
         Some(|m, x| m.y0 = x),
     ),
@@ -147,7 +164,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
             Causality::Input,
             Variability::Continuous,
             Some(0.0),
-            Some(Unit::Rad),
+            RAD,
             |m| m.u,
             Some(|m, x| m.u = x),
         )
@@ -158,7 +175,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         Causality::Output,
         Variability::Continuous,
         None,
-        Some(Unit::Rad),
+        RAD,
         |m| m.y,
         None,
     ),
@@ -168,7 +185,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         Causality::Output,
         Variability::Continuous,
         None,
-        Some(Unit::RadPerS),
+        RAD_S,
         |m| m.z,
         None,
     ),
@@ -274,7 +291,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         Causality::Output,
         Variability::Discrete,
         None,
-        Some(Unit::S),
+        S,
         |m| m.t0,
         None,
     ),
@@ -485,6 +502,7 @@ fn instantiate_raw(
     let name = cstr(name);
     let guid = guid.map(cstr);
     let res = res.map(cstr);
+    // SAFETY: every string argument is NULL or a live NUL-terminated string, and `f` outlives the call.
     unsafe {
         fmi2Instantiate(
             name.as_ptr(),
@@ -536,6 +554,7 @@ impl Fmu {
 
     /// setup (t0 = 0, no stop time), enter and exit initialization.
     fn init(&self) -> fmi2Status {
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         unsafe {
             assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0), OK);
             assert_eq!(fmi2EnterInitializationMode(self.c), OK);
@@ -544,6 +563,7 @@ impl Fmu {
     }
 
     fn set_reals(&self, vr: &[u32], v: &[f64]) -> fmi2Status {
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         unsafe { fmi2SetReal(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) }
     }
 
@@ -552,11 +572,13 @@ impl Fmu {
     }
 
     fn set_int(&self, vr: u32, v: i32) -> fmi2Status {
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         unsafe { fmi2SetInteger(self.c, &vr, 1, &v) }
     }
 
     fn try_real(&self, vr: u32) -> (fmi2Status, f64) {
         let mut v = -12345.0;
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         let s = unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) };
         (s, v)
     }
@@ -569,42 +591,50 @@ impl Fmu {
 
     fn int(&self, vr: u32) -> i32 {
         let mut v = -1;
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         assert_eq!(unsafe { fmi2GetInteger(self.c, &vr, 1, &mut v) }, OK);
         v
     }
 
     fn boolean(&self, vr: u32) -> fmi2Boolean {
         let mut v = -1;
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         assert_eq!(unsafe { fmi2GetBoolean(self.c, &vr, 1, &mut v) }, OK);
         v
     }
 
     fn step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         unsafe { fmi2DoStep(self.c, t, h, 0) }
     }
 
     fn get_state(&self) -> fmi2FMUstate {
         let mut s: fmi2FMUstate = null_mut();
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         assert_eq!(unsafe { fmi2GetFMUstate(self.c, &mut s) }, OK);
         assert!(!s.is_null());
         s
     }
 
     fn free_state(&self, mut s: fmi2FMUstate) {
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         assert_eq!(unsafe { fmi2FreeFMUstate(self.c, &mut s) }, OK);
         assert!(s.is_null());
     }
 
     fn serialize(&self, s: fmi2FMUstate) -> Vec<fmi2Byte> {
         let mut size = 0;
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         assert_eq!(unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut size) }, OK);
         let mut buf = vec![0 as fmi2Byte; size];
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         assert_eq!(unsafe { fmi2SerializeFMUstate(self.c, s, buf.as_mut_ptr(), size) }, OK);
         buf
     }
 
     fn deserialize(&self, bytes: &[fmi2Byte]) -> (fmi2Status, fmi2FMUstate) {
         let mut s: fmi2FMUstate = null_mut();
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         let st = unsafe { fmi2DeSerializeFMUstate(self.c, bytes.as_ptr(), bytes.len(), &mut s) };
         (st, s)
     }
@@ -616,6 +646,7 @@ impl Fmu {
 
 impl Drop for Fmu {
     fn drop(&mut self) {
+        // SAFETY: a live instance of this test, not used after this call.
         unsafe { fmi2FreeInstance(self.c) }
     }
 }
@@ -631,7 +662,9 @@ fn lag(y0: f64, u: f64, tau: f64, t: f64) -> f64 {
 
 #[test]
 fn types_platform_and_version() {
+    // SAFETY: the function returns a static NUL-terminated string.
     let p = unsafe { std::ffi::CStr::from_ptr(fmi2GetTypesPlatform()) };
+    // SAFETY: the function returns a static NUL-terminated string.
     let v = unsafe { std::ffi::CStr::from_ptr(fmi2GetVersion()) };
     assert_eq!(p.to_str().ok(), Some("default"));
     assert_eq!(v.to_str().ok(), Some("2.0"));
@@ -644,6 +677,7 @@ fn instantiate_accepts_null_or_empty_resource_location() {
         let name = format!("res{i}");
         let c = instantiate_raw(&name, fmi2Type_fmi2CoSimulation, Some(GUID), res, Some(&f), false);
         assert!(!c.is_null(), "{res:?}: {:?}", logs_of(&name));
+        // SAFETY: a live instance of this test, not used after this call.
         unsafe { fmi2FreeInstance(c) };
     }
 }
@@ -690,6 +724,7 @@ fn instantiate_rejects_missing_callbacks_and_name() {
     assert!(instantiate_raw("nofree", ty, Some(GUID), None, Some(&f), false).is_null());
     assert_last_error("nofree", &["freeMemory"]);
     let f = callbacks();
+    // SAFETY: every string argument is NULL or a live NUL-terminated string, and `f` outlives the call.
     let c = unsafe { fmi2Instantiate(null(), ty, cstr(GUID).as_ptr(), null(), &f, 0, 0) };
     assert!(c.is_null());
     assert!(instantiate_raw("", ty, Some(GUID), None, Some(&f), false).is_null());
@@ -730,16 +765,19 @@ fn do_step_matches_closed_form() {
     assert_eq!(fmu.real(VR_Z), GAIN0 * 1.5);
     let mut last = 0.0;
     assert_eq!(
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         unsafe { fmi2GetRealStatus(fmu.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut last) },
         OK
     );
     assert!((last - t).abs() < 1e-12);
     let mut st = 99;
     assert_eq!(
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         unsafe { fmi2GetStatus(fmu.c, fmi2StatusKind_fmi2DoStepStatus, &mut st) },
         OK
     );
     assert_eq!(st, OK);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2Terminate(fmu.c) }, OK);
 }
 
@@ -748,17 +786,22 @@ fn wrong_call_order_is_an_error_and_changes_nothing() {
     let fmu = Fmu::new("order");
     assert_eq!(fmu.step(0.0, 0.1), ERROR);
     fmu.last_error(&["fmi2DoStep", "not allowed in state Instantiated", "StepComplete"]);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, ERROR);
     fmu.last_error(&["fmi2ExitInitializationMode", "Instantiated"]);
     let (s, _) = fmu.try_real(VR_Y);
     assert_eq!(s, ERROR);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2Terminate(fmu.c) }, ERROR);
     // The instance is still usable in the right order.
     assert_eq!(fmu.init(), OK);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0) }, ERROR);
     fmu.last_error(&["fmi2SetupExperiment", "StepComplete"]);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2EnterInitializationMode(fmu.c) }, ERROR);
     assert_eq!(fmu.step(0.0, 0.1), OK);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2Terminate(fmu.c) }, OK);
     assert_eq!(fmu.step(0.1, 0.1), ERROR);
     fmu.last_error(&["Terminated"]);
@@ -793,6 +836,7 @@ fn unknown_reference_wrong_type_and_outputs_are_rejected() {
     assert_eq!(fmu.set_real(VR_Y, 1.0), ERROR);
     fmu.last_error(&["'y'", "causality output", "cannot be set"]);
     let t = fmi2True as fmi2Boolean;
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetBoolean(fmu.c, &VR_SETTLED, 1, &t) }, ERROR);
     assert_eq!(fmu.init(), OK);
     let (s, v) = fmu.try_real(42);
@@ -804,9 +848,12 @@ fn unknown_reference_wrong_type_and_outputs_are_rejected() {
 fn fixed_parameters_only_before_init_tunable_and_inputs_after() {
     let fmu = Fmu::new("tunable");
     assert_eq!(fmu.set_int(VR_MODE, 0), OK);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0) }, OK);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2EnterInitializationMode(fmu.c) }, OK);
     assert_eq!(fmu.set_real(VR_TAU, 2.0), OK, "fixed parameter in initialization mode");
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, OK);
     assert_eq!(fmu.set_real(VR_TAU, 3.0), ERROR);
     fmu.last_error(&["'tau'", "variability fixed", "StepComplete"]);
@@ -834,6 +881,7 @@ fn step_size_communication_point_and_stop_time_are_checked() {
     assert_eq!(fmu.step(0.2 + 1e-6, 0.1), ERROR);
 
     let fmu = Fmu::new("stoptime");
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     unsafe {
         assert_eq!(fmi2SetupExperiment(fmu.c, 1, 1e-6, 0.0, 1, 0.25), OK);
         assert_eq!(fmi2EnterInitializationMode(fmu.c), OK);
@@ -844,6 +892,7 @@ fn step_size_communication_point_and_stop_time_are_checked() {
     fmu.last_error(&["stopTime = 0.25"]);
     assert_eq!(fmu.step(0.2, 0.05), OK);
     let bad = Fmu::new("badstop");
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetupExperiment(bad.c, 0, 0.0, 1.0, 1, 0.5) }, ERROR);
     bad.last_error(&["stopTime = 0.5", "startTime = 1"]);
 }
@@ -852,6 +901,7 @@ fn step_size_communication_point_and_stop_time_are_checked() {
 fn null_pointers_and_zero_lengths() {
     let fmu = Fmu::new("nulls");
     assert_eq!(fmu.init(), OK);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     unsafe {
         assert_eq!(fmi2GetReal(fmu.c, null(), 0, null_mut()), OK);
         assert_eq!(fmi2SetReal(fmu.c, null(), 0, null()), OK);
@@ -886,6 +936,7 @@ fn null_pointers_and_zero_lengths() {
 fn percent_in_messages_reaches_the_master_verbatim() {
     let fmu = Fmu::new("percent");
     let t = fmi2True as fmi2Boolean;
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetBoolean(fmu.c, &VR_WARN, 1, &t) }, OK);
     assert_eq!(fmu.init(), WARNING);
     let warnings: Vec<String> = logs_of("percent")
@@ -906,16 +957,19 @@ fn debug_logging_categories() {
     assert!(traced >= 4, "calls traced with loggingOn: {traced}");
     let off = [cstr("logCalls")];
     let ptrs: Vec<fmi2String> = off.iter().map(|c| c.as_ptr()).collect();
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetDebugLogging(fmu.c, 0, 1, ptrs.as_ptr()) }, OK);
     let before = infos("calls");
     assert_eq!(fmu.step(0.0, 0.1), OK);
     assert_eq!(infos("calls"), before, "logCalls off: no trace");
     let bad = [cstr("logAll"), cstr("logBogus")];
     let ptrs: Vec<fmi2String> = bad.iter().map(|c| c.as_ptr()).collect();
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetDebugLogging(fmu.c, 1, 2, ptrs.as_ptr()) }, ERROR);
     fmu.last_error(&["unknown log category \"logBogus\"", "logStatusError"]);
     assert_eq!(fmu.step(0.1, 0.1), OK);
     assert_eq!(infos("calls"), before, "a rejected call changed nothing");
+    // SAFETY: a live instance; with nCategories = 0 the NULL category list is not read.
     assert_eq!(unsafe { fmi2SetDebugLogging(fmu.c, 1, 0, null()) }, OK);
     assert_eq!(fmu.step(0.2, 0.1), OK);
     assert!(infos("calls") > before);
@@ -949,11 +1003,13 @@ fn fmu_state_round_trip_is_bit_identical() {
     let t0 = 7.0 * 0.03;
     let s = fmu.get_state();
     let first = trajectory(&fmu, t0, 0.03, 5);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, s) }, OK);
     let again = trajectory(&fmu, t0, 0.03, 5);
     assert_eq!(first, again);
     // Getting into an existing state overwrites it in place.
     let mut reuse = s;
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut reuse) }, OK);
     assert_eq!(reuse, s);
     fmu.free_state(s);
@@ -973,6 +1029,7 @@ fn serialized_state_round_trip_and_transfer_between_instances() {
     let (st, s2) = b.deserialize(&bytes);
     assert_eq!(st, OK);
     assert_eq!(
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         unsafe { fmi2SetFMUstate(b.c, s2) },
         OK,
         "restores into a fresh instance"
@@ -1008,6 +1065,7 @@ fn truncated_corrupted_and_foreign_blobs_are_rejected() {
     // Wrong buffer size for serialization.
     let mut small = vec![0 as fmi2Byte; bytes.len() - 1];
     assert_eq!(
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         unsafe { fmi2SerializeFMUstate(fmu.c, s, small.as_mut_ptr(), small.len()) },
         ERROR
     );
@@ -1016,6 +1074,7 @@ fn truncated_corrupted_and_foreign_blobs_are_rejected() {
     // A pointer that is not an FMU state.
     let mut not_a_state = [0u64; 8];
     assert_eq!(
+        // SAFETY: the FMU must reject this pointer without using it as an FMU state.
         unsafe { fmi2SetFMUstate(fmu.c, not_a_state.as_mut_ptr().cast()) },
         ERROR
     );
@@ -1044,6 +1103,7 @@ fn discard_then_restore_returns_to_step_complete() {
     // StepFailed: reads and status queries work, stepping does not.
     assert!(fmu.real(VR_Y).is_finite());
     let mut last = 0.0;
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     unsafe {
         assert_eq!(
             fmi2GetRealStatus(fmu.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut last),
@@ -1063,10 +1123,12 @@ fn discard_then_restore_returns_to_step_complete() {
     assert_eq!(fmu.step(0.5, 0.01), ERROR);
     fmu.last_error(&["StepFailed"]);
     // Restoring a state saved in StepComplete brings the instance back.
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, saved) }, OK);
     assert_eq!(fmu.step(0.4, 0.05), OK);
     assert_eq!(fmu.int(VR_STEPS), 5);
     fmu.free_state(saved);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2Terminate(fmu.c) }, OK);
 }
 
@@ -1080,6 +1142,7 @@ fn model_error_enters_error_state_and_reset_recovers() {
     assert_eq!(fmu.step(0.0, 0.1), ERROR);
     fmu.last_error(&["not allowed in state Error"]);
     assert!(fmu.real(VR_Y).is_finite(), "reads allowed for debugging");
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
     assert_eq!(fmu.init(), OK);
     assert_eq!(fmu.int(VR_MODE), 0, "reset restores start values");
@@ -1135,6 +1198,7 @@ fn panic_in_the_model_is_contained() {
     assert_eq!(fmu.step(0.0, 0.1), ERROR);
     fmu.last_error(&["panic", "toy panics at t = 0", "-> Error"]);
     assert_eq!(fmu.step(0.0, 0.1), ERROR);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
     assert_eq!(fmu.init(), OK);
     assert_eq!(fmu.step(0.0, 0.1), OK, "after reset mode is back to normal");
@@ -1149,6 +1213,7 @@ fn non_finite_output_after_a_step_is_a_model_error() {
     fmu.last_error(&["non-finite outputs", "'y' = NaN"]);
     let mut st = 0;
     assert_eq!(
+        // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
         unsafe { fmi2GetStatus(fmu.c, fmi2StatusKind_fmi2DoStepStatus, &mut st) },
         ERROR
     );
@@ -1176,6 +1241,7 @@ fn reset_restores_start_values_and_time() {
     assert_eq!(fmu.init(), OK);
     assert_eq!(fmu.set_reals(&[VR_U, VR_GAIN], &[4.0, 9.0]), OK);
     trajectory(&fmu, 0.0, 0.1, 3);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
     assert_eq!(fmu.step(0.3, 0.1), ERROR, "back in Instantiated");
     assert_eq!(fmu.init(), OK);
@@ -1191,6 +1257,7 @@ fn reset_restores_start_values_and_time() {
 fn strings_and_unsupported_functions_fail_with_a_reason() {
     let fmu = Fmu::new("unsupported");
     assert_eq!(fmu.init(), OK);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     unsafe {
         let mut out: fmi2String = null();
         assert_eq!(fmi2GetString(fmu.c, &99, 1, &mut out), ERROR);
@@ -1268,7 +1335,9 @@ fn string_variables_and_the_initialisation_environment() {
 
     let resources = "file:///tmp/toy%20resources/";
     let fmu = Fmu::with_resources("strings", resources);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetupExperiment(fmu.c, 0, 0.0, 2.5, 0, 0.0) }, OK);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2EnterInitializationMode(fmu.c) }, OK);
     assert_eq!(get(&fmu, &[VR_FILE]), (OK, vec![FILE0.to_owned()]), "start value");
     // All-or-nothing: an output, an unknown reference, invalid UTF-8 and an overlong value.
@@ -1288,6 +1357,7 @@ fn string_variables_and_the_initialisation_environment() {
     assert_eq!(get(&fmu, &[VR_FILE]).1, vec![FILE0.to_owned()], "nothing applied");
     // A fixed parameter, set during initialisation; the environment resolves it at its end.
     assert_eq!(set(&fmu, &[VR_FILE], &["wind/gust ü.csv".as_bytes()]), OK);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, OK);
     let (s, texts) = get(&fmu, &[VR_RESOLVED, VR_FILE]);
     assert_eq!(s, OK);
@@ -1350,6 +1420,7 @@ fn tunable_parameters_go_through_the_models_hook() {
     assert_eq!(fmu.step(0.0, 0.1), OK);
     // An input in the same call as a refused parameter is not applied either.
     let (vrs, values) = ([VR_U, VR_GAIN], [2.0, 99.0]);
+    // SAFETY: a live instance, and every pointer argument valid for the number of elements it announces.
     assert_eq!(unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 2, values.as_ptr()) }, ERROR);
     assert_eq!(fmu.real(VR_U), 1.0);
 }

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use quadrotor_fmu::fmi2::model::CoSimModel;
+use quadrotor_fmu::fmi2::contract::CoSimModel;
 use quadrotor_fmu::fmi2::model_description;
 use quadrotor_fmu::fmus::{AttitudeReference, QuadrotorAttitude, UsdeSmcController, WindDisturbance};
 

@@ -1,7 +1,7 @@
 //! `documentation/index.html` of an FMU, generated from its adapter's variable table.
 
+use quadrotor_fmu::fmi2::contract::{CoSimModel, Start};
 use quadrotor_fmu::fmi2::description::unit_label;
-use quadrotor_fmu::fmi2::model::{CoSimModel, Start};
 use quadrotor_fmu::fmi2::rules::{causality_name, type_name};
 
 fn escape(s: &str) -> String {

@@ -24,7 +24,7 @@ use platform::Platform;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use quadrotor_fmu::fmi2::model::CoSimModel;
+use quadrotor_fmu::fmi2::contract::CoSimModel;
 use quadrotor_fmu::fmus::{AttitudeReference, QuadrotorAttitude, UsdeSmcController, WindDisturbance};
 
 struct Options {

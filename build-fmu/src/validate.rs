@@ -6,7 +6,7 @@ use std::path::Path;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::traits::FmiImport;
-use quadrotor_fmu::fmi2::model::CoSimModel;
+use quadrotor_fmu::fmi2::contract::CoSimModel;
 
 pub fn validate<M: CoSimModel>(fmu: &Path) -> Result<(), String> {
     let what = |e: fmi::Error| format!("{}: {e}", fmu.display());

@@ -6,84 +6,21 @@
 //! copy it zips ([`model_description_at`]). Elements the strict `fmi-schema` parser rejects
 //! (`canHandleMultipleSetPerTimeInstant`, `<Annotations>`) are not written.
 
-use std::collections::BTreeSet;
+use std::collections::BTreeMap;
 
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
+use super::contract::{Access, Causality, CoSimModel, Initial, Start, Unit, Variable};
 use super::logger::declared_categories;
-use super::model::{Access, Causality, CoSimModel, Initial, Start, Unit, Variable};
 use super::rules::{causality_name, effective_initial, initial_name, variability_name};
 use super::validate::validate_model;
 
-/// Display conversion of a unit: `<DisplayUnit name factor>`.
-struct DisplayUnit {
-    name: &'static str,
-    factor: f64,
-}
-
-/// rad → deg.
-const DEG_PER_RAD: f64 = 57.29577951308232;
-
-/// The XML `<Unit>` of a [`Unit`]: name, SI base-unit exponents, optional display unit.
-struct UnitInfo {
-    name: &'static str,
-    base: &'static [(&'static str, i32)],
-    display: Option<DisplayUnit>,
-}
-
-fn unit_info(u: Unit) -> UnitInfo {
-    let deg = |name| {
-        Some(DisplayUnit {
-            name,
-            factor: DEG_PER_RAD,
-        })
-    };
-    match u {
-        Unit::S => UnitInfo {
-            name: "s",
-            base: &[("s", 1)],
-            display: None,
-        },
-        Unit::Rad => UnitInfo {
-            name: "rad",
-            base: &[("rad", 1)],
-            display: deg("deg"),
-        },
-        Unit::RadPerS => UnitInfo {
-            name: "rad/s",
-            base: &[("s", -1), ("rad", 1)],
-            display: deg("deg/s"),
-        },
-        Unit::RadPerS2 => UnitInfo {
-            name: "rad/s2",
-            base: &[("s", -2), ("rad", 1)],
-            display: deg("deg/s2"),
-        },
-        Unit::NewtonMetre => UnitInfo {
-            name: "N.m",
-            base: &[("kg", 1), ("m", 2), ("s", -2)],
-            display: None,
-        },
-        Unit::KgM2 => UnitInfo {
-            name: "kg.m2",
-            base: &[("kg", 1), ("m", 2)],
-            display: None,
-        },
-        Unit::PerS => UnitInfo {
-            name: "1/s",
-            base: &[("s", -1)],
-            display: None,
-        },
-    }
-}
-
 /// A human-readable label of a unit, e.g. "rad (display unit deg)", for generated documentation.
 pub fn unit_label(u: Unit) -> String {
-    let info = unit_info(u);
-    match info.display {
-        Some(d) => format!("{} (display unit {})", info.name, d.name),
-        None => info.name.to_owned(),
+    match u.display {
+        Some((display, _)) => format!("{} (display unit {display})", u.name),
+        None => u.name.to_owned(),
     }
 }
 
@@ -216,19 +153,19 @@ fn write_co_simulation<M: CoSimModel>(x: &mut Xml) {
 }
 
 fn write_unit_definitions<M>(x: &mut Xml, vars: &[Variable<M>]) {
-    let units: BTreeSet<Unit> = vars.iter().filter_map(|v| v.unit).collect();
+    // By name: the order does not depend on the table's (validation made same names alike).
+    let units: BTreeMap<&str, Unit> = vars.iter().filter_map(|v| v.unit).map(|u| (u.name, u)).collect();
     if units.is_empty() {
         return;
     }
     x.open("UnitDefinitions", &[]);
-    for u in units {
-        let info = unit_info(u);
-        x.open("Unit", &[("name", info.name)]);
-        let exps: Vec<(&str, String)> = info.base.iter().map(|(k, e)| (*k, e.to_string())).collect();
+    for u in units.into_values() {
+        x.open("Unit", &[("name", u.name)]);
+        let exps: Vec<(&str, String)> = u.base.iter().map(|(k, e)| (*k, e.to_string())).collect();
         let attrs: Vec<(&str, &str)> = exps.iter().map(|(k, e)| (*k, e.as_str())).collect();
         x.empty("BaseUnit", &attrs);
-        if let Some(d) = info.display {
-            x.empty("DisplayUnit", &[("name", d.name), ("factor", &real(d.factor))]);
+        if let Some((name, factor)) = u.display {
+            x.empty("DisplayUnit", &[("name", name), ("factor", &real(factor))]);
         }
         x.close("Unit");
     }
@@ -285,10 +222,9 @@ fn write_type_element<M>(x: &mut Xml, v: &Variable<M>) {
     let tag = match v.access {
         Access::Real { .. } => {
             if let Some(u) = v.unit {
-                let info = unit_info(u);
-                owned.push(("unit", info.name.to_owned()));
-                if let Some(d) = info.display {
-                    owned.push(("displayUnit", d.name.to_owned()));
+                owned.push(("unit", u.name.to_owned()));
+                if let Some((display, _)) = u.display {
+                    owned.push(("displayUnit", display.to_owned()));
                 }
             }
             if let Some(min) = v.min {

@@ -5,7 +5,7 @@
 /// Invoke it exactly once, at the root of a `cdylib` crate:
 ///
 /// ```ignore
-/// quadrotor_fmu::export_fmi2!(quadrotor_fmu::fmus::attitude::QuadrotorAttitude);
+/// quadrotor_fmu::export_fmi2!(quadrotor_fmu::fmus::QuadrotorAttitude);
 /// ```
 ///
 /// Each emitted `#[no_mangle] pub unsafe extern "C" fn fmi2…` only forwards to the generic

@@ -21,8 +21,8 @@
 
 use fmi_sys::fmi2::{fmi2Status_fmi2Error, fmi2Status_fmi2OK};
 
+use super::contract::{CoSimModel, Restored};
 use super::instance::{fnv1a, RuntimeState};
-use super::model::{CoSimModel, Restored};
 use super::state::Phase;
 use super::values::check_values;
 
@@ -36,10 +36,7 @@ pub const MAGIC: &[u8; 8] = b"RFMI2ST\0";
 pub const FORMAT_VERSION: u32 = 1;
 
 /// A saved FMU state: runtime bookkeeping plus a clone of the model.
-/// `#[repr(C)]` keeps the tag first so foreign pointers can be detected (best effort).
-#[repr(C)]
 pub struct Snapshot<M: CoSimModel> {
-    tag: u64,
     /// State machine, time, experiment at the moment of saving.
     pub rt: RuntimeState,
     /// The model value at the moment of saving.
@@ -47,26 +44,12 @@ pub struct Snapshot<M: CoSimModel> {
 }
 
 impl<M: CoSimModel> Snapshot<M> {
-    /// Identifies a live FMU state of model `M`.
+    /// The cookie of a live FMU state of model `M` (see [`super::handle`]).
     pub const TAG: u64 = fnv1a(M::GUID.as_bytes()) ^ 0x464d_5553_5441_5445; // "FMUSTATE"
 
     /// A snapshot of `rt` and `model`.
     pub fn new(rt: RuntimeState, model: M) -> Self {
-        Snapshot {
-            tag: Self::TAG,
-            rt,
-            model,
-        }
-    }
-
-    /// Whether the tag is intact.
-    pub fn tag_ok(&self) -> bool {
-        self.tag == Self::TAG
-    }
-
-    /// Clears the tag before freeing, so a double free is more likely detected.
-    pub fn invalidate(&mut self) {
-        self.tag = 0;
+        Snapshot { rt, model }
     }
 
     /// Encodes this snapshot in the versioned byte format.

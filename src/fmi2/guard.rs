@@ -1,12 +1,12 @@
-//! The wrapper every instance entry point runs through: null/tag check of the component, call trace,
+//! The wrapper every instance entry point runs through: cookie check of the component, call trace,
 //! state-machine check, panic containment, and mapping of failures to a logged message, a status and
 //! (for model failures) the `Error` state.
 
 use fmi_sys::fmi2::{fmi2Component, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error, fmi2Status_fmi2Fatal};
 
+use super::contract::CoSimModel;
+use super::handle;
 use super::instance::Instance;
-use super::live;
-use super::model::CoSimModel;
 use super::panic::contain;
 use super::state::{Func, Phase};
 
@@ -39,27 +39,16 @@ pub fn usage<T>(message: impl Into<String>) -> Result<T, Failure> {
     Err(Failure::Usage(message.into()))
 }
 
-/// The instance behind `c`, if `c` is a live `Instance<M>` handed out by `fmi2Instantiate`.
-///
-/// NULL, foreign, freed and double-freed pointers are rejected through the registry of live
-/// pointers *without* being dereferenced; the tag in the instance is a second check.
+/// The instance behind `c`, if `c` is a live `Instance<M>` handed out by `fmi2Instantiate`; NULL,
+/// stale and foreign pointers are rejected by the cookie of its cell ([`handle`]).
 ///
 /// # Safety
-/// Calls on one instance must not be concurrent (FMI 2.0 section 2.1.5).
-pub unsafe fn instance_ptr<M: CoSimModel>(c: fmi2Component) -> Option<*mut Instance<M>> {
-    if c.is_null() {
-        return None;
-    }
-    let p = c.cast::<Instance<M>>();
-    if !live::is_live(p, Instance::<M>::TAG) {
-        return None;
-    }
-    // SAFETY: `p` is registered as a live instance of `M`; `tag_ok` reads its first word.
-    if unsafe { (*p).tag_ok() } {
-        Some(p)
-    } else {
-        None
-    }
+/// `c` must be NULL or a pointer some FMU handed out; calls on one instance must not be concurrent
+/// (FMI 2.0 section 2.1.5).
+#[inline]
+pub unsafe fn instance<'a, M: CoSimModel>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
+    // SAFETY: forwarded contract.
+    unsafe { handle::get::<Instance<M>>(c, Instance::<M>::TAG) }
 }
 
 /// Runs `body` on the instance behind `c` for entry point `func`.
@@ -79,13 +68,10 @@ pub unsafe fn with_instance<M: CoSimModel>(
     body: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
-    let Some(ptr) = (unsafe { instance_ptr::<M>(c) }) else {
+    let Some(inst) = (unsafe { instance::<M>(c) }) else {
         return fmi2Status_fmi2Error;
     };
     let result = contain(|| {
-        // SAFETY: `ptr` is a live instance and the master does not call into one instance
-        // concurrently (spec 2.1.5: an instance is not thread-safe).
-        let inst = unsafe { &mut *ptr };
         inst.logger.call(|| format!("{}({})", func.name(), trace()));
         let phase = inst.rt.phase;
         if !func.is_allowed_in(phase) {
@@ -96,8 +82,6 @@ pub unsafe fn with_instance<M: CoSimModel>(
         }
         body(inst)
     });
-    // SAFETY: the closure above has returned or unwound; no other reference is alive.
-    let inst = unsafe { &mut *ptr };
     let name = func.name();
     match result {
         Ok(Ok(status)) => status,

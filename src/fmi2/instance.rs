@@ -1,15 +1,14 @@
 //! One FMU instance: the model value, the master's callbacks, and the runtime's bookkeeping.
 //!
-//! Everything an instance needs lives here (no global mutable state). `fmi2Instantiate` boxes an
-//! [`Instance`] and hands the raw pointer to the master as its `fmi2Component`.
+//! Everything an instance needs lives here. `fmi2Instantiate` puts an [`Instance`] into a
+//! [`super::handle::Cell`] and hands the cell's address to the master as its `fmi2Component`.
 
 use serde::{Deserialize, Serialize};
 
+use super::contract::{Access, CoSimModel, ModelError, Start};
 use super::logger::Logger;
-use super::model::{Access, Causality, CoSimModel, ModelError, Start, Variability};
-use super::reals::RealSlots;
 use super::state::Phase;
-use super::values::{non_finite_outputs, VarIndex};
+use super::values::{non_finite_outputs, Table};
 
 /// A 64-bit FNV-1a hash, used to tag instances and FMU states with the model's GUID.
 pub const fn fnv1a(bytes: &[u8]) -> u64 {
@@ -61,72 +60,37 @@ impl Default for RuntimeState {
     }
 }
 
-/// The getter of a Real variable.
-type RealGetter<M> = fn(&M) -> f64;
-
-/// A live FMU instance. `#[repr(C)]` so that the tag is the first word, which lets every entry point
-/// reject a pointer that is not an instance of this model (best effort, see [`Instance::TAG`]).
-#[repr(C)]
+/// A live FMU instance, handed to the master inside a [`super::handle::Cell`] whose cookie is
+/// [`Instance::TAG`].
 pub struct Instance<M: CoSimModel> {
-    tag: u64,
     /// The master's logger, environment, instance name and log category switches.
     pub logger: Logger,
     /// The model value (parameters, inputs, states, outputs).
     pub model: M,
     /// State machine, time, experiment.
     pub rt: RuntimeState,
-    /// Value reference lookup.
-    pub index: VarIndex,
-    /// The getters of the Real outputs, for the finiteness check after every update.
-    real_outputs: Box<[RealGetter<M>]>,
-    /// The hot path of `fmi2GetReal` / `fmi2SetReal`.
-    pub(crate) reals: RealSlots<M>,
-    /// Whether the table has tunable parameters (else no set after initialisation is tuning).
-    has_tunable: bool,
+    /// The value table of `M` (shared by all its instances).
+    pub table: &'static Table<M>,
     /// The texts the last `fmi2GetString` handed out (they must outlive the call).
     pub(crate) strings: Vec<std::ffi::CString>,
     /// `fmuResourceLocation` as given (NULL or empty → `None`).
     pub resource_location: Option<String>,
-    /// `visible` as given (this FMU has no GUI; recorded for completeness).
-    pub visible: bool,
 }
 
 impl<M: CoSimModel> Instance<M> {
-    /// Identifies a live instance of model `M`.
+    /// The cookie of a live instance of model `M`.
     pub const TAG: u64 = fnv1a(M::GUID.as_bytes()) ^ 0x4649_4e53_5441_4e43; // "FINSTANC"
 
     /// A new instance in state `Instantiated`, with the table's start values applied.
-    pub fn new(logger: Logger, resource_location: Option<String>, visible: bool) -> Self {
+    pub fn new(logger: Logger, table: &'static Table<M>, resource_location: Option<String>) -> Self {
         Instance {
-            tag: Self::TAG,
             logger,
             model: fresh_model::<M>(),
             rt: RuntimeState::new(),
-            index: VarIndex::build(M::variables()),
-            real_outputs: M::variables()
-                .iter()
-                .filter(|v| v.causality == Causality::Output)
-                .filter_map(|v| match v.access {
-                    Access::Real { get, .. } => Some(get),
-                    _ => None,
-                })
-                .collect(),
-            reals: RealSlots::build(M::variables()),
-            has_tunable: M::variables().iter().any(|v| v.variability == Variability::Tunable),
+            table,
             strings: Vec::new(),
             resource_location,
-            visible,
         }
-    }
-
-    /// Whether the tag is intact (the pointer really is a live instance of `M`).
-    pub fn tag_ok(&self) -> bool {
-        self.tag == Self::TAG
-    }
-
-    /// Clears the tag before the instance is freed, so a dangling pointer is more likely rejected.
-    pub fn invalidate(&mut self) {
-        self.tag = 0;
     }
 
     /// Back to `Instantiated` with start values (fmi2Reset). Logging settings are kept.
@@ -185,24 +149,26 @@ impl<M: CoSimModel> Instance<M> {
         }
     }
 
-    /// Runs `set` (which writes values and says whether a parameter was among them), then, if that
-    /// happened after initialisation, the model's [`CoSimModel::tuned`] hook. A refusal there puts
-    /// the model and the staleness flag back as they were and becomes the returned `Err`; warnings
-    /// are logged (`fmi2Warning` is then the status). `vrs` are the `ty` value references being
-    /// set: a backup is taken only if they include parameters and the model is running (then only
-    /// tunable parameters pass the checks); a model without tunable parameters pays one flag test.
+    /// Applies a set that passed its checks: `apply` writes the values, `parameter` (from the
+    /// check) says whether a parameter is among them. Setting values marks the outputs stale when
+    /// they may depend on them: parameters always, inputs only for a model with direct feedthrough.
+    /// Parameters set while the model runs (state `StepComplete`, where only tunable ones pass the
+    /// check) are tuning: the model's [`CoSimModel::tuned`] hook validates them, and a refusal puts
+    /// the model and the staleness flag back as they were (`Err`); warnings are logged under `func`
+    /// (`fmi2Warning` is then the status). Only tuning takes a backup of the model.
     pub fn set_values(
         &mut self,
         func: &str,
-        ty: super::values::VarType,
-        vrs: &[u32],
-        set: impl FnOnce(&mut Self) -> Result<bool, String>,
+        parameter: bool,
+        apply: impl FnOnce(&mut M),
     ) -> Result<fmi_sys::fmi2::fmi2Status, String> {
-        let tuning = self.has_tunable && self.rt.phase == Phase::StepComplete && self.any_parameter(ty, vrs);
+        let tuning = parameter && self.rt.phase == Phase::StepComplete;
         let backup = tuning.then(|| (self.model.clone(), self.rt.outputs_stale));
-        let parameter = set(self)?;
-        self.values_set(parameter);
-        let (Some((model, stale)), true) = (backup, parameter) else {
+        apply(&mut self.model);
+        if parameter || M::DIRECT_FEEDTHROUGH {
+            self.rt.outputs_stale = true;
+        }
+        let Some((model, stale)) = backup else {
             return Ok(fmi_sys::fmi2::fmi2Status_fmi2OK);
         };
         match self.model.tuned() {
@@ -221,27 +187,9 @@ impl<M: CoSimModel> Instance<M> {
         }
     }
 
-    /// Whether any of `vrs` names a `ty` parameter.
-    fn any_parameter(&self, ty: super::values::VarType, vrs: &[u32]) -> bool {
-        let vars = M::variables();
-        vrs.iter().any(|&vr| {
-            self.index
-                .find(ty, vr)
-                .is_some_and(|row| vars[row].causality == Causality::Parameter)
-        })
-    }
-
-    /// Setting values marks the outputs stale when they may depend on them: parameters always,
-    /// inputs only for a model with direct feedthrough.
-    pub fn values_set(&mut self, parameter: bool) {
-        if parameter || M::DIRECT_FEEDTHROUGH {
-            self.rt.outputs_stale = true;
-        }
-    }
-
     /// `Err` naming the Real outputs that are not finite.
     fn check_outputs(&self) -> Result<(), ModelError> {
-        if self.real_outputs.iter().all(|get| get(&self.model).is_finite()) {
+        if self.table.outputs_finite(&self.model) {
             return Ok(());
         }
         Err(ModelError::Error(format!(

@@ -160,11 +160,6 @@ impl Logger {
         }
     }
 
-    /// The instance name, as given to `fmi2Instantiate`.
-    pub fn instance_name(&self) -> String {
-        self.instance_name.to_string_lossy().into_owned()
-    }
-
     /// Whether a message of `category` would be delivered now.
     pub fn is_enabled(&self, category: Category) -> bool {
         !category.can_be_disabled() || self.enabled[category.index()]
@@ -236,7 +231,7 @@ mod tests {
         assert_eq!(escape_message("100% %s\0x").to_str().ok(), Some("100%% %%s\\0x"));
         // The instance name is not a format string: passed as it is.
         let l = Logger::new(None, std::ptr::null_mut(), "%s%s%n", false);
-        assert_eq!(l.instance_name(), "%s%s%n");
+        assert_eq!(l.instance_name.to_str().ok(), Some("%s%s%n"));
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! The FMI 2.0 rules about causality, variability and `initial` (spec section 2.2.7), as plain
-//! functions over the enums of [`super::model`]. Used by table validation, the XML generator and the
+//! functions over the enums of [`super::contract`]. Used by table validation, the XML generator and the
 //! setters.
 
-use super::model::{Access, Causality, Initial, Start, Variability, Variable};
+use super::contract::{Access, Causality, Initial, Start, Variability, Variable};
 
 /// The XML spelling of a causality.
 pub const fn causality_name(c: Causality) -> &'static str {

@@ -6,7 +6,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::model::{Access, CoSimModel, Start, Variable};
+use super::contract::{Access, CoSimModel, Start, Unit, Variable};
 use super::rules::{
     allowed_initials, causality_name, has_setter, initial_name, is_settable, requires_start, start_type_name,
     type_name, variability_name,
@@ -51,6 +51,7 @@ pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
     let mut errors = Vec::new();
     let mut names = HashSet::new();
     let mut refs: HashMap<(&str, u32), &str> = HashMap::new();
+    let mut units: HashMap<&str, Unit> = HashMap::new();
     for var in vars {
         let mut err = |msg: String| errors.push(format!("variable '{}': {msg}", var.name));
         if !is_structured_name(var.name) {
@@ -65,6 +66,11 @@ pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
                 "value reference {} is already used by {ty} variable '{other}'",
                 var.value_reference
             ));
+        }
+        if let Some(u) = var.unit {
+            if units.insert(u.name, u).is_some_and(|other| other != u) {
+                err(format!("unit '{}' is defined differently by another variable", u.name));
+            }
         }
         check_combination(var, &mut err);
         check_start(var, &mut err);

@@ -1,15 +1,26 @@
-//! Value references → table rows, and the rules for reading and writing values.
+//! The one place a value is checked and applied: the value table of a model type, built once from its
+//! (validated) variable table and shared by every instance ([`table`]).
 //!
-//! Writes are all-or-nothing: every (value reference, value) pair of one `fmi2Set*` call is
-//! validated first — known value reference of the right type, settable in the current state, value
-//! finite and within `[min, max]` — and only then applied.
+//! Every `fmi2Get*`/`fmi2Set*` resolves its value references through [`Table::find`] (a direct index
+//! for value references below [`DENSE_LIMIT`], a binary search above) and checks each value against
+//! the precomputed [`Slot`] of its variable: settable in the current state (one mask test), and for
+//! Reals finite and within `[min, max]` (two compares). Only when a call is rejected are the reasons
+//! worded, by the `#[cold]` functions at the end of this file.
+//!
+//! Writes are all-or-nothing: every (value reference, value) pair of one call is validated first and
+//! only then applied.
 
-use super::model::{Access, Causality, CoSimModel, Variability, Variable, MAX_STRING_LEN};
-use super::rules::{causality_name, type_name, variability_name};
+use std::any::{Any, TypeId};
+use std::fmt::{Debug, Display};
+use std::sync::Mutex;
+
+use super::contract::{Access, Causality, CoSimModel, Variability, Variable, MAX_STRING_LEN};
+use super::rules::{causality_name, has_setter, type_name, variability_name};
 use super::state::Phase;
+use super::validate::validate_model;
 
 /// The four FMI scalar types as they appear in the `fmi2Get*`/`fmi2Set*` names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum VarType {
     Real,
     Integer,
@@ -28,7 +39,8 @@ impl VarType {
         }
     }
 
-    fn of<M>(access: &Access<M>) -> VarType {
+    /// The type of a table row.
+    pub const fn of<M>(access: &Access<M>) -> VarType {
         match access {
             Access::Real { .. } => VarType::Real,
             Access::Integer { .. } => VarType::Integer,
@@ -38,107 +50,33 @@ impl VarType {
     }
 }
 
-/// (type, value reference) → row index lookup, built once per instance from the (validated) table.
-///
-/// Value references below [`DENSE_LIMIT`] are found by direct indexing (the hot path: every
-/// `fmi2Get*`/`fmi2Set*` resolves each of its value references); larger ones by binary search.
-pub struct VarIndex {
-    entries: Vec<(VarType, u32, usize)>,
-    /// `dense[type][vr]` = row + 1 (0: no such variable).
-    dense: [Vec<u32>; 4],
-}
-
-/// Value references up to this bound get a direct-indexed slot.
+/// Value references below this bound are found by direct indexing; larger ones by binary search.
 pub const DENSE_LIMIT: u32 = 4096;
 
-fn type_order(t: VarType) -> u8 {
-    t as u8
+/// What checking a set of one variable needs, precomputed from its row.
+#[derive(Debug, Clone, Copy)]
+pub struct Slot {
+    /// [`Phase::bit`]s of the states in which a master may set it (0: never).
+    pub settable: u16,
+    /// A parameter (setting it makes the outputs stale and, while running, is tuning).
+    pub parameter: bool,
+    /// Accepted Real values: `lo <= x <= hi`, the declared bounds or the finite doubles, so that NaN
+    /// and ±infinity fail the same two compares.
+    lo: f64,
+    hi: f64,
 }
 
-impl VarIndex {
-    /// Indexes a (validated) variable table.
-    pub fn build<M>(vars: &[Variable<M>]) -> VarIndex {
-        let mut entries: Vec<_> = vars
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (VarType::of(&v.access), v.value_reference, i))
-            .collect();
-        entries.sort_by_key(|(t, vr, _)| (type_order(*t), *vr));
-        let mut dense: [Vec<u32>; 4] = Default::default();
-        for &(t, vr, i) in &entries {
-            if vr < DENSE_LIMIT {
-                let slots = &mut dense[type_order(t) as usize];
-                if slots.len() <= vr as usize {
-                    slots.resize(vr as usize + 1, 0);
-                }
-                slots[vr as usize] = i as u32 + 1;
-            }
-        }
-        VarIndex { entries, dense }
-    }
-
-    /// The row of the `ty` variable with value reference `vr`.
-    #[inline]
-    pub fn find(&self, ty: VarType, vr: u32) -> Option<usize> {
-        if vr < DENSE_LIMIT {
-            return match self.dense[type_order(ty) as usize].get(vr as usize) {
-                Some(&slot) if slot > 0 => Some(slot as usize - 1),
-                _ => None,
-            };
-        }
-        self.entries
-            .binary_search_by_key(&(type_order(ty), vr), |(t, v, _)| (type_order(*t), *v))
-            .ok()
-            .map(|i| self.entries[i].2)
-    }
-
-    /// Whether every value reference in `vrs` names a `ty` variable.
-    #[inline]
-    pub fn all_known(&self, ty: VarType, vrs: &[u32]) -> bool {
-        vrs.iter().all(|&vr| self.find(ty, vr).is_some())
-    }
-
-    /// The rows of other types using `vr` (to explain a type mismatch).
-    fn others(&self, ty: VarType, vr: u32) -> impl Iterator<Item = usize> + '_ {
-        self.entries
-            .iter()
-            .filter(move |(t, v, _)| *t != ty && *v == vr)
-            .map(|(_, _, i)| *i)
-    }
-}
-
-/// Resolves `vr` as a `ty` variable, or explains why it is not one.
-#[inline]
-pub fn resolve<M: CoSimModel>(index: &VarIndex, ty: VarType, vr: u32) -> Result<&'static Variable<M>, String> {
-    match index.find(ty, vr) {
-        Some(i) => Ok(&M::variables()[i]),
-        None => Err(unresolved::<M>(index, ty, vr)),
-    }
-}
-
-/// Why `vr` is not a `ty` variable: unknown, or a variable of another type.
-#[cold]
-fn unresolved<M: CoSimModel>(index: &VarIndex, ty: VarType, vr: u32) -> String {
-    let vars = M::variables();
-    let others: Vec<String> = index
-        .others(ty, vr)
-        .map(|i| format!("{} variable '{}'", type_name(&vars[i].access), vars[i].name))
-        .collect();
-    let none = if ty == VarType::String && !vars.iter().any(|v| matches!(v.access, Access::String { .. })) {
-        " (this FMU has no String variables)"
-    } else {
-        ""
-    };
-    if others.is_empty() {
-        format!("unknown {} value reference {vr}{none}", ty.name())
-    } else {
-        format!(
-            "value reference {vr} is not {} {} variable: it is the {}{none}",
-            if ty == VarType::Integer { "an" } else { "a" },
-            ty.name(),
-            others.join(" and the ")
-        )
-    }
+/// The value table of one model type: its rows, their slots, and the value-reference index.
+pub struct Table<M: 'static> {
+    vars: &'static [Variable<M>],
+    /// One per row, in table order.
+    slots: Vec<Slot>,
+    /// `dense[type][vr]` = row + 1 (0: no such variable), for `vr < DENSE_LIMIT`.
+    dense: [Vec<u16>; 4],
+    /// (type, vr, row) of every row, sorted: large value references and error messages.
+    sorted: Vec<(VarType, u32, u16)>,
+    /// The getters of the Real outputs (checked for finiteness after every update).
+    real_outputs: Vec<fn(&M) -> f64>,
 }
 
 /// The states in which a master may set `var`, as a mask of [`Phase::bit`]s (spec 4.2.4 and the
@@ -146,7 +84,7 @@ fn unresolved<M: CoSimModel>(index: &VarIndex, ty: VarType, vr: u32) -> String {
 /// `fmi2ExitInitializationMode`; inputs and tunable parameters also in `StepComplete`.
 pub fn settable_phases<M>(var: &Variable<M>) -> u16 {
     let settable_kind = matches!(var.causality, Causality::Parameter | Causality::Input);
-    if !settable_kind || !super::rules::has_setter(&var.access) {
+    if !settable_kind || !has_setter(&var.access) {
         return 0;
     }
     let before_init = Phase::Instantiated.bit() | Phase::InitializationMode.bit();
@@ -157,103 +95,341 @@ pub fn settable_phases<M>(var: &Variable<M>) -> u16 {
     }
 }
 
-/// Whether `var` may be set in `phase` ([`settable_phases`]), with the reason when it may not.
-pub fn check_settable<M>(var: &Variable<M>, phase: Phase) -> Result<(), String> {
-    if settable_phases(var) & phase.bit() != 0 {
-        return Ok(());
+impl<M: 'static> Table<M> {
+    /// Indexes a (validated) variable table.
+    pub fn build(vars: &'static [Variable<M>]) -> Table<M> {
+        let slots = vars
+            .iter()
+            .map(|v| Slot {
+                settable: settable_phases(v),
+                parameter: v.causality == Causality::Parameter,
+                lo: v.min.unwrap_or(f64::MIN),
+                hi: v.max.unwrap_or(f64::MAX),
+            })
+            .collect();
+        let row = |i: usize| u16::try_from(i).expect("fewer than 65535 variables");
+        let mut sorted: Vec<_> = vars
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (VarType::of(&v.access), v.value_reference, row(i)))
+            .collect();
+        sorted.sort_unstable();
+        let mut dense: [Vec<u16>; 4] = Default::default();
+        for &(ty, vr, i) in sorted.iter().filter(|e| e.1 < DENSE_LIMIT) {
+            let index = &mut dense[ty as usize];
+            if index.len() <= vr as usize {
+                index.resize(vr as usize + 1, 0);
+            }
+            index[vr as usize] = i + 1;
+        }
+        let real_outputs = vars
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .filter_map(|v| match v.access {
+                Access::Real { get, .. } => Some(get),
+                _ => None,
+            })
+            .collect();
+        Table {
+            vars,
+            slots,
+            dense,
+            sorted,
+            real_outputs,
+        }
     }
-    let what = format!(
-        "variable '{}' (causality {}, variability {})",
-        var.name,
-        causality_name(var.causality),
-        variability_name(var.variability)
-    );
-    if settable_phases(var) == 0 {
-        Err(format!("{what} cannot be set by a master"))
-    } else {
-        Err(format!(
-            "{what} cannot be set in state {phase:?} (fixed parameters only before fmi2ExitInitializationMode)"
-        ))
+
+    /// The row of the `ty` variable with value reference `vr`.
+    #[inline]
+    pub fn find(&self, ty: VarType, vr: u32) -> Option<usize> {
+        if vr < DENSE_LIMIT {
+            return match self.dense[ty as usize].get(vr as usize) {
+                Some(&i) if i > 0 => Some(usize::from(i) - 1),
+                _ => None,
+            };
+        }
+        let k = self.sorted.binary_search_by_key(&(ty, vr), |&(t, v, _)| (t, v)).ok()?;
+        Some(usize::from(self.sorted[k].2))
+    }
+
+    /// The row `row` of the variable table.
+    pub fn var(&self, row: usize) -> &'static Variable<M> {
+        &self.vars[row]
+    }
+
+    /// Whether every Real output of `model` is finite.
+    #[inline]
+    pub fn outputs_finite(&self, model: &M) -> bool {
+        self.real_outputs.iter().all(|get| get(model).is_finite())
+    }
+
+    /// `Err` naming every value reference of `vrs` that is not a `ty` variable, and why. Nothing is
+    /// computed or written by it, so gets report bad value references before anything happens.
+    #[inline]
+    pub fn check_known(&self, ty: VarType, vrs: &[u32]) -> Result<(), String> {
+        if vrs.iter().all(|&vr| self.find(ty, vr).is_some()) {
+            return Ok(());
+        }
+        Err(self.unknown(ty, vrs))
+    }
+
+    /// Reads the values of `vrs` into `out`. Call [`Table::check_known`] first: unknown value
+    /// references are skipped here.
+    #[inline]
+    pub fn get<K: Kind>(&self, model: &M, vrs: &[u32], out: &mut [K::C]) {
+        for (slot, &vr) in out.iter_mut().zip(vrs) {
+            if let Some(row) = self.find(K::TYPE, vr) {
+                *slot = K::get(&self.vars[row].access, model);
+            }
+        }
+    }
+
+    /// Checks a set of `values` in `phase`: every value reference known, its variable settable now,
+    /// and the value accepted ([`Kind::check`]) — a few compares per value, nothing allocated.
+    /// `Ok` says whether a parameter is among them; `Err` names every offending pair. Sets are
+    /// all-or-nothing: a master's call applies ([`Table::apply`]) only what passed this check.
+    #[inline]
+    pub fn check<K: Kind>(&self, phase: Phase, vrs: &[u32], values: &[K::C]) -> Result<bool, String> {
+        let bit = phase.bit();
+        let mut parameter = false;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let Some(slot) = self.find(K::TYPE, vr).map(|row| &self.slots[row]) else {
+                return Err(self.rejected::<K>(phase, vrs, values));
+            };
+            if slot.settable & bit == 0 || K::check(slot, x).is_err() {
+                return Err(self.rejected::<K>(phase, vrs, values));
+            }
+            parameter |= slot.parameter;
+        }
+        Ok(parameter)
+    }
+
+    /// Writes `values`, which passed [`Table::check`], into `model`.
+    #[inline]
+    pub fn apply<K: Kind>(&self, model: &mut M, vrs: &[u32], values: &[K::C]) {
+        for (&vr, &x) in vrs.iter().zip(values) {
+            if let Some(row) = self.find(K::TYPE, vr) {
+                K::set(&self.vars[row].access, model, x);
+            }
+        }
+    }
+
+    /// Resolves `vr` as a `ty` variable settable in `phase`, or explains why it is not one
+    /// (the String setter's first check, per value).
+    pub fn settable(&self, ty: VarType, vr: u32, phase: Phase) -> Result<&'static Variable<M>, String> {
+        let row = self.find(ty, vr).ok_or_else(|| self.unresolved(ty, vr))?;
+        if self.slots[row].settable & phase.bit() != 0 {
+            return Ok(&self.vars[row]);
+        }
+        Err(self.not_settable(row, phase))
+    }
+
+    /// Why `vr` is not a `ty` variable: unknown, or a variable of another type.
+    #[cold]
+    fn unresolved(&self, ty: VarType, vr: u32) -> String {
+        let others: Vec<String> = self
+            .sorted
+            .iter()
+            .filter(|&&(t, v, _)| t != ty && v == vr)
+            .map(|&(_, _, row)| {
+                let var = &self.vars[usize::from(row)];
+                format!("{} variable '{}'", type_name(&var.access), var.name)
+            })
+            .collect();
+        let has_strings = self.sorted.iter().any(|e| e.0 == VarType::String);
+        let none = if ty == VarType::String && !has_strings {
+            " (this FMU has no String variables)"
+        } else {
+            ""
+        };
+        if others.is_empty() {
+            format!("unknown {} value reference {vr}{none}", ty.name())
+        } else {
+            format!(
+                "value reference {vr} is not {} {} variable: it is the {}{none}",
+                if ty == VarType::Integer { "an" } else { "a" },
+                ty.name(),
+                others.join(" and the ")
+            )
+        }
+    }
+
+    /// Why the variable of `row` cannot be set in `phase`.
+    #[cold]
+    fn not_settable(&self, row: usize, phase: Phase) -> String {
+        let var = &self.vars[row];
+        let what = format!(
+            "variable '{}' (causality {}, variability {})",
+            var.name,
+            causality_name(var.causality),
+            variability_name(var.variability)
+        );
+        if self.slots[row].settable == 0 {
+            format!("{what} cannot be set by a master")
+        } else {
+            format!("{what} cannot be set in state {phase:?} (fixed parameters only before fmi2ExitInitializationMode)")
+        }
+    }
+
+    /// The message of a get with unknown value references.
+    #[cold]
+    fn unknown(&self, ty: VarType, vrs: &[u32]) -> String {
+        let problems = vrs.iter().enumerate().filter(|&(_, &vr)| self.find(ty, vr).is_none());
+        let (_, text) = list_bounded(problems.map(|(k, &vr)| format!("vr[{k}] = {vr}: {}", self.unresolved(ty, vr))));
+        text
+    }
+
+    /// The message of a rejected set: the offending (value reference, value) pairs and why.
+    #[cold]
+    fn rejected<K: Kind>(&self, phase: Phase, vrs: &[u32], values: &[K::C]) -> String {
+        let (count, text) = list_bounded(vrs.iter().zip(values).enumerate().filter_map(|(k, (&vr, &x))| {
+            let why = match self.settable(K::TYPE, vr, phase) {
+                Err(e) => e,
+                Ok(var) => {
+                    let row = self.find(K::TYPE, vr).unwrap_or_default();
+                    K::check(&self.slots[row], x).err()?.message(var, x)
+                }
+            };
+            Some(format!("vr[{k}] = {vr}, value {x:?}: {why}"))
+        }));
+        format!("{count} of {} values rejected, none applied: {text}", vrs.len())
     }
 }
 
-/// Why a setter refused a value; turned into a message (naming the variable and the value) only
-/// when a call fails, so that accepting values allocates nothing.
+/// The value table of `M`, built and validated once per process (per shared library) and shared by
+/// all instances; `Err` lists the problems of an invalid table ([`validate_model`]).
+pub fn table<M: CoSimModel>() -> Result<&'static Table<M>, &'static [String]> {
+    type Built = &'static (dyn Any + Send + Sync);
+    static TABLES: Mutex<Vec<(TypeId, Built)>> = Mutex::new(Vec::new());
+    // A panic while holding the lock cannot leave the list inconsistent (one push).
+    let mut tables = TABLES.lock().unwrap_or_else(|e| e.into_inner());
+    let id = TypeId::of::<M>();
+    let built = match tables.iter().find(|(t, _)| *t == id) {
+        Some(&(_, built)) => built,
+        None => {
+            let built: Result<Table<M>, Vec<String>> = validate_model::<M>().map(|()| Table::build(M::variables()));
+            let built: Built = Box::leak(Box::new(built));
+            tables.push((id, built));
+            built
+        }
+    };
+    match built.downcast_ref::<Result<Table<M>, Vec<String>>>() {
+        Some(Ok(table)) => Ok(table),
+        Some(Err(errors)) => Err(errors),
+        None => unreachable!("the entry of a TypeId holds that type's table"),
+    }
+}
+
+/// One FMI value type as the value path sees it: the C type of its arrays, and how a value of it is
+/// read, checked and written through a row's accessor (whose type the index guarantees).
+pub trait Kind {
+    /// The element type of the C arrays (`fmi2Real`, `fmi2Integer`, `fmi2Boolean`).
+    type C: Copy + Debug + Display;
+    const TYPE: VarType;
+    fn get<M>(access: &Access<M>, model: &M) -> Self::C;
+    fn check(_slot: &Slot, _x: Self::C) -> Result<(), Rejection> {
+        Ok(())
+    }
+    fn set<M>(access: &Access<M>, model: &mut M, x: Self::C);
+}
+
+/// `fmi2Real`: finite and within the declared bounds.
+pub struct Real;
+/// `fmi2Integer`.
+pub struct Integer;
+/// `fmi2Boolean`: any non-zero value is true; gets write `fmi2True`/`fmi2False`.
+pub struct Boolean;
+
+impl Kind for Real {
+    type C = f64;
+    const TYPE: VarType = VarType::Real;
+    #[inline]
+    fn get<M>(access: &Access<M>, model: &M) -> f64 {
+        match access {
+            Access::Real { get, .. } => get(model),
+            _ => 0.0,
+        }
+    }
+    #[inline]
+    fn check(slot: &Slot, x: f64) -> Result<(), Rejection> {
+        if x >= slot.lo && x <= slot.hi {
+            Ok(())
+        } else {
+            Err(Rejection::of_real(slot, x))
+        }
+    }
+    #[inline]
+    fn set<M>(access: &Access<M>, model: &mut M, x: f64) {
+        if let Access::Real { set: Some(set), .. } = access {
+            set(model, x);
+        }
+    }
+}
+
+impl Kind for Integer {
+    type C = i32;
+    const TYPE: VarType = VarType::Integer;
+    fn get<M>(access: &Access<M>, model: &M) -> i32 {
+        match access {
+            Access::Integer { get, .. } => get(model),
+            _ => 0,
+        }
+    }
+    fn set<M>(access: &Access<M>, model: &mut M, x: i32) {
+        if let Access::Integer { set: Some(set), .. } = access {
+            set(model, x);
+        }
+    }
+}
+
+impl Kind for Boolean {
+    type C = i32;
+    const TYPE: VarType = VarType::Boolean;
+    fn get<M>(access: &Access<M>, model: &M) -> i32 {
+        match access {
+            Access::Boolean { get, .. } => i32::from(get(model)),
+            _ => 0,
+        }
+    }
+    fn set<M>(access: &Access<M>, model: &mut M, x: i32) {
+        if let Access::Boolean { set: Some(set), .. } = access {
+            set(model, x != 0);
+        }
+    }
+}
+
+/// Why a value was refused; turned into a message (naming the variable and the value) only when a
+/// call fails, so that accepting values allocates nothing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Rejection {
     NotFinite,
     BelowMin(f64),
     AboveMax(f64),
-    /// The accessor's type differs from the index (a runtime bug, never a master's).
-    WrongType,
 }
 
 impl Rejection {
+    /// Why `x` fails the bounds of `slot`.
+    #[cold]
+    fn of_real(slot: &Slot, x: f64) -> Rejection {
+        if !x.is_finite() {
+            Rejection::NotFinite
+        } else if x < slot.lo {
+            Rejection::BelowMin(slot.lo)
+        } else {
+            Rejection::AboveMax(slot.hi)
+        }
+    }
+
     /// The message for `var` set to `x`.
     #[cold]
-    pub fn message<M>(self, var: &Variable<M>, x: impl std::fmt::Display) -> String {
+    pub fn message<M>(self, var: &Variable<M>, x: impl Display) -> String {
         let name = var.name;
         match self {
             Rejection::NotFinite => format!("'{name}' = {x} rejected: value is not finite"),
             Rejection::BelowMin(min) => format!("'{name}' = {x} rejected: below min {min}"),
             Rejection::AboveMax(max) => format!("'{name}' = {x} rejected: above max {max}"),
-            Rejection::WrongType => "internal error: accessor type differs from the index".to_owned(),
         }
     }
-}
-
-/// Checks a Real value against finiteness and the variable's bounds.
-#[inline]
-pub fn check_real<M>(var: &Variable<M>, x: f64) -> Result<(), Rejection> {
-    if !x.is_finite() {
-        return Err(Rejection::NotFinite);
-    }
-    match (var.min, var.max) {
-        (Some(min), _) if x < min => Err(Rejection::BelowMin(min)),
-        (_, Some(max)) if x > max => Err(Rejection::AboveMax(max)),
-        _ => Ok(()),
-    }
-}
-
-/// A table setter with the value converted for it, or why the value is refused.
-pub type Checked<M, S> = Result<(fn(&mut M, S), S), Rejection>;
-
-/// Writes `values` into `model` atomically: every pair is checked — known value reference, settable
-/// in `phase`, and `setter` (which returns the table's setter and the converted value) — before any
-/// is applied. Errors name every offending pair. Returns whether a parameter was among the values.
-/// Allocates nothing unless a value is rejected.
-#[allow(clippy::too_many_arguments)]
-pub fn set_all<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
-    model: &mut M,
-    index: &VarIndex,
-    phase: Phase,
-    ty: VarType,
-    vrs: &[u32],
-    values: &[T],
-    setter: impl Fn(&'static Variable<M>, T) -> Checked<M, S>,
-) -> Result<bool, String> {
-    let vars = M::variables();
-    let accepted = |vr: u32, value: T| {
-        let row = index.find(ty, vr)?;
-        let var = &vars[row];
-        let ok = settable_phases(var) & phase.bit() != 0 && setter(var, value).is_ok();
-        ok.then_some(row)
-    };
-    if !vrs
-        .iter()
-        .zip(values)
-        .all(|(&vr, &value)| accepted(vr, value).is_some())
-    {
-        return Err(rejected(index, phase, ty, vrs, values, &setter));
-    }
-    let mut parameter = false;
-    for (&vr, &value) in vrs.iter().zip(values) {
-        let var = &vars[index.find(ty, vr).expect("checked above")];
-        let (set, converted) = setter(var, value).expect("checked above");
-        set(model, converted);
-        parameter |= var.causality == Causality::Parameter;
-    }
-    Ok(parameter)
 }
 
 /// At most this many problems are spelled out in one message; the rest are counted, so that a call
@@ -291,7 +467,13 @@ pub fn check_values<M: CoSimModel>(model: &M, outputs: bool) -> Result<(), Strin
             .filter_map(|var| match var.access {
                 Access::Real { get, .. } => {
                     let x = get(model);
-                    check_real(var, x).err().map(|r| r.message(var, x))
+                    let slot = Slot {
+                        settable: 0,
+                        parameter: false,
+                        lo: var.min.unwrap_or(f64::MIN),
+                        hi: var.max.unwrap_or(f64::MAX),
+                    };
+                    Real::check(&slot, x).err().map(|r| r.message(var, x))
                 }
                 Access::String { get, .. } => {
                     let n = get(model).len();
@@ -305,61 +487,6 @@ pub fn check_values<M: CoSimModel>(model: &M, outputs: bool) -> Result<(), Strin
     } else {
         Err(text)
     }
-}
-
-/// The message of a rejected `fmi2Set*`: the offending (value reference, value) pairs and why.
-#[cold]
-fn rejected<M: CoSimModel, T: Copy + std::fmt::Debug + std::fmt::Display, S>(
-    index: &VarIndex,
-    phase: Phase,
-    ty: VarType,
-    vrs: &[u32],
-    values: &[T],
-    setter: &impl Fn(&'static Variable<M>, T) -> Checked<M, S>,
-) -> String {
-    let (count, text) = list_bounded(vrs.iter().zip(values).enumerate().filter_map(|(k, (&vr, &value))| {
-        let checked = resolve::<M>(index, ty, vr).and_then(|var| {
-            check_settable(var, phase)?;
-            setter(var, value).map(|_| ()).map_err(|r| r.message(var, value))
-        });
-        checked.err().map(|e| format!("vr[{k}] = {vr}, value {value:?}: {e}"))
-    }));
-    format!("{count} of {} values rejected, none applied: {text}", vrs.len())
-}
-
-/// `Err` naming every value reference of `vrs` that is not a `ty` variable, and why.
-#[inline]
-pub fn check_known<M: CoSimModel>(index: &VarIndex, ty: VarType, vrs: &[u32]) -> Result<(), String> {
-    if index.all_known(ty, vrs) {
-        return Ok(());
-    }
-    let (_, text) = list_bounded(vrs.iter().enumerate().filter_map(|(k, &vr)| {
-        resolve::<M>(index, ty, vr)
-            .err()
-            .map(|e| format!("vr[{k}] = {vr}: {e}"))
-    }));
-    Err(text)
-}
-
-/// Reads the `ty` values of `vrs` into `out`. Call [`check_known`] first (before computing anything):
-/// then this cannot fail, and `out` is written only when every value reference is known.
-pub fn get_all<M: CoSimModel, T>(
-    model: &M,
-    index: &VarIndex,
-    ty: VarType,
-    vrs: &[u32],
-    out: &mut [T],
-    getter: impl Fn(&'static Variable<M>, &M) -> Option<T>,
-) -> Result<(), String> {
-    let vars = M::variables();
-    for (slot, &vr) in out.iter_mut().zip(vrs) {
-        let var = &vars[index
-            .find(ty, vr)
-            .ok_or_else(|| format!("unknown {} value reference {vr}", ty.name()))?];
-        // The index is built from the accessors' types, so the getter always matches.
-        *slot = getter(var, model).ok_or_else(|| format!("'{}': internal type mismatch", var.name))?;
-    }
-    Ok(())
 }
 
 /// The Real outputs of `model` that are not finite, as "name = value" strings (for the message).
@@ -379,39 +506,110 @@ pub fn non_finite_outputs<M: CoSimModel>(model: &M) -> Vec<String> {
 }
 
 #[cfg(test)]
-mod index_tests {
+mod tests {
     use super::*;
-    use crate::fmi2::model::{Initial, Start};
+    use crate::fmi2::contract::{Initial, Start};
 
-    fn real(name: &'static str, vr: u32) -> Variable<f64> {
+    type Three = [f64; 3];
+
+    const fn real(name: &'static str, vr: u32, causality: Causality, variability: Variability) -> Variable<Three> {
         Variable {
             name,
             value_reference: vr,
             description: "",
-            causality: Causality::Output,
-            variability: Variability::Continuous,
-            initial: Some(Initial::Calculated),
+            causality,
+            variability,
+            initial: None,
             start: None::<Start>,
             unit: None,
             min: None,
             max: None,
-            access: Access::Real { get: |m| *m, set: None },
+            access: Access::Real {
+                get: |m| m[0],
+                set: None,
+            },
         }
     }
 
+    static VARS: [Variable<Three>; 5] = [
+        Variable {
+            access: Access::Real {
+                get: |m| m[0],
+                set: Some(|m, x| m[0] = x),
+            },
+            ..real("u", 0, Causality::Input, Variability::Continuous)
+        },
+        Variable {
+            min: Some(0.0),
+            max: Some(2.0),
+            access: Access::Real {
+                get: |m| m[1],
+                set: Some(|m, x| m[1] = x),
+            },
+            ..real("fixed", 1, Causality::Parameter, Variability::Fixed)
+        },
+        Variable {
+            access: Access::Real {
+                get: |m| m[2],
+                set: Some(|m, x| m[2] = x),
+            },
+            ..real("tunable", 7, Causality::Parameter, Variability::Tunable)
+        },
+        Variable {
+            initial: Some(Initial::Calculated),
+            ..real("y", 3, Causality::Output, Variability::Continuous)
+        },
+        Variable {
+            initial: Some(Initial::Calculated),
+            access: Access::Integer { get: |_| 0, set: None },
+            ..real("far", DENSE_LIMIT + 5, Causality::Output, Variability::Discrete)
+        },
+    ];
+
     #[test]
     fn dense_and_sparse_value_references_resolve_to_their_rows() {
-        let mut int = real("n", 3);
-        int.access = Access::Integer { get: |_| 0, set: None };
-        let vars = [real("a", 0), real("b", 7), real("far", DENSE_LIMIT + 5), int];
-        let index = VarIndex::build(&vars);
-        assert_eq!(index.find(VarType::Real, 0), Some(0));
-        assert_eq!(index.find(VarType::Real, 7), Some(1));
-        assert_eq!(index.find(VarType::Real, DENSE_LIMIT + 5), Some(2));
-        assert_eq!(index.find(VarType::Integer, 3), Some(3));
-        assert_eq!(index.find(VarType::Real, 3), None, "same vr, other type");
-        assert_eq!(index.find(VarType::Real, 1), None);
-        assert_eq!(index.find(VarType::Real, 9999), None);
-        assert_eq!(index.find(VarType::Boolean, 0), None);
+        let t = Table::build(&VARS);
+        assert_eq!(t.find(VarType::Real, 0), Some(0));
+        assert_eq!(t.find(VarType::Real, 7), Some(2));
+        assert_eq!(t.find(VarType::Integer, DENSE_LIMIT + 5), Some(4));
+        assert_eq!(t.find(VarType::Real, DENSE_LIMIT + 5), None, "same vr, other type");
+        assert_eq!(t.find(VarType::Real, 2), None);
+        assert_eq!(t.find(VarType::Real, 9999), None);
+        assert_eq!(t.find(VarType::Boolean, 0), None);
+    }
+
+    #[test]
+    fn sets_are_checked_all_or_nothing_and_report_parameters() {
+        let t = Table::build(&VARS);
+        let mut m = [0.0; 3];
+        let mut set = |phase, vrs: &[u32], values: &[f64]| {
+            let parameter = t.check::<Real>(phase, vrs, values)?;
+            t.apply::<Real>(&mut m, vrs, values);
+            Ok::<bool, String>(parameter)
+        };
+        assert_eq!(set(Phase::StepComplete, &[0, 7], &[4.0, 5.0]), Ok(true));
+        assert_eq!(set(Phase::StepComplete, &[0], &[6.0]), Ok(false));
+        let err = set(Phase::StepComplete, &[0, 1], &[1.0, 1.0]).unwrap_err();
+        assert!(err.contains("cannot be set in state StepComplete"), "{err}");
+        for (x, why) in [(2.5, "above max 2"), (-1.0, "below min 0"), (f64::NAN, "not finite")] {
+            let err = set(Phase::Instantiated, &[0, 1], &[1.0, x]).unwrap_err();
+            assert!(err.starts_with("1 of 2 values rejected") && err.contains(why), "{err}");
+        }
+        let err = set(Phase::Instantiated, &[3, 2], &[1.0, 1.0]).unwrap_err();
+        assert!(
+            err.contains("'y'") && err.contains("cannot be set by a master"),
+            "{err}"
+        );
+        assert!(err.contains("unknown Real value reference 2"), "{err}");
+        assert_eq!(m, [6.0, 0.0, 5.0], "refused sets changed nothing");
+        let mut out = [0.0; 2];
+        assert!(t.check_known(VarType::Real, &[7, 0]).is_ok());
+        t.get::<Real>(&m, &[7, 0], &mut out);
+        assert_eq!(out, [5.0, 6.0]);
+        let err = t.check_known(VarType::Real, &[0, DENSE_LIMIT + 5]).unwrap_err();
+        assert!(
+            err.contains("is not a Real variable: it is the Integer variable 'far'"),
+            "{err}"
+        );
     }
 }

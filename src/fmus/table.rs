@@ -3,7 +3,7 @@
 //! [`variables!`], which writes a table once per variable group (per-axis rows expanded, start
 //! values from the model's defaults).
 
-use crate::fmi2::model::{Access, Causality, Initial, Start, Unit, Variability, Variable};
+use crate::fmi2::contract::{Access, Causality, Initial, Start, Unit, Variability, Variable};
 
 /// The one place a row is assembled; the public constructors fix its FMI triple.
 #[allow(clippy::too_many_arguments)]
@@ -64,14 +64,26 @@ pub const fn bounded<M>(mut v: Variable<M>, (min, max): (Option<f64>, Option<f64
     v
 }
 
-/// Units of the adapters' Real variables.
-pub const RAD: Option<Unit> = Some(Unit::Rad);
-pub const RAD_S: Option<Unit> = Some(Unit::RadPerS);
-pub const RAD_S2: Option<Unit> = Some(Unit::RadPerS2);
-pub const NM: Option<Unit> = Some(Unit::NewtonMetre);
-pub const KGM2: Option<Unit> = Some(Unit::KgM2);
-pub const PER_S: Option<Unit> = Some(Unit::PerS);
-pub const S: Option<Unit> = Some(Unit::S);
+/// rad → deg, the display factor of the angle units.
+const DEG_PER_RAD: f64 = 57.29577951308232;
+
+/// A unit with its SI base-unit exponents and display unit.
+const fn unit(
+    name: &'static str,
+    base: &'static [(&'static str, i32)],
+    display: Option<(&'static str, f64)>,
+) -> Option<Unit> {
+    Some(Unit { name, base, display })
+}
+
+/// Units of the adapters' Real variables (SI; angles in rad with display unit deg).
+pub const RAD: Option<Unit> = unit("rad", &[("rad", 1)], Some(("deg", DEG_PER_RAD)));
+pub const RAD_S: Option<Unit> = unit("rad/s", &[("s", -1), ("rad", 1)], Some(("deg/s", DEG_PER_RAD)));
+pub const RAD_S2: Option<Unit> = unit("rad/s2", &[("s", -2), ("rad", 1)], Some(("deg/s2", DEG_PER_RAD)));
+pub const NM: Option<Unit> = unit("N.m", &[("kg", 1), ("m", 2), ("s", -2)], None);
+pub const KGM2: Option<Unit> = unit("kg.m2", &[("kg", 1), ("m", 2)], None);
+pub const PER_S: Option<Unit> = unit("1/s", &[("s", -1)], None);
+pub const S: Option<Unit> = unit("s", &[("s", 1)], None);
 /// No declared range (min, max).
 pub const UNBOUNDED: (Option<f64>, Option<f64>) = (None, None);
 /// Positive: min = 0 (a declared and enforced range).
@@ -119,8 +131,8 @@ macro_rules! variables {
         $(, $($rest:tt)*)?) => {
         variables!(@rows [$($done,)*
             $crate::fmus::table::row($name, $vr, $desc, $crate::fmus::table::PARAMETER,
-                Some($crate::fmi2::model::Start::Integer($start)), None,
-                $crate::fmi2::model::Access::Integer { get: |m| m.$($f).+, set: Some(|m, v| m.$($f).+ = v) }),
+                Some($crate::fmi2::contract::Start::Integer($start)), None,
+                $crate::fmi2::contract::Access::Integer { get: |m| m.$($f).+, set: Some(|m, v| m.$($f).+ = v) }),
         ] $($($rest)*)?)
     };
     (@rows [$($done:expr,)*] $row:expr $(, $($rest:tt)*)?) => {
@@ -130,8 +142,8 @@ macro_rules! variables {
     (@settable parameter, $($args:tt)*) => { variables!(@real $crate::fmus::table::PARAMETER, $($args)*) };
     (@real $triple:expr, $name:expr, $vr:expr, $start:expr, $unit:expr, $bounds:expr, $desc:expr, $get:expr, $set:expr) => {
         $crate::fmus::table::bounded(
-            $crate::fmus::table::row($name, $vr, $desc, $triple, Some($crate::fmi2::model::Start::Real($start)), $unit,
-                $crate::fmi2::model::Access::Real { get: $get, set: Some($set) }),
+            $crate::fmus::table::row($name, $vr, $desc, $triple, Some($crate::fmi2::contract::Start::Real($start)), $unit,
+                $crate::fmi2::contract::Access::Real { get: $get, set: Some($set) }),
             $bounds,
         )
     };
@@ -147,7 +159,7 @@ macro_rules! identity {
         const DESCRIPTION: &'static str = $description;
         const DIRECT_FEEDTHROUGH: bool = $ft;
 
-        fn variables() -> &'static [$crate::fmi2::model::Variable<Self>] {
+        fn variables() -> &'static [$crate::fmi2::contract::Variable<Self>] {
             &$table
         }
     };

@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::table::{identity, row, variables, KGM2, NM, PARAMETER, PER_S, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
-use crate::fmi2::model::{Access, CoSimModel, Environment, ModelError, Restored, Start, Variable, Warnings};
+use crate::fmi2::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Variable, Warnings};
 use crate::model::controller::{Controller, ControllerKind};
 use crate::model::defaults;
 use crate::model::kinematics::wrap_angle;

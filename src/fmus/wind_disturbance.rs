@@ -16,7 +16,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::table::{identity, row, variables, NM, PARAMETER, POSITIVE, RAD, RAD_S, S, UNBOUNDED};
-use crate::fmi2::model::{Access, CoSimModel, Environment, ModelError, Restored, Start, Variable, Warnings};
+use crate::fmi2::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Variable, Warnings};
 use crate::model::defaults;
 use crate::model::reference::Sinusoids;
 use crate::model::time_table::TimeTable;

@@ -7,9 +7,9 @@
 
 use ciborium::Value;
 use fmi_sys::fmi2::fmi2Byte;
+use quadrotor_fmu::fmi2::contract::CoSimModel;
 use quadrotor_fmu::fmi2::fmu_state::Snapshot;
 use quadrotor_fmu::fmi2::instance::RuntimeState;
-use quadrotor_fmu::fmi2::model::CoSimModel;
 use quadrotor_fmu::fmus::{AttitudeReference, QuadrotorAttitude, UsdeSmcController, WindDisturbance};
 
 use super::{CONTROLLER, PLANT, REFERENCE, WIND};

@@ -9,8 +9,9 @@ use fmi_sys::fmi2::{
     fmi2Status_fmi2Warning, fmi2String, fmi2ValueReference,
 };
 
+use super::super::contract::{CoSimModel, ModelError};
 use super::super::guard::{out, usage, with_instance, Failure};
-use super::super::model::{CoSimModel, ModelError};
+use super::super::instance::Instance;
 use super::super::state::{Func, Phase};
 
 /// Relative tolerance for matching `currentCommunicationPoint` with the FMU's time, and a step's end
@@ -44,7 +45,80 @@ pub unsafe fn do_step<M: CoSimModel>(
     no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
     let (t, h) = (current_communication_point, communication_step_size);
-    // SAFETY: forwarded contract.
+    let body = |inst: &mut Instance<M>| {
+        if !(h.is_finite() && h > 0.0) {
+            return usage(format!("communicationStepSize = {h} must be finite and > 0"));
+        }
+        let now = inst.rt.time;
+        if !t.is_finite() || (t - now).abs() > tolerance(now) {
+            return usage(format!(
+                "currentCommunicationPoint = {t} does not match the FMU's time {now} (difference {:e}, tolerance {:e})",
+                t - now,
+                tolerance(now)
+            ));
+        }
+        if !(t + h).is_finite() {
+            return usage(format!(
+                "step from {t} with h = {h} ends at {}, which is not a finite time",
+                t + h
+            ));
+        }
+        if let Some(stop) = inst.rt.stop_time {
+            if t + h > stop + tolerance(stop) {
+                return usage(format!(
+                    "step from {t} with h = {h} ends at {} after stopTime = {stop}",
+                    t + h
+                ));
+            }
+        }
+        let warnings = inst
+            .model
+            .check_step(t, h)
+            .map_err(|e| Failure::Usage(format!("step from {t} with h = {h} refused: {e}")))?;
+        // Outputs stale since the last set are computed first: the step uses them (e.g. a
+        // controller's torque), `CoSimModel::do_step` may rely on them being current, and
+        // their failure is reported here.
+        let result = inst
+            .refresh_outputs()
+            .map_err(|e| ("computing the outputs before the step", e))
+            .and_then(|()| inst.model.do_step(t, h).map_err(|e| ("the step", e)))
+            .and_then(|()| {
+                inst.outputs_after_step(t + h)
+                    .map_err(|e| ("checking the outputs after the step", e))
+            });
+        match result {
+            Ok(()) => {
+                inst.rt.time = t + h;
+                for w in &warnings {
+                    inst.logger
+                        .warning(&format!("fmi2DoStep: step from {t} with h = {h}: {w}"));
+                }
+                let status = if warnings.is_empty() {
+                    fmi2Status_fmi2OK
+                } else {
+                    fmi2Status_fmi2Warning
+                };
+                inst.rt.last_step_status = status;
+                Ok(status)
+            }
+            Err((what, ModelError::Discard(m))) => {
+                inst.rt.phase = Phase::StepFailed;
+                inst.rt.last_step_status = fmi2Status_fmi2Discard;
+                inst.rt.outputs_stale = true;
+                inst.logger.discard(&format!(
+                            "fmi2DoStep: step from {t} with h = {h} discarded in {what}: {m} [state StepComplete -> StepFailed; last successful time {now}; restore an FMU state with fmi2SetFMUstate, or fmi2Terminate/fmi2Reset]"
+                        ));
+                Ok(fmi2Status_fmi2Discard)
+            }
+            Err((what, ModelError::Error(m))) => {
+                inst.rt.last_step_status = fmi2Status_fmi2Error;
+                Err(Failure::Model(format!(
+                    "step from {t} with h = {h} failed in {what}: {m}"
+                )))
+            }
+        }
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
     unsafe {
         with_instance::<M>(
             c,
@@ -52,79 +126,7 @@ pub unsafe fn do_step<M: CoSimModel>(
             || {
                 format!("currentCommunicationPoint={t}, communicationStepSize={h}, noSetFMUStatePriorToCurrentPoint={no_set_fmu_state_prior_to_current_point}")
             },
-            |inst| {
-                if !(h.is_finite() && h > 0.0) {
-                    return usage(format!("communicationStepSize = {h} must be finite and > 0"));
-                }
-                let now = inst.rt.time;
-                if !t.is_finite() || (t - now).abs() > tolerance(now) {
-                    return usage(format!(
-                        "currentCommunicationPoint = {t} does not match the FMU's time {now} (difference {:e}, tolerance {:e})",
-                        t - now,
-                        tolerance(now)
-                    ));
-                }
-                if !(t + h).is_finite() {
-                    return usage(format!(
-                        "step from {t} with h = {h} ends at {}, which is not a finite time",
-                        t + h
-                    ));
-                }
-                if let Some(stop) = inst.rt.stop_time {
-                    if t + h > stop + tolerance(stop) {
-                        return usage(format!(
-                            "step from {t} with h = {h} ends at {} after stopTime = {stop}",
-                            t + h
-                        ));
-                    }
-                }
-                let warnings = inst
-                    .model
-                    .check_step(t, h)
-                    .map_err(|e| Failure::Usage(format!("step from {t} with h = {h} refused: {e}")))?;
-                // Outputs stale since the last set are computed first: the step uses them (e.g. a
-                // controller's torque), `CoSimModel::do_step` may rely on them being current, and
-                // their failure is reported here.
-                let result = inst
-                    .refresh_outputs()
-                    .map_err(|e| ("computing the outputs before the step", e))
-                    .and_then(|()| inst.model.do_step(t, h).map_err(|e| ("the step", e)))
-                    .and_then(|()| {
-                        inst.outputs_after_step(t + h)
-                            .map_err(|e| ("checking the outputs after the step", e))
-                    });
-                match result {
-                    Ok(()) => {
-                        inst.rt.time = t + h;
-                        for w in &warnings {
-                            inst.logger
-                                .warning(&format!("fmi2DoStep: step from {t} with h = {h}: {w}"));
-                        }
-                        let status = if warnings.is_empty() {
-                            fmi2Status_fmi2OK
-                        } else {
-                            fmi2Status_fmi2Warning
-                        };
-                        inst.rt.last_step_status = status;
-                        Ok(status)
-                    }
-                    Err((what, ModelError::Discard(m))) => {
-                        inst.rt.phase = Phase::StepFailed;
-                        inst.rt.last_step_status = fmi2Status_fmi2Discard;
-                        inst.rt.outputs_stale = true;
-                        inst.logger.discard(&format!(
-                            "fmi2DoStep: step from {t} with h = {h} discarded in {what}: {m} [state StepComplete -> StepFailed; last successful time {now}; restore an FMU state with fmi2SetFMUstate, or fmi2Terminate/fmi2Reset]"
-                        ));
-                        Ok(fmi2Status_fmi2Discard)
-                    }
-                    Err((what, ModelError::Error(m))) => {
-                        inst.rt.last_step_status = fmi2Status_fmi2Error;
-                        Err(Failure::Model(format!(
-                            "step from {t} with h = {h} failed in {what}: {m}"
-                        )))
-                    }
-                }
-            },
+            body,
         )
     }
 }
@@ -165,22 +167,17 @@ fn unsupported_kind<T>(s: fmi2StatusKind, supported: &str) -> Result<T, Failure>
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
 pub unsafe fn get_status<M: CoSimModel>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
-    // SAFETY: forwarded contract (for every `unsafe` below).
-    unsafe {
-        with_instance::<M>(
-            c,
-            Func::GetStatus,
-            || kind_name(s),
-            |inst| {
-                let value = out(value, "value")?;
-                if s != fmi2StatusKind_fmi2DoStepStatus {
-                    return unsupported_kind(s, "only fmi2DoStepStatus");
-                }
-                *value = inst.rt.last_step_status;
-                Ok(fmi2Status_fmi2OK)
-            },
-        )
-    }
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: a non-NULL `value` is writable (forwarded contract).
+        let value = unsafe { out(value, "value") }?;
+        if s != fmi2StatusKind_fmi2DoStepStatus {
+            return unsupported_kind(s, "only fmi2DoStepStatus");
+        }
+        *value = inst.rt.last_step_status;
+        Ok(fmi2Status_fmi2OK)
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::GetStatus, || kind_name(s), body) }
 }
 
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` → the FMU's current time.
@@ -188,22 +185,17 @@ pub unsafe fn get_status<M: CoSimModel>(c: fmi2Component, s: fmi2StatusKind, val
 /// # Safety
 /// Pointer arguments must be valid as the FMI 2.0 standard describes.
 pub unsafe fn get_real_status<M: CoSimModel>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    // SAFETY: forwarded contract (for every `unsafe` below).
-    unsafe {
-        with_instance::<M>(
-            c,
-            Func::GetRealStatus,
-            || kind_name(s),
-            |inst| {
-                let value = out(value, "value")?;
-                if s != fmi2StatusKind_fmi2LastSuccessfulTime {
-                    return unsupported_kind(s, "only fmi2LastSuccessfulTime");
-                }
-                *value = inst.rt.time;
-                Ok(fmi2Status_fmi2OK)
-            },
-        )
-    }
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: a non-NULL `value` is writable (forwarded contract).
+        let value = unsafe { out(value, "value") }?;
+        if s != fmi2StatusKind_fmi2LastSuccessfulTime {
+            return unsupported_kind(s, "only fmi2LastSuccessfulTime");
+        }
+        *value = inst.rt.time;
+        Ok(fmi2Status_fmi2OK)
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::GetRealStatus, || kind_name(s), body) }
 }
 
 /// `fmi2GetIntegerStatus`: FMI 2.0 defines no Integer status kind.
@@ -215,18 +207,13 @@ pub unsafe fn get_integer_status<M: CoSimModel>(
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: forwarded contract (for every `unsafe` below).
-    unsafe {
-        with_instance::<M>(
-            c,
-            Func::GetIntegerStatus,
-            || kind_name(s),
-            |_| {
-                out(value, "value")?;
-                unsupported_kind(s, "FMI 2.0 defines no Integer status")
-            },
-        )
-    }
+    let body = |_: &mut Instance<M>| {
+        // SAFETY: a non-NULL `value` is writable (forwarded contract).
+        unsafe { out(value, "value") }?;
+        unsupported_kind(s, "FMI 2.0 defines no Integer status")
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::GetIntegerStatus, || kind_name(s), body) }
 }
 
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` → `fmi2False` (these models never ask to end the
@@ -239,22 +226,17 @@ pub unsafe fn get_boolean_status<M: CoSimModel>(
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: forwarded contract (for every `unsafe` below).
-    unsafe {
-        with_instance::<M>(
-            c,
-            Func::GetBooleanStatus,
-            || kind_name(s),
-            |_| {
-                let value = out(value, "value")?;
-                if s != fmi2StatusKind_fmi2Terminated {
-                    return unsupported_kind(s, "only fmi2Terminated");
-                }
-                *value = fmi2False as fmi2Boolean;
-                Ok(fmi2Status_fmi2OK)
-            },
-        )
-    }
+    let body = |_: &mut Instance<M>| {
+        // SAFETY: a non-NULL `value` is writable (forwarded contract).
+        let value = unsafe { out(value, "value") }?;
+        if s != fmi2StatusKind_fmi2Terminated {
+            return unsupported_kind(s, "only fmi2Terminated");
+        }
+        *value = fmi2False as fmi2Boolean;
+        Ok(fmi2Status_fmi2OK)
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::GetBooleanStatus, || kind_name(s), body) }
 }
 
 /// `fmi2GetStringStatus`: `fmi2PendingStatus` needs a pending asynchronous step, which never exists.
@@ -266,18 +248,13 @@ pub unsafe fn get_string_status<M: CoSimModel>(
     s: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    // SAFETY: forwarded contract (for every `unsafe` below).
-    unsafe {
-        with_instance::<M>(
-            c,
-            Func::GetStringStatus,
-            || kind_name(s),
-            |_| {
-                out(value, "value")?;
-                unsupported_kind(s, "no step is ever pending: asynchronous stepping is not supported")
-            },
-        )
-    }
+    let body = |_: &mut Instance<M>| {
+        // SAFETY: a non-NULL `value` is writable (forwarded contract).
+        unsafe { out(value, "value") }?;
+        unsupported_kind(s, "no step is ever pending: asynchronous stepping is not supported")
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::GetStringStatus, || kind_name(s), body) }
 }
 
 /// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative="false"`).
@@ -293,13 +270,14 @@ pub unsafe fn get_directional_derivative<M: CoSimModel>(
     _dv_known: *const fmi2Real,
     _dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: forwarded contract.
+    let body = |_: &mut Instance<M>| usage("not supported by this FMU (providesDirectionalDerivative=\"false\")");
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
     unsafe {
         with_instance::<M>(
             c,
             Func::GetDirectionalDerivative,
             || format!("nUnknown={n_unknown}, nKnown={n_known}"),
-            |_| usage("not supported by this FMU (providesDirectionalDerivative=\"false\")"),
+            body,
         )
     }
 }
@@ -315,19 +293,11 @@ pub unsafe fn set_real_input_derivatives<M: CoSimModel>(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance::<M>(
-            c,
-            Func::SetRealInputDerivatives,
-            || format!("nvr={nvr}"),
-            |_| {
-                usage(
-                    "not supported by this FMU (canInterpolateInputs=\"false\"): inputs are held constant over a step",
-                )
-            },
-        )
-    }
+    let body = |_: &mut Instance<M>| {
+        usage("not supported by this FMU (canInterpolateInputs=\"false\"): inputs are held constant over a step")
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::SetRealInputDerivatives, || format!("nvr={nvr}"), body) }
 }
 
 /// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder="0"`).
@@ -341,13 +311,7 @@ pub unsafe fn get_real_output_derivatives<M: CoSimModel>(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance::<M>(
-            c,
-            Func::GetRealOutputDerivatives,
-            || format!("nvr={nvr}"),
-            |_| usage("not supported by this FMU (maxOutputDerivativeOrder=\"0\")"),
-        )
-    }
+    let body = |_: &mut Instance<M>| usage("not supported by this FMU (maxOutputDerivativeOrder=\"0\")");
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::GetRealOutputDerivatives, || format!("nvr={nvr}"), body) }
 }

@@ -9,14 +9,14 @@ use fmi_sys::fmi2::{
     fmi2String, fmi2Type, fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange, fmi2TypesPlatform, fmi2Version,
 };
 
-use super::super::guard::{instance_ptr, slice, usage, with_instance, Failure};
+use super::super::contract::{file_uri_path, CoSimModel, Environment, ModelError};
+use super::super::guard::{instance, slice, usage, with_instance, Failure};
+use super::super::handle;
 use super::super::instance::Instance;
-use super::super::live;
 use super::super::logger::{declared_categories, parse_category, Category, Logger};
-use super::super::model::{file_uri_path, CoSimModel, Environment, ModelError};
 use super::super::panic::contain;
 use super::super::state::{Func, Phase};
-use super::super::validate::validate_model;
+use super::super::values;
 use super::{c_ptr, c_quoted, c_str};
 
 /// `fmi2GetTypesPlatform`: `"default"`.
@@ -57,7 +57,7 @@ pub unsafe fn instantiate<M: CoSimModel>(
     let shown_name = name.as_ref().map_or("(invalid instanceName)", |s| s);
     let logger = Logger::new(f.logger, f.componentEnvironment, shown_name, logging_on != 0);
     let result = contain(|| {
-        // SAFETY: forwarded contract.
+        // SAFETY: the string arguments are NULL or NUL-terminated (forwarded contract).
         unsafe {
             try_instantiate::<M>(
                 (instance_name, name),
@@ -98,12 +98,13 @@ unsafe fn try_instantiate<M: CoSimModel>(
     logging_on: fmi2Boolean,
     logger: &Logger,
 ) -> Result<fmi2Component, Failure> {
-    // SAFETY (all c_str calls): forwarded contract of `instantiate`.
+    // SAFETY: `fmuGUID` is NULL or a NUL-terminated string (forwarded contract of `instantiate`).
     let guid = unsafe { c_str(fmu_guid, "fmuGUID") };
     let resources = if fmu_resource_location.is_null() {
         None
     } else {
         Some(
+            // SAFETY: non-NULL, so a NUL-terminated string (forwarded contract of `instantiate`).
             unsafe { std::ffi::CStr::from_ptr(fmu_resource_location) }
                 .to_string_lossy()
                 .into_owned(),
@@ -151,12 +152,10 @@ unsafe fn try_instantiate<M: CoSimModel>(
             M::GUID
         ));
     }
-    if let Err(errors) = validate_model::<M>() {
-        return usage(format!("the FMU's variable table is invalid: {}", errors.join("; ")));
-    }
-    let instance = Box::into_raw(Box::new(Instance::<M>::new(logger.clone(), resources, visible != 0)));
-    live::insert(instance, Instance::<M>::TAG, 0);
-    Ok(instance.cast())
+    let table = values::table::<M>()
+        .map_err(|errors| Failure::Usage(format!("the FMU's variable table is invalid: {}", errors.join("; "))))?;
+    let instance = Instance::<M>::new(logger.clone(), table, resources);
+    Ok(handle::alloc(Instance::<M>::TAG, instance).cast())
 }
 
 /// `fmi2FreeInstance`: frees the instance and every FMU state it made that the master has not
@@ -164,24 +163,17 @@ unsafe fn try_instantiate<M: CoSimModel>(
 /// already freed pointers are ignored.
 ///
 /// # Safety
-/// No other call on `c` may be running.
+/// `c` must be NULL or a pointer some FMU handed out; no other call on `c` may be running.
 pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
     // SAFETY: forwarded contract.
-    let Some(ptr) = (unsafe { instance_ptr::<M>(c) }) else {
+    let Some(inst) = (unsafe { instance::<M>(c) }) else {
         return;
     };
-    if !live::remove(ptr, Instance::<M>::TAG) {
-        return;
-    }
     let _ = contain(|| {
-        // SAFETY: `ptr` came from `Box::into_raw` in `instantiate`; it was just removed from the
-        // registry, so it is freed exactly once here.
-        unsafe {
-            (*ptr).logger.call(|| "fmi2FreeInstance()".to_owned());
-            super::fmu_state::free_states_of::<M>(ptr as usize);
-            (*ptr).invalidate();
-            drop(Box::from_raw(ptr));
-        }
+        inst.logger.call(|| "fmi2FreeInstance()".to_owned());
+        super::fmu_state::free_states_of::<M>(c as usize);
+        // SAFETY: `c` is a live instance (checked above) whose reference `inst` is not used again.
+        unsafe { handle::free::<Instance<M>>(c, Instance::<M>::TAG) };
     });
 }
 
@@ -198,7 +190,39 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
     n_categories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: forwarded contract (for every `unsafe` below).
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: `categories` has `nCategories` elements (forwarded contract).
+        let names = unsafe { slice(categories, n_categories, "categories") }?;
+        let mut selected = Vec::new();
+        if names.is_empty() {
+            selected.extend(Category::ALL);
+        }
+        for (k, p) in names.iter().enumerate() {
+            // SAFETY: each category is NULL or a NUL-terminated string (forwarded contract).
+            let name = unsafe { c_str(*p, &format!("categories[{k}]")) }?;
+            match parse_category(name) {
+                Some(cats) => selected.extend(cats),
+                None => {
+                    let known: Vec<&str> = declared_categories().iter().map(|(n, _)| *n).collect();
+                    return usage(format!(
+                        "unknown log category {name:?} (declared: {}); nothing changed",
+                        known.join(", ")
+                    ));
+                }
+            }
+        }
+        let on = logging_on != 0;
+        if on && !names.is_empty() {
+            for cat in Category::ALL {
+                inst.logger.set_enabled(cat, false);
+            }
+        }
+        for cat in selected {
+            inst.logger.set_enabled(cat, on);
+        }
+        Ok(fmi2Status_fmi2OK)
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
     unsafe {
         with_instance::<M>(
             c,
@@ -209,36 +233,7 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
                     c_ptr(categories)
                 )
             },
-            |inst| {
-                let names = slice(categories, n_categories, "categories")?;
-                let mut selected = Vec::new();
-                if names.is_empty() {
-                    selected.extend(Category::ALL);
-                }
-                for (k, p) in names.iter().enumerate() {
-                    let name = c_str(*p, &format!("categories[{k}]"))?;
-                    match parse_category(name) {
-                        Some(cats) => selected.extend(cats),
-                        None => {
-                            let known: Vec<&str> = declared_categories().iter().map(|(n, _)| *n).collect();
-                            return usage(format!(
-                                "unknown log category {name:?} (declared: {}); nothing changed",
-                                known.join(", ")
-                            ));
-                        }
-                    }
-                }
-                let on = logging_on != 0;
-                if on && !names.is_empty() {
-                    for cat in Category::ALL {
-                        inst.logger.set_enabled(cat, false);
-                    }
-                }
-                for cat in selected {
-                    inst.logger.set_enabled(cat, on);
-                }
-                Ok(fmi2Status_fmi2OK)
-            },
+            body,
         )
     }
 }
@@ -267,7 +262,26 @@ pub unsafe fn setup_experiment<M: CoSimModel>(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: forwarded contract.
+    let body = |inst: &mut Instance<M>| {
+        if !start_time.is_finite() {
+            return usage(format!("startTime = {start_time} is not finite"));
+        }
+        let stop = if stop_time_defined != 0 {
+            if !stop_time.is_finite() || stop_time < start_time {
+                return usage(format!(
+                    "stopTime = {stop_time} must be finite and >= startTime = {start_time}"
+                ));
+            }
+            Some(stop_time)
+        } else {
+            None
+        };
+        inst.rt.start_time = start_time;
+        inst.rt.time = start_time;
+        inst.rt.stop_time = stop;
+        Ok(fmi2Status_fmi2OK)
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
     unsafe {
         with_instance::<M>(
             c,
@@ -275,25 +289,7 @@ pub unsafe fn setup_experiment<M: CoSimModel>(
             || {
                 format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}")
             },
-            |inst| {
-                if !start_time.is_finite() {
-                    return usage(format!("startTime = {start_time} is not finite"));
-                }
-                let stop = if stop_time_defined != 0 {
-                    if !stop_time.is_finite() || stop_time < start_time {
-                        return usage(format!(
-                            "stopTime = {stop_time} must be finite and >= startTime = {start_time}"
-                        ));
-                    }
-                    Some(stop_time)
-                } else {
-                    None
-                };
-                inst.rt.start_time = start_time;
-                inst.rt.time = start_time;
-                inst.rt.stop_time = stop;
-                Ok(fmi2Status_fmi2OK)
-            },
+            body,
         )
     }
 }
@@ -303,13 +299,12 @@ pub unsafe fn setup_experiment<M: CoSimModel>(
 /// # Safety
 /// `c` must be NULL or a live instance of this FMU.
 pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance::<M>(c, Func::EnterInitializationMode, String::new, |inst| {
-            inst.rt.phase = Phase::InitializationMode;
-            Ok(fmi2Status_fmi2OK)
-        })
-    }
+    let body = |inst: &mut Instance<M>| {
+        inst.rt.phase = Phase::InitializationMode;
+        Ok(fmi2Status_fmi2OK)
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::EnterInitializationMode, String::new, body) }
 }
 
 /// `fmi2ExitInitializationMode`: the model validates its parameters and initialises its states;
@@ -319,35 +314,34 @@ pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2
 /// # Safety
 /// `c` must be NULL or a live instance of this FMU.
 pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance::<M>(c, Func::ExitInitializationMode, String::new, |inst| {
-            let env = Environment {
-                start_time: inst.rt.start_time,
-                resources: inst.resource_location.as_deref().and_then(file_uri_path),
-            };
-            let warnings = match inst.model.exit_initialization(&env) {
-                Ok(w) => w,
-                Err(ModelError::Error(m)) => return Err(Failure::Model(format!("initialization failed: {m}"))),
-                Err(ModelError::Discard(m)) => {
-                    return Err(Failure::Model(format!(
+    let body = |inst: &mut Instance<M>| {
+        let env = Environment {
+            start_time: inst.rt.start_time,
+            resources: inst.resource_location.as_deref().and_then(file_uri_path),
+        };
+        let warnings = match inst.model.exit_initialization(&env) {
+            Ok(w) => w,
+            Err(ModelError::Error(m)) => return Err(Failure::Model(format!("initialization failed: {m}"))),
+            Err(ModelError::Discard(m)) => {
+                return Err(Failure::Model(format!(
                     "initialization failed (the model discarded it, which has no meaning during initialization): {m}"
                 )))
-                }
-            };
-            inst.recompute_and_check_outputs()
-                .map_err(|e| Failure::Model(format!("computing the outputs after initialization failed: {e}")))?;
-            inst.rt.phase = Phase::StepComplete;
-            for w in &warnings {
-                inst.logger.warning(&format!("fmi2ExitInitializationMode: {w}"));
             }
-            Ok(if warnings.is_empty() {
-                fmi2Status_fmi2OK
-            } else {
-                fmi2Status_fmi2Warning
-            })
+        };
+        inst.recompute_and_check_outputs()
+            .map_err(|e| Failure::Model(format!("computing the outputs after initialization failed: {e}")))?;
+        inst.rt.phase = Phase::StepComplete;
+        for w in &warnings {
+            inst.logger.warning(&format!("fmi2ExitInitializationMode: {w}"));
+        }
+        Ok(if warnings.is_empty() {
+            fmi2Status_fmi2OK
+        } else {
+            fmi2Status_fmi2Warning
         })
-    }
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::ExitInitializationMode, String::new, body) }
 }
 
 /// `fmi2Terminate`.
@@ -355,13 +349,12 @@ pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2S
 /// # Safety
 /// `c` must be NULL or a live instance of this FMU.
 pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance::<M>(c, Func::Terminate, String::new, |inst| {
-            inst.rt.phase = Phase::Terminated;
-            Ok(fmi2Status_fmi2OK)
-        })
-    }
+    let body = |inst: &mut Instance<M>| {
+        inst.rt.phase = Phase::Terminated;
+        Ok(fmi2Status_fmi2OK)
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::Terminate, String::new, body) }
 }
 
 /// `fmi2Reset`: back to `Instantiated` with the table's start values and no experiment; logging
@@ -370,13 +363,12 @@ pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
 /// # Safety
 /// `c` must be NULL or a live instance of this FMU.
 pub unsafe fn reset<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance::<M>(c, Func::Reset, String::new, |inst| {
-            // Fatal until the rebuild succeeded: a panic in `Default`/setters cannot be recovered.
-            inst.rt.phase = Phase::Fatal;
-            inst.reset();
-            Ok(fmi2Status_fmi2OK)
-        })
-    }
+    let body = |inst: &mut Instance<M>| {
+        // Fatal until the rebuild succeeded: a panic in `Default`/setters cannot be recovered.
+        inst.rt.phase = Phase::Fatal;
+        inst.reset();
+        Ok(fmi2Status_fmi2OK)
+    };
+    // SAFETY: `c` is NULL or a pointer some FMU handed out (forwarded contract).
+    unsafe { with_instance::<M>(c, Func::Reset, String::new, body) }
 }

@@ -73,23 +73,17 @@ pub enum Start {
     String(&'static str),
 }
 
-/// Units a Real variable may declare; each maps to a `<UnitDefinitions>` entry with SI base units.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Unit {
-    /// time [s]
-    S,
-    /// angle [rad], display unit `deg`
-    Rad,
-    /// angular rate [rad/s], display unit `deg/s`
-    RadPerS,
-    /// angular acceleration [rad/s2], display unit `deg/s2`
-    RadPerS2,
-    /// torque [N.m]
-    NewtonMetre,
-    /// moment of inertia [kg.m2]
-    KgM2,
-    /// 1/s (e.g. the surface slope mu)
-    PerS,
+/// A unit a Real variable declares, as the adapter defines it: one `<Unit>` of `<UnitDefinitions>`
+/// (units of the same name must be defined alike; table validation checks it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unit {
+    /// The unit's name, e.g. `N.m`.
+    pub name: &'static str,
+    /// Its SI base-unit exponents, the `<BaseUnit>` attributes in this order, e.g.
+    /// `[("kg", 1), ("m", 2), ("s", -2)]`.
+    pub base: &'static [(&'static str, i32)],
+    /// A display unit (name, factor: display value = factor · value), e.g. `("deg", 180/π)`.
+    pub display: Option<(&'static str, f64)>,
 }
 
 /// One row of an FMU's variable table.
