@@ -214,6 +214,7 @@ fn arguments(c: &mut Catalogue) {
             |i| {
                 // SAFETY: nvr = 0: nothing is read or written.
                 let a = unsafe { (i.api.get_real)(i.c, null(), 0, null_mut()) };
+                // SAFETY: nvr = 0: nothing is read or written.
                 let b = unsafe { (i.api.set_real)(i.c, null(), 0, null()) };
                 a.max(b)
             },

@@ -566,8 +566,8 @@ fn step_failed_allows_reading_and_restoring() {
     assert!(out.iter().all(|x| x.is_finite()));
     assert_eq!(i.time(), (OK, 0.0));
     let mut st = 0;
-    // SAFETY: valid out pointer.
     assert_eq!(
+        // SAFETY: valid out pointer.
         unsafe { (i.api.get_status)(i.c, fmi2StatusKind_fmi2DoStepStatus, &mut st) },
         OK
     );

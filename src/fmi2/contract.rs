@@ -61,6 +61,14 @@ pub enum Access<M> {
     },
 }
 
+// Function pointers only, whatever `M` is (a derive would demand `M: Copy`).
+impl<M> Clone for Access<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Access<M> {}
+
 /// The longest String value `fmi2SetString` accepts, in bytes (bounds what one call can allocate).
 pub const MAX_STRING_LEN: usize = 4096;
 

@@ -61,9 +61,13 @@ pub fn payload_text(payload: &(dyn Any + Send)) -> String {
 /// location ("… at src/…:line:column") if it panicked. Nothing is printed either way.
 pub fn contain<R>(f: impl FnOnce() -> R) -> Result<R, String> {
     install_hook();
-    IN_CALL.with(|d| d.set(d.get() + 1));
-    let result = panic::catch_unwind(AssertUnwindSafe(f));
-    IN_CALL.with(|d| d.set(d.get() - 1));
+    // One thread-local access per call (in a shared library each costs a `__tls_get_addr` call).
+    let result = IN_CALL.with(|depth| {
+        depth.set(depth.get() + 1);
+        let result = panic::catch_unwind(AssertUnwindSafe(f));
+        depth.set(depth.get() - 1);
+        result
+    });
     result.map_err(|payload| {
         LAST_PANIC
             .with(|slot| slot.try_borrow_mut().ok().and_then(|mut s| s.take()))

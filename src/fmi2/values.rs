@@ -53,28 +53,29 @@ impl VarType {
 /// Value references below this bound are found by direct indexing; larger ones by binary search.
 pub const DENSE_LIMIT: u32 = 4096;
 
-/// What checking a set of one variable needs, precomputed from its row.
-#[derive(Debug, Clone, Copy)]
-pub struct Slot {
-    /// [`Phase::bit`]s of the states in which a master may set it (0: never).
-    pub settable: u16,
-    /// A parameter (setting it makes the outputs stale and, while running, is tuning).
-    pub parameter: bool,
+/// Everything a get or set of one variable needs, precomputed from its row: one dense-index entry.
+pub struct Slot<M: 'static> {
+    /// The accessors (copied from the row, so that a value costs no further indirection).
+    pub access: Access<M>,
     /// Accepted Real values: `lo <= x <= hi`, the declared bounds or the finite doubles, so that NaN
     /// and ±infinity fail the same two compares.
     lo: f64,
     hi: f64,
+    /// [`Phase::bit`]s of the states in which a master may set it (0: never).
+    settable: u16,
+    /// A parameter (setting it makes the outputs stale and, while running, is tuning).
+    parameter: bool,
+    /// Its row in the variable table (for messages).
+    row: u16,
 }
 
-/// The value table of one model type: its rows, their slots, and the value-reference index.
+/// The value table of one model type: a slot per variable, found by (type, value reference).
 pub struct Table<M: 'static> {
     vars: &'static [Variable<M>],
-    /// One per row, in table order.
-    slots: Vec<Slot>,
-    /// `dense[type][vr]` = row + 1 (0: no such variable), for `vr < DENSE_LIMIT`.
-    dense: [Vec<u16>; 4],
-    /// (type, vr, row) of every row, sorted: large value references and error messages.
-    sorted: Vec<(VarType, u32, u16)>,
+    /// `dense[type][vr]`: the slot of value reference `vr < DENSE_LIMIT` (`None`: no such variable).
+    dense: [Vec<Option<Slot<M>>>; 4],
+    /// (type, vr, slot) of the value references from [`DENSE_LIMIT`] on, sorted.
+    sparse: Vec<(VarType, u32, Slot<M>)>,
     /// The getters of the Real outputs (checked for finiteness after every update).
     real_outputs: Vec<fn(&M) -> f64>,
 }
@@ -98,30 +99,29 @@ pub fn settable_phases<M>(var: &Variable<M>) -> u16 {
 impl<M: 'static> Table<M> {
     /// Indexes a (validated) variable table.
     pub fn build(vars: &'static [Variable<M>]) -> Table<M> {
-        let slots = vars
-            .iter()
-            .map(|v| Slot {
-                settable: settable_phases(v),
-                parameter: v.causality == Causality::Parameter,
+        let mut dense: [Vec<Option<Slot<M>>>; 4] = Default::default();
+        let mut sparse = Vec::new();
+        for (row, v) in vars.iter().enumerate() {
+            let (ty, vr) = (VarType::of(&v.access), v.value_reference);
+            let slot = Slot {
+                access: v.access,
                 lo: v.min.unwrap_or(f64::MIN),
                 hi: v.max.unwrap_or(f64::MAX),
-            })
-            .collect();
-        let row = |i: usize| u16::try_from(i).expect("fewer than 65535 variables");
-        let mut sorted: Vec<_> = vars
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (VarType::of(&v.access), v.value_reference, row(i)))
-            .collect();
-        sorted.sort_unstable();
-        let mut dense: [Vec<u16>; 4] = Default::default();
-        for &(ty, vr, i) in sorted.iter().filter(|e| e.1 < DENSE_LIMIT) {
-            let index = &mut dense[ty as usize];
-            if index.len() <= vr as usize {
-                index.resize(vr as usize + 1, 0);
+                settable: settable_phases(v),
+                parameter: v.causality == Causality::Parameter,
+                row: u16::try_from(row).expect("fewer than 65536 variables"),
+            };
+            if vr < DENSE_LIMIT {
+                let index = &mut dense[ty as usize];
+                if index.len() <= vr as usize {
+                    index.resize_with(vr as usize + 1, || None);
+                }
+                index[vr as usize] = Some(slot);
+            } else {
+                sparse.push((ty, vr, slot));
             }
-            index[vr as usize] = i + 1;
         }
+        sparse.sort_unstable_by_key(|&(ty, vr, _)| (ty, vr));
         let real_outputs = vars
             .iter()
             .filter(|v| v.causality == Causality::Output)
@@ -132,29 +132,32 @@ impl<M: 'static> Table<M> {
             .collect();
         Table {
             vars,
-            slots,
             dense,
-            sorted,
+            sparse,
             real_outputs,
         }
     }
 
-    /// The row of the `ty` variable with value reference `vr`.
+    /// The slot of the `ty` variable with value reference `vr`: one bounds check and one load for
+    /// value references below [`DENSE_LIMIT`].
     #[inline]
-    pub fn find(&self, ty: VarType, vr: u32) -> Option<usize> {
-        if vr < DENSE_LIMIT {
-            return match self.dense[ty as usize].get(vr as usize) {
-                Some(&i) if i > 0 => Some(usize::from(i) - 1),
-                _ => None,
-            };
+    pub fn find(&self, ty: VarType, vr: u32) -> Option<&Slot<M>> {
+        match self.dense[ty as usize].get(vr as usize) {
+            Some(slot) => slot.as_ref(),
+            None => self.find_sparse(ty, vr),
         }
-        let k = self.sorted.binary_search_by_key(&(ty, vr), |&(t, v, _)| (t, v)).ok()?;
-        Some(usize::from(self.sorted[k].2))
     }
 
-    /// The row `row` of the variable table.
-    pub fn var(&self, row: usize) -> &'static Variable<M> {
-        &self.vars[row]
+    /// [`Table::find`] beyond the dense index: a binary search.
+    #[inline(never)]
+    fn find_sparse(&self, ty: VarType, vr: u32) -> Option<&Slot<M>> {
+        let k = self.sparse.binary_search_by_key(&(ty, vr), |&(t, v, _)| (t, v)).ok()?;
+        Some(&self.sparse[k].2)
+    }
+
+    /// The variable table row of `slot`.
+    pub fn var(&self, slot: &Slot<M>) -> &'static Variable<M> {
+        &self.vars[usize::from(slot.row)]
     }
 
     /// Whether every Real output of `model` is finite.
@@ -178,8 +181,8 @@ impl<M: 'static> Table<M> {
     #[inline]
     pub fn get<K: Kind>(&self, model: &M, vrs: &[u32], out: &mut [K::C]) {
         for (slot, &vr) in out.iter_mut().zip(vrs) {
-            if let Some(row) = self.find(K::TYPE, vr) {
-                *slot = K::get(&self.vars[row].access, model);
+            if let Some(var) = self.find(K::TYPE, vr) {
+                *slot = K::get(&var.access, model);
             }
         }
     }
@@ -192,14 +195,15 @@ impl<M: 'static> Table<M> {
     pub fn check<K: Kind>(&self, phase: Phase, vrs: &[u32], values: &[K::C]) -> Result<bool, String> {
         let bit = phase.bit();
         let mut parameter = false;
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let Some(slot) = self.find(K::TYPE, vr).map(|row| &self.slots[row]) else {
-                return Err(self.rejected::<K>(phase, vrs, values));
-            };
-            if slot.settable & bit == 0 || K::check(slot, x).is_err() {
-                return Err(self.rejected::<K>(phase, vrs, values));
+        let accepted = vrs.iter().zip(values).all(|(&vr, &x)| match self.find(K::TYPE, vr) {
+            Some(slot) if slot.settable & bit != 0 && K::accepts(slot, x) => {
+                parameter |= slot.parameter;
+                true
             }
-            parameter |= slot.parameter;
+            _ => false,
+        });
+        if !accepted {
+            return Err(self.rejected::<K>(phase, vrs, values));
         }
         Ok(parameter)
     }
@@ -208,8 +212,8 @@ impl<M: 'static> Table<M> {
     #[inline]
     pub fn apply<K: Kind>(&self, model: &mut M, vrs: &[u32], values: &[K::C]) {
         for (&vr, &x) in vrs.iter().zip(values) {
-            if let Some(row) = self.find(K::TYPE, vr) {
-                K::set(&self.vars[row].access, model, x);
+            if let Some(slot) = self.find(K::TYPE, vr) {
+                K::set(&slot.access, model, x);
             }
         }
     }
@@ -217,26 +221,27 @@ impl<M: 'static> Table<M> {
     /// Resolves `vr` as a `ty` variable settable in `phase`, or explains why it is not one
     /// (the String setter's first check, per value).
     pub fn settable(&self, ty: VarType, vr: u32, phase: Phase) -> Result<&'static Variable<M>, String> {
-        let row = self.find(ty, vr).ok_or_else(|| self.unresolved(ty, vr))?;
-        if self.slots[row].settable & phase.bit() != 0 {
-            return Ok(&self.vars[row]);
+        let slot = self.find(ty, vr).ok_or_else(|| self.unresolved(ty, vr))?;
+        if slot.settable & phase.bit() != 0 {
+            return Ok(self.var(slot));
         }
-        Err(self.not_settable(row, phase))
+        Err(self.not_settable(slot, phase))
     }
 
     /// Why `vr` is not a `ty` variable: unknown, or a variable of another type.
     #[cold]
     fn unresolved(&self, ty: VarType, vr: u32) -> String {
-        let others: Vec<String> = self
-            .sorted
+        let mut others: Vec<&Variable<M>> = self
+            .vars
             .iter()
-            .filter(|&&(t, v, _)| t != ty && v == vr)
-            .map(|&(_, _, row)| {
-                let var = &self.vars[usize::from(row)];
-                format!("{} variable '{}'", type_name(&var.access), var.name)
-            })
+            .filter(|v| VarType::of(&v.access) != ty && v.value_reference == vr)
             .collect();
-        let has_strings = self.sorted.iter().any(|e| e.0 == VarType::String);
+        others.sort_by_key(|v| VarType::of(&v.access));
+        let others: Vec<String> = others
+            .iter()
+            .map(|var| format!("{} variable '{}'", type_name(&var.access), var.name))
+            .collect();
+        let has_strings = self.vars.iter().any(|v| VarType::of(&v.access) == VarType::String);
         let none = if ty == VarType::String && !has_strings {
             " (this FMU has no String variables)"
         } else {
@@ -256,15 +261,15 @@ impl<M: 'static> Table<M> {
 
     /// Why the variable of `row` cannot be set in `phase`.
     #[cold]
-    fn not_settable(&self, row: usize, phase: Phase) -> String {
-        let var = &self.vars[row];
+    fn not_settable(&self, slot: &Slot<M>, phase: Phase) -> String {
+        let var = self.var(slot);
         let what = format!(
             "variable '{}' (causality {}, variability {})",
             var.name,
             causality_name(var.causality),
             variability_name(var.variability)
         );
-        if self.slots[row].settable == 0 {
+        if slot.settable == 0 {
             format!("{what} cannot be set by a master")
         } else {
             format!("{what} cannot be set in state {phase:?} (fixed parameters only before fmi2ExitInitializationMode)")
@@ -286,8 +291,8 @@ impl<M: 'static> Table<M> {
             let why = match self.settable(K::TYPE, vr, phase) {
                 Err(e) => e,
                 Ok(var) => {
-                    let row = self.find(K::TYPE, vr).unwrap_or_default();
-                    K::check(&self.slots[row], x).err()?.message(var, x)
+                    let slot = self.find(K::TYPE, vr)?;
+                    K::check(slot, x).err()?.message(var, x)
                 }
             };
             Some(format!("vr[{k}] = {vr}, value {x:?}: {why}"))
@@ -327,8 +332,12 @@ pub trait Kind {
     type C: Copy + Debug + Display;
     const TYPE: VarType;
     fn get<M>(access: &Access<M>, model: &M) -> Self::C;
-    fn check(_slot: &Slot, _x: Self::C) -> Result<(), Rejection> {
+    fn check<M>(_slot: &Slot<M>, _x: Self::C) -> Result<(), Rejection> {
         Ok(())
+    }
+    /// [`Kind::check`] without the reason: the per-value test of the common, valid case.
+    fn accepts<M>(slot: &Slot<M>, x: Self::C) -> bool {
+        Self::check(slot, x).is_ok()
     }
     fn set<M>(access: &Access<M>, model: &mut M, x: Self::C);
 }
@@ -351,12 +360,16 @@ impl Kind for Real {
         }
     }
     #[inline]
-    fn check(slot: &Slot, x: f64) -> Result<(), Rejection> {
-        if x >= slot.lo && x <= slot.hi {
+    fn check<M>(slot: &Slot<M>, x: f64) -> Result<(), Rejection> {
+        if Self::accepts(slot, x) {
             Ok(())
         } else {
             Err(Rejection::of_real(slot, x))
         }
+    }
+    #[inline]
+    fn accepts<M>(slot: &Slot<M>, x: f64) -> bool {
+        x >= slot.lo && x <= slot.hi
     }
     #[inline]
     fn set<M>(access: &Access<M>, model: &mut M, x: f64) {
@@ -410,7 +423,7 @@ pub enum Rejection {
 impl Rejection {
     /// Why `x` fails the bounds of `slot`.
     #[cold]
-    fn of_real(slot: &Slot, x: f64) -> Rejection {
+    fn of_real<M>(slot: &Slot<M>, x: f64) -> Rejection {
         if !x.is_finite() {
             Rejection::NotFinite
         } else if x < slot.lo {
@@ -467,13 +480,17 @@ pub fn check_values<M: CoSimModel>(model: &M, outputs: bool) -> Result<(), Strin
             .filter_map(|var| match var.access {
                 Access::Real { get, .. } => {
                     let x = get(model);
-                    let slot = Slot {
-                        settable: 0,
-                        parameter: false,
-                        lo: var.min.unwrap_or(f64::MIN),
-                        hi: var.max.unwrap_or(f64::MAX),
+                    let (lo, hi) = (var.min.unwrap_or(f64::MIN), var.max.unwrap_or(f64::MAX));
+                    let rejection = if !x.is_finite() {
+                        Some(Rejection::NotFinite)
+                    } else if x < lo {
+                        Some(Rejection::BelowMin(lo))
+                    } else if x > hi {
+                        Some(Rejection::AboveMax(hi))
+                    } else {
+                        None
                     };
-                    Real::check(&slot, x).err().map(|r| r.message(var, x))
+                    rejection.map(|r| r.message(var, x))
                 }
                 Access::String { get, .. } => {
                     let n = get(model).len();
@@ -569,13 +586,14 @@ mod tests {
     #[test]
     fn dense_and_sparse_value_references_resolve_to_their_rows() {
         let t = Table::build(&VARS);
-        assert_eq!(t.find(VarType::Real, 0), Some(0));
-        assert_eq!(t.find(VarType::Real, 7), Some(2));
-        assert_eq!(t.find(VarType::Integer, DENSE_LIMIT + 5), Some(4));
-        assert_eq!(t.find(VarType::Real, DENSE_LIMIT + 5), None, "same vr, other type");
-        assert_eq!(t.find(VarType::Real, 2), None);
-        assert_eq!(t.find(VarType::Real, 9999), None);
-        assert_eq!(t.find(VarType::Boolean, 0), None);
+        let row = |ty, vr| t.find(ty, vr).map(|s| t.var(s).name);
+        assert_eq!(row(VarType::Real, 0), Some("u"));
+        assert_eq!(row(VarType::Real, 7), Some("tunable"));
+        assert_eq!(row(VarType::Integer, DENSE_LIMIT + 5), Some("far"));
+        assert_eq!(row(VarType::Real, DENSE_LIMIT + 5), None, "same vr, other type");
+        assert_eq!(row(VarType::Real, 2), None);
+        assert_eq!(row(VarType::Real, 9999), None);
+        assert_eq!(row(VarType::Boolean, 0), None);
     }
 
     #[test]

@@ -645,14 +645,14 @@ impl Fmu {
     /// Serialized bytes of `s`; asserts OK.
     pub fn serialize(&self, s: fmi2FMUstate) -> Vec<fmi2Byte> {
         let mut size = 0usize;
-        // SAFETY: live instance, valid out pointer.
         assert_eq!(
+            // SAFETY: live instance, valid out pointer.
             unsafe { (self.api.serialized_fmu_state_size)(self.c, s, &mut size) },
             OK
         );
         let mut buf = vec![0 as fmi2Byte; size];
-        // SAFETY: `buf` has `size` bytes.
         assert_eq!(
+            // SAFETY: `buf` has `size` bytes.
             unsafe { (self.api.serialize_fmu_state)(self.c, s, buf.as_mut_ptr(), size) },
             OK
         );

@@ -43,9 +43,11 @@ unsafe fn get_typed<M: CoSimModel, K: Kind>(
             ))
         })?;
         inst.table.get::<K>(&inst.model, vrs, out);
-        // SAFETY: as above.
-        inst.logger
-            .call(|| format!("{}: values = {}", func.name(), unsafe { show(value, nvr) }));
+        inst.logger.call(|| {
+            // SAFETY: `value` points to the `nvr` elements just written.
+            let values = unsafe { show(value, nvr) };
+            format!("{}: values = {values}", func.name())
+        });
         Ok(fmi2Status_fmi2OK)
     };
     // SAFETY: `c` as the FMI standard describes (forwarded contract); `show` reads `nvr` elements.
@@ -148,9 +150,7 @@ pub unsafe fn get_string<M: CoSimModel>(
         inst.table.check_known(VarType::String, vrs).map_err(Failure::Usage)?;
         inst.strings.clear();
         for &vr in vrs {
-            if let Some(Access::String { get, .. }) =
-                inst.table.find(VarType::String, vr).map(|r| &inst.table.var(r).access)
-            {
+            if let Some(Access::String { get, .. }) = inst.table.find(VarType::String, vr).map(|s| &s.access) {
                 inst.strings.push(c_text(get(&inst.model)));
             }
         }
