@@ -171,10 +171,13 @@ def null_like(f):
 
 def loop_null(pair, n, h):
     """The raw loop's six ctypes calls per step, with the same prototypes and the same arguments,
-    of a C function that does nothing: the ctypes call cost, argument conversion included. (Until
-    issue 16 this called `memset(p, 0, 0)` with three arguments, which left the conversion of four
-    arguments — arrays checked against POINTER types, floats converted to c_double — inside "our
-    FMUs"; that was 2-3 us of the 4.7 us measured there.)"""
+    of a C function that does nothing: the ctypes call cost, argument conversion included (until
+    issue 16 this was `memset(p, 0, 0)` with three arguments, a different conversion cost).
+
+    "inside our FMUs" stays a wall-time residual of separately timed loops, and our code runs cold
+    there (between two FMI calls the interpreter runs some 30,000 instructions of its own). Its
+    instruction count is exact under callgrind: the raw loop's `ffi_call` minus this loop's, per step
+    (issue 16: 6.4 k Ir/step for the six calls, the same per value as under the Rust master)."""
     plant, ctrl = pair.fresh()
     pv, cv = pair.vr["plant"], pair.vr["ctrl"]
     u6, u15, u3 = ctypes.c_uint * 6, ctypes.c_uint * 15, ctypes.c_uint * 3
