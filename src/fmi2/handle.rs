@@ -15,6 +15,11 @@
 //! arm64): a stale pointer may be used on one thread while another thread reuses its cell, and then
 //! the load must see either the old cleared cookie or the new one with the object it guards.
 //!
+//! Why the cells are kept: returned to the allocator instead, the same cookie check reads freed memory,
+//! and `scripts/valgrind.sh` fails (`examples/valgrind_cycles.rs` reuses a freed FMU state and a freed
+//! instance: "Invalid read of size 8"); without the cookie, the stale- and foreign-pointer rows of
+//! `tests/conformance_bad_input.rs` fail.
+//!
 //! FMU states also record the instance that made them ([`adopt`]), so that `fmi2FreeInstance`
 //! frees those the master did not free (spec 2.1.6: it frees "all the allocated memory").
 
