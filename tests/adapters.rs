@@ -1,9 +1,9 @@
 //! The FMU adapters driven through the `CoSimModel` trait (no FFI): start values from the tables,
 //! the canonical master step of design.md §3, and bit-for-bit agreement with the library closed loop.
 
+use quadrotor_fmu::fmi2::contract::{Access, CoSimModel, Environment};
 use quadrotor_fmu::fmi2::fmu_state::Snapshot;
 use quadrotor_fmu::fmi2::instance::{fresh_model, RuntimeState};
-use quadrotor_fmu::fmi2::model::{Access, CoSimModel, Environment};
 use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
 use quadrotor_fmu::model::closed_loop::{run, GainSwitch, Scenario, Trace};
 use quadrotor_fmu::model::reaching_law::ReachingLaw;
@@ -233,7 +233,7 @@ fn plant_reports_gimbal_lock_as_discard() {
     plant.exit_initialization(&Environment::default()).unwrap();
     let err = plant.do_step(0.0, 0.1).unwrap_err();
     assert!(
-        matches!(err, quadrotor_fmu::fmi2::model::ModelError::Discard(_)),
+        matches!(err, quadrotor_fmu::fmi2::contract::ModelError::Discard(_)),
         "{err:?}"
     );
     assert!(err.to_string().contains("gimbal lock"));
@@ -301,7 +301,7 @@ fn attitude_errors_are_taken_the_shortest_way_round() {
 /// `ControllerKind::gains_read` (the source the tuning warnings use too).
 #[test]
 fn gain_descriptions_name_the_controller_modes_that_read_them() {
-    use quadrotor_fmu::fmi2::model::Variability;
+    use quadrotor_fmu::fmi2::contract::Variability;
     use quadrotor_fmu::model::controller::ControllerKind;
     let mut tunable = 0;
     for v in UsdeSmcController::variables()
@@ -330,7 +330,7 @@ fn gain_descriptions_name_the_controller_modes_that_read_them() {
 /// start value the table declares (the defaults are written once, in src/model/paper/defaults.rs).
 #[test]
 fn descriptions_quote_the_declared_defaults() {
-    use quadrotor_fmu::fmi2::model::Start;
+    use quadrotor_fmu::fmi2::contract::Start;
     fn check<M: CoSimModel>() -> usize {
         let mut quoted = 0;
         for v in M::variables() {

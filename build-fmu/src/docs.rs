@@ -2,8 +2,8 @@
 //! with the gain table's "read by" column and the step-size table generated from the adapters' data),
 //! the reference result with its plot, and the variable table generated from the adapter's table.
 
+use quadrotor_fmu::fmi2::contract::{CoSimModel, Start};
 use quadrotor_fmu::fmi2::description::unit_label;
-use quadrotor_fmu::fmi2::model::{CoSimModel, Start};
 use quadrotor_fmu::fmi2::rules::{causality_name, type_name, variability_name};
 use quadrotor_fmu::fmus::usde_smc_controller::{LoopBehaviour, STEP_LIMITS};
 use quadrotor_fmu::model::controller::ControllerKind;
