@@ -15,7 +15,6 @@ use std::path::Path;
 
 use quadrotor_fmu::cosim::output::{plot, Panel, Series, PALETTE};
 use quadrotor_fmu::cosim::slave::Slave;
-use quadrotor_fmu::fmi2::description::unit_label;
 use quadrotor_fmu::fmi2::contract::{Causality, CoSimModel};
 use quadrotor_fmu::model::closed_loop::{run, Sample, Scenario};
 use quadrotor_fmu::model::smc::GainUnits;
@@ -170,11 +169,7 @@ fn draw<M: CoSimModel>(png: &Path, outputs: &[&str], rows: &[Vec<f64>]) -> Resul
                 .iter()
                 .find(|v| v.name == name)
                 .expect("a table variable");
-            // The unit's name, without the display unit `unit_label` adds in parentheses.
-            unit = v.unit.map_or_else(
-                || "1".to_owned(),
-                |u| unit_label(u).split(" (").next().unwrap_or("").to_owned(),
-            );
+            unit = v.unit.map_or("1", |u| u.name).to_owned();
             let scale = if unit == "rad" {
                 180.0 / std::f64::consts::PI
             } else {
