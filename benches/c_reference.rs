@@ -9,7 +9,7 @@
 //! a profile mode, counting only inside the loop function).
 //!
 //! `C_REFERENCE_PROFILE=rust|c` runs one loop once (for callgrind by hand: add
-//! `--toggle-collect='*rust_bare_loop*'` or `--toggle-collect=qr_closed_loop`); `=summary` prints only
+//! `--toggle-collect='*common::bare_loop*'` or `--toggle-collect=qr_closed_loop`); `=summary` prints only
 //! the check, the interleaved ratio and the counts.
 
 use std::hint::black_box;
@@ -19,27 +19,11 @@ use std::time::{Duration, Instant};
 use c_reference::Units;
 use criterion::{criterion_group, Criterion, Throughput};
 use quadrotor_fmu::model::closed_loop::{self, Scenario};
-use quadrotor_fmu::model::plant::AttitudePlant;
-use quadrotor_fmu::model::reference::command_at;
-use quadrotor_fmu::model::smc::{GainUnits, UsdeSmc};
+use quadrotor_fmu::model::smc::GainUnits;
 
-/// The Rust floor, as `bare_loop` in benches/closed_loop.rs: the closed loop of `closed_loop::run`
-/// without recording anything and without the diagnostic G of eq. (2). Not inlined, so that callgrind
-/// can count it alone.
-#[inline(never)]
-fn rust_bare_loop(scn: &Scenario) -> f64 {
-    let mut plant = AttitudePlant::new(scn.plant_inertia, scn.initial, scn.plant_max_substep).unwrap();
-    let (mut ctrl, _) = UsdeSmc::new(scn.controller.clone(), &scn.initial).unwrap();
-    let mut acc = 0.0;
-    for i in 0..scn.n_steps() {
-        let t = i as f64 * scn.step;
-        let out = ctrl.output(&plant.state, &command_at(&scn.command, t)).unwrap();
-        plant.step(scn.step, &out.m, &scn.disturbance.at(t)).unwrap();
-        ctrl.advance(&out, scn.step).unwrap();
-        acc += out.m.x;
-    }
-    acc
-}
+#[path = "common/bare_loop.rs"]
+mod common;
+use common::bare_loop;
 
 fn c_bare_loop(n: usize) -> f64 {
     c_reference::bare(Units::Rad, n).unwrap()
@@ -50,7 +34,7 @@ fn c_bare_loop(n: usize) -> f64 {
 fn check(scn: &Scenario) -> (usize, usize, f64) {
     let n = scn.n_steps();
     assert_eq!(
-        rust_bare_loop(scn).to_bits(),
+        bare_loop(scn).to_bits(),
         c_bare_loop(n).to_bits(),
         "bare loops: Σ M_x differs"
     );
@@ -91,9 +75,7 @@ fn benches(c: &mut Criterion) {
     g.throughput(Throughput::Elements(n as u64));
     g.sample_size(10);
     g.measurement_time(Duration::from_secs(3));
-    g.bench_function("Rust bare loop", |b| {
-        b.iter(|| black_box(rust_bare_loop(black_box(&scn))))
-    });
+    g.bench_function("Rust bare loop", |b| b.iter(|| black_box(bare_loop(black_box(&scn)))));
     g.bench_function("C bare loop", |b| b.iter(|| black_box(c_bare_loop(black_box(n)))));
     g.finish();
 }
@@ -135,7 +117,7 @@ fn summary() {
     let (mut rust, mut c) = (vec![], vec![]);
     for _ in 0..ROUNDS {
         let t0 = Instant::now();
-        black_box(rust_bare_loop(black_box(&scn)));
+        black_box(bare_loop(black_box(&scn)));
         rust.push(t0.elapsed().as_secs_f64());
         let t0 = Instant::now();
         black_box(c_bare_loop(black_box(n)));
@@ -153,10 +135,7 @@ fn summary() {
         "ratio Rust / C = {:.3} (issue #16: explain and fix above 1.15)",
         rust / c
     );
-    match (
-        callgrind_ir("rust", "*rust_bare_loop*"),
-        callgrind_ir("c", "qr_closed_loop"),
-    ) {
+    match (callgrind_ir("rust", "*common::bare_loop*"), callgrind_ir("c", "qr_closed_loop")) {
         (Some(r), Some(cc)) => {
             println!(
                 "callgrind Ir: Rust {r} ({:.0}/step), C {cc} ({:.0}/step), ratio {:.3}",
@@ -173,7 +152,7 @@ fn profile(what: &str) {
     let scn = Scenario::paper_simulation(GainUnits::Rad);
     match what {
         "rust" => {
-            black_box(rust_bare_loop(black_box(&scn)));
+            black_box(bare_loop(black_box(&scn)));
         }
         "c" => {
             black_box(c_bare_loop(black_box(scn.n_steps())));

@@ -19,6 +19,10 @@ use quadrotor_fmu::model::plant::AttitudePlant;
 use quadrotor_fmu::model::reference::command_at;
 use quadrotor_fmu::model::smc::{GainUnits, UsdeSmc};
 
+#[path = "common/bare_loop.rs"]
+mod common;
+use common::bare_loop;
+
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
@@ -41,22 +45,6 @@ fn paper_scenario() -> Scenario {
     ScenarioFile::load(&root().join("scenarios/paper-simulation.toml"))
         .expect("paper scenario loads")
         .with_units(GainUnits::Rad)
-}
-
-/// The floor: the closed loop of `closed_loop::run` without recording anything (and without the
-/// diagnostic G of eq. 2): command, control law, disturbance, plant step, USDE update — nothing else.
-fn bare_loop(scn: &Scenario) -> f64 {
-    let mut plant = AttitudePlant::new(scn.plant_inertia, scn.initial, scn.plant_max_substep).unwrap();
-    let (mut ctrl, _) = UsdeSmc::new(scn.controller.clone(), &scn.initial).unwrap();
-    let mut acc = 0.0;
-    for i in 0..scn.n_steps() {
-        let t = i as f64 * scn.step;
-        let out = ctrl.output(&plant.state, &command_at(&scn.command, t)).unwrap();
-        plant.step(scn.step, &out.m, &scn.disturbance.at(t)).unwrap();
-        ctrl.advance(&out, scn.step).unwrap();
-        acc += out.m.x;
-    }
-    acc
 }
 
 /// Runs a built master over the scenario; returns the master so that dropping it (unloading the FMUs)

@@ -105,19 +105,27 @@ def loop_fmpy(pair, n, h):
     return dt, final
 
 
+class RawIO:
+    """Fresh instances and the ctypes value-reference and value buffers of the raw loop's six calls."""
+
+    def __init__(self, pair):
+        self.plant, self.ctrl = pair.fresh()
+        pv, cv = pair.vr["plant"], pair.vr["ctrl"]
+        u6, u15, u3 = ctypes.c_uint * 6, ctypes.c_uint * 15, ctypes.c_uint * 3
+        self.plant_out = u6(*[pv[x] for x in STATE])
+        self.ctrl_in = u15(*[cv[x] for x in STATE + CMD])
+        self.ctrl_m = u3(*[cv[x] for x in ["M_x", "M_y", "M_z"]])
+        self.plant_in = u6(*[pv[x] for x in ["M_x", "M_y", "M_z", "D_x", "D_y", "D_z"]])
+        self.y, self.u = (ctypes.c_double * 6)(), (ctypes.c_double * 15)()
+        self.m, self.md = (ctypes.c_double * 3)(), (ctypes.c_double * 6)()
+        self.pc, self.cc = self.plant.component, self.ctrl.component
+
+
 def loop_raw(pair, n, h):
-    plant, ctrl = pair.fresh()
-    pv, cv = pair.vr["plant"], pair.vr["ctrl"]
-    u6, u15, u3 = ctypes.c_uint * 6, ctypes.c_uint * 15, ctypes.c_uint * 3
-    plant_out = u6(*[pv[x] for x in STATE])
-    ctrl_in = u15(*[cv[x] for x in STATE + CMD])
-    ctrl_m = u3(*[cv[x] for x in ["M_x", "M_y", "M_z"]])
-    plant_in = u6(*[pv[x] for x in ["M_x", "M_y", "M_z", "D_x", "D_y", "D_z"]])
-    y = (ctypes.c_double * 6)()
-    u = (ctypes.c_double * 15)()
-    m = (ctypes.c_double * 3)()
-    md = (ctypes.c_double * 6)()
-    pc, cc = plant.component, ctrl.component
+    io = RawIO(pair)
+    plant, ctrl = io.plant, io.ctrl
+    plant_out, ctrl_in, ctrl_m, plant_in = io.plant_out, io.ctrl_in, io.ctrl_m, io.plant_in
+    y, u, m, md, pc, cc = io.y, io.u, io.m, io.md, io.pc, io.cc
     p_get, p_set, p_step = plant.dll.fmi2GetReal, plant.dll.fmi2SetReal, plant.dll.fmi2DoStep
     c_get, c_set, c_step = ctrl.dll.fmi2GetReal, ctrl.dll.fmi2SetReal, ctrl.dll.fmi2DoStep
     ok = 0
@@ -178,18 +186,10 @@ def loop_null(pair, n, h):
     there (between two FMI calls the interpreter runs some 30,000 instructions of its own). Its
     instruction count is exact under callgrind: the raw loop's `ffi_call` minus this loop's, per step
     (issue 16: 6.4 k Ir/step for the six calls, the same per value as under the Rust master)."""
-    plant, ctrl = pair.fresh()
-    pv, cv = pair.vr["plant"], pair.vr["ctrl"]
-    u6, u15, u3 = ctypes.c_uint * 6, ctypes.c_uint * 15, ctypes.c_uint * 3
-    plant_out = u6(*[pv[x] for x in STATE])
-    ctrl_in = u15(*[cv[x] for x in STATE + CMD])
-    ctrl_m = u3(*[cv[x] for x in ["M_x", "M_y", "M_z"]])
-    plant_in = u6(*[pv[x] for x in ["M_x", "M_y", "M_z", "D_x", "D_y", "D_z"]])
-    y = (ctypes.c_double * 6)()
-    u = (ctypes.c_double * 15)()
-    m = (ctypes.c_double * 3)()
-    md = (ctypes.c_double * 6)()
-    pc, cc = plant.component, ctrl.component
+    io = RawIO(pair)
+    plant, ctrl = io.plant, io.ctrl
+    plant_out, ctrl_in, ctrl_m, plant_in = io.plant_out, io.ctrl_in, io.ctrl_m, io.plant_in
+    y, u, m, md, pc, cc = io.y, io.u, io.m, io.md, io.pc, io.cc
     p_get, p_set, p_step = (null_like(f) for f in (plant.dll.fmi2GetReal, plant.dll.fmi2SetReal, plant.dll.fmi2DoStep))
     c_get, c_set, c_step = (null_like(f) for f in (ctrl.dll.fmi2GetReal, ctrl.dll.fmi2SetReal, ctrl.dll.fmi2DoStep))
     t = 0.0

@@ -24,7 +24,7 @@ use rayon::prelude::*;
 use super::fmu_log;
 use super::run::{metric_names, metric_values, run_scenario};
 use super::scenario::params::{self, Param};
-use super::scenario::validate::line_of;
+use super::scenario::validate::{from_toml, line_of};
 use super::scenario::{FmuSet, ScenarioFile};
 use super::CosimError;
 use crate::model::controller::ControllerKind;
@@ -103,13 +103,7 @@ impl Campaign {
             path: path.display().to_string(),
             message,
         };
-        let spec: CampaignSpec = toml::from_str(text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| format!("line {}: ", line_of(text, s.start)))
-                .unwrap_or_default();
-            err(format!("{line}{}", e.message().trim()))
-        })?;
+        let spec: CampaignSpec = from_toml(text).map_err(err)?;
         let at = |span: std::ops::Range<usize>| format!("line {}", line_of(text, span.start));
         let scenario_path = path.parent().unwrap_or(Path::new(".")).join(&spec.scenario);
         let scenario_text = match scenario_text {

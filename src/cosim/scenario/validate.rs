@@ -23,19 +23,24 @@ pub(crate) fn line_of(text: &str, pos: usize) -> usize {
     text[..pos.min(text.len())].bytes().filter(|b| *b == b'\n').count() + 1
 }
 
+/// Deserialises TOML `text` (a scenario or a campaign file); a syntax or schema error names its line.
+pub(crate) fn from_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    toml::from_str(text).map_err(|e| {
+        let line = e
+            .span()
+            .map(|s| format!("line {}: ", line_of(text, s.start)))
+            .unwrap_or_default();
+        format!("{line}{}", e.message().trim())
+    })
+}
+
 /// Parses and checks scenario text; `path` is used in error messages and to resolve relative paths.
 pub fn parse(text: &str, path: &Path) -> Result<ScenarioFile, CosimError> {
     let err = |message: String| CosimError::Scenario {
         path: path.display().to_string(),
         message,
     };
-    let spec: FileSpec = toml::from_str(text).map_err(|e| {
-        let line = e
-            .span()
-            .map(|s| format!("line {}: ", line_of(text, s.start)))
-            .unwrap_or_default();
-        err(format!("{line}{}", e.message().trim()))
-    })?;
+    let spec: FileSpec = from_toml(text).map_err(err)?;
     let at = |v: &Spanned<f64>| line_of(text, v.span().start);
     for (field, v) in [("duration", &spec.duration), ("step", &spec.step)] {
         if !(v.get_ref().is_finite() && *v.get_ref() > 0.0) {
