@@ -135,7 +135,10 @@ fn summary() {
         "ratio Rust / C = {:.3} (issue #16: explain and fix above 1.15)",
         rust / c
     );
-    match (callgrind_ir("rust", "*common::bare_loop*"), callgrind_ir("c", "qr_closed_loop")) {
+    match (
+        callgrind_ir("rust", "*common::bare_loop*"),
+        callgrind_ir("c", "qr_closed_loop"),
+    ) {
         (Some(r), Some(cc)) => {
             println!(
                 "callgrind Ir: Rust {r} ({:.0}/step), C {cc} ({:.0}/step), ratio {:.3}",

@@ -18,9 +18,6 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -r tests/python/requirements.txt
 
-step "Python bindings into .venv (maturin develop --profile pyext: optimised, no LTO)"
-VIRTUAL_ENV="$PWD/.venv" .venv/bin/maturin develop --quiet --profile pyext -m python/Cargo.toml
-
 step "building and packaging the FMUs for linux64, win64 and darwin64 (cargo build-fmu)"
 cargo build-fmu
 
@@ -29,6 +26,9 @@ cargo run --quiet --release --example reference_trace -- target/reference
 
 step "the main command and batch, release (the binding tests compare against them)"
 cargo build --quiet --release --bin quadrotor-fmu --bin batch
+
+step "Python bindings into .venv (maturin develop --release: reuses the release dependencies built above)"
+VIRTUAL_ENV="$PWD/.venv" .venv/bin/maturin develop --quiet --release -m python/Cargo.toml
 
 step "valgrind memcheck (1,000 FMU lifecycles per FMU)"; bash scripts/valgrind.sh
 
