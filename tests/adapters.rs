@@ -67,12 +67,12 @@ struct Tuning<'a> {
 /// Drives both adapters through the canonical master step of design.md §3 and asserts that every
 /// sample equals the library closed loop `reference` bit for bit; `tuning` sets gains between steps
 /// as a master does in `StepComplete` (value setters, then the `tuned` hook).
-fn assert_adapters_reproduce(scn: &Scenario, code: i32, tuning: Option<Tuning>, reference: &Trace) {
+fn assert_adapters_reproduce(scn: &Scenario, tuning: Option<Tuning>, reference: &Trace) {
     let units = scn.controller.units;
     // The tables' start values are Section IV-A and Table 1, so only the unit convention is set.
     let mut plant: QuadrotorAttitude = instantiate();
     let mut ctrl: UsdeSmcController = instantiate();
-    set_integer(&mut ctrl, "gain_units", code);
+    set_integer(&mut ctrl, "gain_units", units.code());
     assert!(plant.exit_initialization(&Environment::default()).unwrap().is_empty());
     assert!(ctrl.exit_initialization(&Environment::default()).unwrap().is_empty());
     let h = scn.step;
@@ -112,10 +112,10 @@ fn assert_adapters_reproduce(scn: &Scenario, code: i32, tuning: Option<Tuning>, 
 
 #[test]
 fn adapters_reproduce_the_library_closed_loop_bit_for_bit() {
-    for (units, code) in [(GainUnits::Rad, 0), (GainUnits::Deg, 1)] {
+    for units in GainUnits::ALL {
         let mut scn = Scenario::paper_simulation(units);
         scn.duration = 10.0;
-        assert_adapters_reproduce(&scn, code, None, &run(&scn).unwrap());
+        assert_adapters_reproduce(&scn, None, &run(&scn).unwrap());
     }
 }
 
@@ -165,7 +165,7 @@ fn tuned_gains_act_like_a_library_gain_switch() {
     let at_step = 2000;
     assert_eq!(tuned.samples[..at_step], untuned.samples[..at_step]);
     assert_ne!(tuned.samples[at_step].control.m, untuned.samples[at_step].control.m);
-    assert_adapters_reproduce(&scn, 0, Some(Tuning { at_step, gains: &gains }), &tuned);
+    assert_adapters_reproduce(&scn, Some(Tuning { at_step, gains: &gains }), &tuned);
 }
 
 #[test]

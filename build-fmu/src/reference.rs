@@ -14,6 +14,7 @@
 use std::path::Path;
 
 use quadrotor_fmu::cosim::output::{plot, Panel, Series, PALETTE};
+use quadrotor_fmu::cosim::scenario::wiring::{COMMAND, DISTURBANCES, MEASUREMENTS, TORQUES};
 use quadrotor_fmu::cosim::slave::Slave;
 use quadrotor_fmu::fmi2::contract::{Causality, CoSimModel};
 use quadrotor_fmu::model::closed_loop::{run, Sample, Scenario};
@@ -34,29 +35,24 @@ pub struct Files {
 
 /// The value an input of our FMUs had at a closed-loop sample, by variable name.
 fn closed_loop_value(s: &Sample, name: &str) -> Option<f64> {
-    const AXES: [&str; 3] = ["phi", "theta", "psi"];
-    let axis = |names: [&str; 3]| names.iter().position(|n| *n == name);
-    let with = |suffix: &str| AXES.map(|a| format!("{a}{suffix}"));
-    let find = |names: [String; 3]| names.iter().position(|n| n == name);
-    if let Some(i) = axis(AXES) {
-        return Some(s.measured.attitude[i]);
+    let at = |names: &[&str]| names.iter().position(|n| *n == name);
+    if let Some(i) = at(&MEASUREMENTS) {
+        return Some(if i < 3 {
+            s.measured.attitude[i]
+        } else {
+            s.measured.omega[i - 3]
+        });
     }
-    if let Some(i) = axis(["p", "q", "r"]) {
-        return Some(s.measured.omega[i]);
+    let command = [s.command.x_d, s.command.x_d_dot, s.command.x_d_ddot];
+    for (names, values) in COMMAND.iter().zip(command) {
+        if let Some(i) = at(names) {
+            return Some(values[i]);
+        }
     }
-    if let Some(i) = find(with("_ref")) {
-        return Some(s.command.x_d[i]);
-    }
-    if let Some(i) = find(with("_ref_dot")) {
-        return Some(s.command.x_d_dot[i]);
-    }
-    if let Some(i) = find(with("_ref_ddot")) {
-        return Some(s.command.x_d_ddot[i]);
-    }
-    if let Some(i) = axis(["M_x", "M_y", "M_z"]) {
+    if let Some(i) = at(&TORQUES) {
         return Some(s.control.m[i]);
     }
-    axis(["D_x", "D_y", "D_z"]).map(|i| s.d[i])
+    at(&DISTURBANCES).map(|i| s.d[i])
 }
 
 fn csv(columns: &[&str], rows: &[Vec<f64>]) -> String {
@@ -124,7 +120,7 @@ pub fn files<M: CoSimModel>(fmu: &Path, scratch: &Path) -> Result<Files, String>
     slave.terminate().map_err(fail)?;
 
     let png = scratch.join(format!("{}_ref.png", M::MODEL_IDENTIFIER));
-    draw::<M>(&png, &outputs, &out_rows)?;
+    draw::<M>(&png, &outputs, &out_rows, !inputs.is_empty())?;
     Ok(Files {
         input: (!inputs.is_empty()).then(|| csv(&inputs, &in_rows)),
         result: csv(&outputs, &out_rows),
@@ -153,7 +149,7 @@ const FIGURES: [(&str, &[[&str; 3]]); 4] = [
     ("WindDisturbance", &[["D_x", "D_y", "D_z"]]),
 ];
 
-fn draw<M: CoSimModel>(png: &Path, outputs: &[&str], rows: &[Vec<f64>]) -> Result<(), String> {
+fn draw<M: CoSimModel>(png: &Path, outputs: &[&str], rows: &[Vec<f64>], has_inputs: bool) -> Result<(), String> {
     let groups = FIGURES
         .iter()
         .find(|(name, _)| *name == M::MODEL_IDENTIFIER)
@@ -162,22 +158,21 @@ fn draw<M: CoSimModel>(png: &Path, outputs: &[&str], rows: &[Vec<f64>]) -> Resul
     let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     let mut curves: Vec<(String, [Vec<f64>; 3])> = Vec::new();
     for group in groups {
-        let mut unit = String::new();
+        // The three outputs of a panel share a unit; angles are drawn in degrees.
+        let var = M::variables()
+            .iter()
+            .find(|v| v.name == group[0])
+            .expect("a table variable");
+        let unit = var.unit.map_or("1", |u| u.name);
+        let (unit, scale) = if unit == "rad" {
+            ("deg", 180.0 / std::f64::consts::PI)
+        } else {
+            (unit, 1.0)
+        };
         let ys = group.map(|name| {
             let j = outputs.iter().position(|o| *o == name).expect("a listed output");
-            let v = M::variables()
-                .iter()
-                .find(|v| v.name == name)
-                .expect("a table variable");
-            unit = v.unit.map_or("1", |u| u.name).to_owned();
-            let scale = if unit == "rad" {
-                180.0 / std::f64::consts::PI
-            } else {
-                1.0
-            };
             rows.iter().map(|r| r[j + 1] * scale).collect()
         });
-        let unit = if unit == "rad" { "deg".to_owned() } else { unit };
         curves.push((format!("{} [{unit}]", group.join(", ")), ys));
     }
     let panels: Vec<Panel> = groups
@@ -194,7 +189,7 @@ fn draw<M: CoSimModel>(png: &Path, outputs: &[&str], rows: &[Vec<f64>]) -> Resul
                 .collect(),
         })
         .collect();
-    let inputs = if M::variables().iter().any(|v| v.causality == Causality::Input) {
+    let inputs = if has_inputs {
         "inputs from the Section IV-A closed loop"
     } else {
         "default parameters, Section IV-A"

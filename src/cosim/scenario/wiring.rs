@@ -52,7 +52,7 @@ impl FmuSet {
 /// The measurement: plant outputs, controller inputs of the same name, in the noise's draw order.
 pub const MEASUREMENTS: [&str; 6] = ["phi", "theta", "psi", "p", "q", "r"];
 /// Controller inputs of the command x₁ᵈ, ẋ₁ᵈ, ẍ₁ᵈ, per axis.
-const COMMAND: [[&str; 3]; 3] = [
+pub const COMMAND: [[&str; 3]; 3] = [
     ["phi_ref", "theta_ref", "psi_ref"],
     ["phi_ref_dot", "theta_ref_dot", "psi_ref_dot"],
     ["phi_ref_ddot", "theta_ref_ddot", "psi_ref_ddot"],

@@ -103,7 +103,7 @@ fn run_loop(
     scn: &Scenario,
     mut plant: AttitudePlant,
     mut ctrl: Controller,
-    warnings: Vec<ParamWarning>,
+    mut warnings: Vec<ParamWarning>,
     first: AttitudeState,
     mut measure: impl FnMut(&AttitudeState) -> AttitudeState,
 ) -> Result<Trace, LoopError> {
@@ -111,7 +111,6 @@ fn run_loop(
     let mut samples = Vec::with_capacity(n);
     let mut measured = first;
     let mut switches = scn.gain_schedule.iter().peekable();
-    let mut warnings = warnings;
     for i in 0..n {
         let t = i as f64 * scn.step;
         let state = plant.state;
