@@ -4,13 +4,14 @@
 use quadrotor_fmu::fmi2::contract::{Access, CoSimModel, Environment};
 use quadrotor_fmu::fmi2::fmu_state::Snapshot;
 use quadrotor_fmu::fmi2::instance::{fresh_model, RuntimeState};
+use quadrotor_fmu::fmi2::rules::is_settable;
 use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
 use quadrotor_fmu::model::closed_loop::{run, GainSwitch, Scenario, Trace};
 use quadrotor_fmu::model::reaching_law::ReachingLaw;
 use quadrotor_fmu::model::reference::command_at;
 use quadrotor_fmu::model::smc::GainUnits;
 
-/// What the runtime does on instantiation: Default, then every start value through its setter.
+/// What the runtime does on instantiation: Default, then the start value of every settable variable.
 fn instantiate<M: CoSimModel>() -> M {
     fresh_model::<M>()
 }
@@ -20,24 +21,24 @@ fn set_real<M: CoSimModel>(m: &mut M, name: &str, x: f64) {
         .iter()
         .find(|v| v.name == name)
         .unwrap_or_else(|| panic!("no variable {name}"));
-    match &v.access {
-        Access::Real { set: Some(set), .. } => set(m, x),
+    match v.access {
+        Access::Real(at) if is_settable(v) => at.set(m, x),
         _ => panic!("{name} is not a settable Real"),
     }
 }
 
 fn set_integer<M: CoSimModel>(m: &mut M, name: &str, x: i32) {
     let v = M::variables().iter().find(|v| v.name == name).unwrap();
-    match &v.access {
-        Access::Integer { set: Some(set), .. } => set(m, x),
+    match v.access {
+        Access::Integer(at) if is_settable(v) => at.set(m, x),
         _ => panic!("{name} is not a settable Integer"),
     }
 }
 
 fn set_bool<M: CoSimModel>(m: &mut M, name: &str, x: bool) {
     let v = M::variables().iter().find(|v| v.name == name).unwrap();
-    match &v.access {
-        Access::Boolean { set: Some(set), .. } => set(m, x),
+    match v.access {
+        Access::Boolean(at) if is_settable(v) => at.set(m, x),
         _ => panic!("{name} is not a settable Boolean"),
     }
 }
@@ -47,8 +48,8 @@ fn get_real<M: CoSimModel>(m: &M, name: &str) -> f64 {
         .iter()
         .find(|v| v.name == name)
         .unwrap_or_else(|| panic!("no variable {name}"));
-    match &v.access {
-        Access::Real { get, .. } => get(m),
+    match v.access {
+        Access::Real(at) => at.get(m),
         _ => panic!("{name} is not Real"),
     }
 }

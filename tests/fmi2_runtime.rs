@@ -13,11 +13,12 @@ use std::ptr::{null, null_mut};
 use serde::{Deserialize, Serialize};
 
 use quadrotor_fmu::fmi2::contract::{
-    file_uri_path, Access, Causality, CoSimModel, Environment, Initial, ModelError, Restored, Start, Unit, Variability,
-    Variable, Warnings, MAX_STRING_LEN,
+    file_uri_path, Access, Causality, CoSimModel, Environment, Initial, ModelError, Place, Restored, Start, Text, Unit,
+    Variability, Variable, Warnings, MAX_STRING_LEN,
 };
 use quadrotor_fmu::fmi2::ffi::sys::*;
 use quadrotor_fmu::fmi2::{model_description, validate_model, validate_variables};
+use quadrotor_fmu::place;
 
 /// The master-side log capture of the conformance harness (the rest of it is unused here).
 mod common;
@@ -99,8 +100,7 @@ const fn real(
     variability: Variability,
     start: Option<f64>,
     unit: Option<Unit>,
-    get: fn(&Toy) -> f64,
-    set: Option<fn(&mut Toy, f64)>,
+    at: Place<Toy, f64>,
 ) -> Variable<Toy> {
     Variable {
         name,
@@ -116,7 +116,7 @@ const fn real(
         unit,
         min: None,
         max: None,
-        access: Access::Real { get, set },
+        access: Access::Real(at),
     }
 }
 
@@ -131,8 +131,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
             Variability::Fixed,
             Some(TAU0),
             S,
-            |m| m.tau,
-            Some(|m, x| m.tau = x),
+            place!(Toy, tau),
         )
     },
     real(
@@ -142,8 +141,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         Variability::Fixed,
         Some(Y00),
         RAD,
-        |m| m.y0,
-        Some(|m, x| m.y0 = x),
+        place!(Toy, y0),
     ),
     real(
         "gain",
@@ -152,8 +150,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         Variability::Tunable,
         Some(GAIN0),
         None,
-        |m| m.gain,
-        Some(|m, x| m.gain = x),
+        place!(Toy, gain),
     ),
     Variable {
         min: Some(-10.0),
@@ -165,8 +162,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
             Variability::Continuous,
             Some(0.0),
             RAD,
-            |m| m.u,
-            Some(|m, x| m.u = x),
+            place!(Toy, u),
         )
     },
     real(
@@ -176,8 +172,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         Variability::Continuous,
         None,
         RAD,
-        |m| m.y,
-        None,
+        place!(Toy, y),
     ),
     real(
         "z",
@@ -186,8 +181,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         Variability::Continuous,
         None,
         RAD_S,
-        |m| m.z,
-        None,
+        place!(Toy, z),
     ),
     Variable {
         name: "mode",
@@ -200,10 +194,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         unit: None,
         min: None,
         max: None,
-        access: Access::Integer {
-            get: |m| m.mode,
-            set: Some(|m, x| m.mode = x),
-        },
+        access: Access::Integer(place!(Toy, mode)),
     },
     Variable {
         name: "steps",
@@ -216,10 +207,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         unit: None,
         min: None,
         max: None,
-        access: Access::Integer {
-            get: |m| m.steps,
-            set: None,
-        },
+        access: Access::Integer(place!(Toy, steps)),
     },
     Variable {
         name: "warn",
@@ -232,10 +220,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         unit: None,
         min: None,
         max: None,
-        access: Access::Boolean {
-            get: |m| m.warn,
-            set: Some(|m, x| m.warn = x),
-        },
+        access: Access::Boolean(place!(Toy, warn)),
     },
     Variable {
         name: "settled",
@@ -248,10 +233,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         unit: None,
         min: None,
         max: None,
-        access: Access::Boolean {
-            get: |m| m.settled,
-            set: None,
-        },
+        access: Access::Boolean(place!(Toy, settled)),
     },
     Variable {
         name: "file",
@@ -264,10 +246,10 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         unit: None,
         min: None,
         max: None,
-        access: Access::String {
+        access: Access::String(Text {
             get: |m| &m.file,
             set: Some(|m, x| m.file = x.to_owned()),
-        },
+        }),
     },
     Variable {
         name: "resolved",
@@ -280,10 +262,10 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         unit: None,
         min: None,
         max: None,
-        access: Access::String {
+        access: Access::String(Text {
             get: |m| &m.resolved,
             set: None,
-        },
+        }),
     },
     real(
         "t0",
@@ -292,8 +274,7 @@ static TOY_VARIABLES: [Variable<Toy>; 13] = [
         Variability::Discrete,
         None,
         S,
-        |m| m.t0,
-        None,
+        place!(Toy, t0),
     ),
 ];
 
@@ -1501,22 +1482,12 @@ fn generated_xml_parses_with_the_strict_fmi2_schema() {
 #[test]
 fn toy_table_is_valid_and_broken_tables_are_rejected_with_names() {
     assert_eq!(validate_model::<Toy>(), Ok(()));
-    let broken = |edit: fn(&mut Variable<Toy>)| {
-        let mut vars: Vec<Variable<Toy>> = TOY_VARIABLES
-            .iter()
-            .map(|v| Variable {
-                access: match v.access {
-                    Access::Real { get, set } => Access::Real { get, set },
-                    Access::Integer { get, set } => Access::Integer { get, set },
-                    Access::Boolean { get, set } => Access::Boolean { get, set },
-                    Access::String { get, set } => Access::String { get, set },
-                },
-                ..*v
-            })
-            .collect();
-        edit(&mut vars[3]); // the input `u`
+    let broken_row = |name: &str, edit: fn(&mut Variable<Toy>)| {
+        let mut vars: Vec<Variable<Toy>> = TOY_VARIABLES.iter().map(|v| Variable { ..*v }).collect();
+        edit(vars.iter_mut().find(|v| v.name == name).expect("a Toy variable"));
         validate_variables(&vars).expect_err("must be rejected").join("\n")
     };
+    let broken = |edit| broken_row("u", edit);
     let e = broken(|v| v.value_reference = VR_TAU);
     assert!(
         e.contains("'u'") && e.contains("already used by Real variable 'tau'"),
@@ -1534,18 +1505,20 @@ fn toy_table_is_valid_and_broken_tables_are_rejected_with_names() {
     assert!(e.contains("outside"), "{e}");
     let e = broken(|v| v.start = Some(Start::Integer(1)));
     assert!(e.contains("start value is Integer"), "{e}");
-    let e = broken(|v| {
-        v.access = Access::Real {
-            get: |m| m.u,
+    let e = broken_row("file", |v| {
+        v.access = Access::String(Text {
+            get: |m| &m.file,
             set: None,
-        }
+        })
     });
-    assert!(e.contains("needs a setter"), "{e}");
-    let e = broken(|v| {
-        v.causality = Causality::Output;
-        v.start = None;
+    assert!(e.contains("'file'") && e.contains("needs a setter"), "{e}");
+    let e = broken_row("resolved", |v| {
+        v.access = Access::String(Text {
+            get: |m| &m.resolved,
+            set: Some(|m, x| m.resolved = x.to_owned()),
+        })
     });
-    assert!(e.contains("must not have a setter"), "{e}");
+    assert!(e.contains("'resolved'") && e.contains("must not have a setter"), "{e}");
     let e = broken(|v| v.name = "1u");
     assert!(e.contains("structured name"), "{e}");
 }
@@ -1554,7 +1527,9 @@ fn toy_table_is_valid_and_broken_tables_are_rejected_with_names() {
 #[should_panic(expected = "invalid variable table")]
 fn xml_generation_panics_on_an_invalid_table() {
     #[derive(Debug, Default, Clone, Serialize, Deserialize)]
-    struct Bad;
+    struct Bad {
+        p: f64,
+    }
     static BAD: [Variable<Bad>; 1] = [Variable {
         name: "p",
         value_reference: 0,
@@ -1566,10 +1541,7 @@ fn xml_generation_panics_on_an_invalid_table() {
         unit: None,
         min: None,
         max: None,
-        access: Access::Real {
-            get: |_| 0.0,
-            set: Some(|_, _| {}),
-        },
+        access: Access::Real(place!(Bad, p)),
     }];
     impl CoSimModel for Bad {
         const MODEL_IDENTIFIER: &'static str = "Bad";

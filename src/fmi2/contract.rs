@@ -5,6 +5,7 @@
 //! drives `fmi2Get*`/`fmi2Set*` through its accessors, applies its start values on instantiation and
 //! reset, and generates `modelDescription.xml` from it. Nothing here knows what the model computes.
 
+use std::marker::PhantomData;
 use std::path::PathBuf;
 
 use serde::{de::DeserializeOwned, Serialize};
@@ -37,37 +38,169 @@ pub enum Initial {
     Calculated,
 }
 
-/// Typed accessors into the model value. `set` is `None` for variables a master may not set
-/// (outputs, calculated parameters, locals).
+/// Where a variable's value lives in the model value.
+///
+/// Real, Integer and Boolean values are [`Place`]s: fields of the model read and written with one
+/// load or store, so that a get or set costs the runtime a few compares per value and no call.
+/// Whether a master may set one follows from its causality (parameters and inputs). Strings go
+/// through accessors, since setting one allocates.
 pub enum Access<M> {
-    Real {
-        get: fn(&M) -> f64,
-        set: Option<fn(&mut M, f64)>,
-    },
-    Integer {
-        get: fn(&M) -> i32,
-        set: Option<fn(&mut M, i32)>,
-    },
-    Boolean {
-        get: fn(&M) -> bool,
-        set: Option<fn(&mut M, bool)>,
-    },
+    Real(Place<M, f64>),
+    Integer(Place<M, i32>),
+    /// Any non-zero `fmi2Boolean` a master sets is stored as `true`.
+    Boolean(Place<M, bool>),
     /// A String variable (e.g. a file name). Values a master sets are valid UTF-8 of at most
     /// [`MAX_STRING_LEN`] bytes; the getter's text is handed out as a C string that stays valid
     /// until the next call on the instance.
-    String {
-        get: fn(&M) -> &str,
-        set: Option<fn(&mut M, &str)>,
-    },
+    String(Text<M>),
 }
 
-// Function pointers only, whatever `M` is (a derive would demand `M: Copy`).
+// Offsets and function pointers only, whatever `M` is (a derive would demand `M: Copy`).
 impl<M> Clone for Access<M> {
     fn clone(&self) -> Self {
         *self
     }
 }
 impl<M> Copy for Access<M> {}
+
+/// The accessors of a String variable; `set` is `None` for variables a master may not set.
+pub struct Text<M> {
+    pub get: fn(&M) -> &str,
+    pub set: Option<fn(&mut M, &str)>,
+}
+
+impl<M> Clone for Text<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Text<M> {}
+
+/// The place of a `T` inside every value of the model type `M`: a byte offset, made by
+/// [`place!`](crate::place) from a field path (`place!(Model, out.m[0])`), which the compiler checks
+/// to name a `T`. Reading or writing it is one load or store.
+pub struct Place<M, T> {
+    offset: usize,
+    _types: PhantomData<fn(&M) -> &T>,
+}
+
+impl<M, T> Clone for Place<M, T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M, T> Copy for Place<M, T> {}
+
+impl<M, T: Copy> Place<M, T> {
+    /// The place `offset` bytes into an `M`.
+    ///
+    /// # Safety
+    /// Every value of `M` must hold a valid `T` at `offset`: the offset of a `T` field reached from
+    /// `M` through struct fields only (no enum payloads, no pointers), or of an element of such a
+    /// field of [`Elements`] of `T`. [`place!`](crate::place) derives it so.
+    pub const unsafe fn new_unchecked(offset: usize) -> Self {
+        Place {
+            offset,
+            _types: PhantomData,
+        }
+    }
+
+    /// The byte offset into `M`.
+    pub const fn offset(self) -> usize {
+        self.offset
+    }
+
+    /// The value at this place of `model`.
+    #[inline]
+    pub fn get(self, model: &M) -> T {
+        // SAFETY: `model` holds a valid, aligned `T` at `offset` (the constructor's contract), and the
+        // pointer is derived from the reference to the whole model.
+        unsafe {
+            std::ptr::from_ref(model)
+                .cast::<u8>()
+                .add(self.offset)
+                .cast::<T>()
+                .read()
+        }
+    }
+
+    /// Writes `x` at this place of `model`.
+    #[inline]
+    pub fn set(self, model: &mut M, x: T) {
+        // SAFETY: as in `get`; the field holds a `T`, so any `T` written there is valid.
+        unsafe {
+            std::ptr::from_mut(model)
+                .cast::<u8>()
+                .add(self.offset)
+                .cast::<T>()
+                .write(x)
+        }
+    }
+}
+
+/// Types laid out as [`Elements::LEN`] consecutive [`Elements::Item`]s from their first byte, so
+/// that element `i` of a field of this type is `i · size_of::<Item>()` bytes into it: arrays, and
+/// whatever fixed-size vector types an adapter implements it for.
+///
+/// # Safety
+/// The layout claim must hold for every value of the type.
+pub unsafe trait Elements {
+    type Item;
+    const LEN: usize;
+}
+
+// SAFETY: an array is its elements in order, without padding.
+unsafe impl<T, const N: usize> Elements for [T; N] {
+    type Item = T;
+    const LEN: usize = N;
+}
+
+/// The [`Place`] of element `i` of the field whose offset in `M` is `field_offset` and which
+/// `proof` projects to (the proof only fixes the field's type; [`place!`](crate::place) passes both
+/// from the same field path). Panics (at compile time in a `static`) if `i` is out of range.
+///
+/// # Safety
+/// `field_offset` must be the offset of the field `proof` returns, reached through struct fields only.
+pub const unsafe fn element<M, A: Elements>(_proof: fn(&M) -> &A, field_offset: usize, i: usize) -> Place<M, A::Item>
+where
+    A::Item: Copy,
+{
+    assert!(i < A::LEN, "element index out of range");
+    // SAFETY: element `i < LEN` of an `A` is an `Item` at `i · size_of::<Item>()` (`Elements`), inside
+    // a field at `field_offset` (forwarded contract).
+    unsafe { Place::new_unchecked(field_offset + i * std::mem::size_of::<A::Item>()) }
+}
+
+/// The [`Place`] of the field whose offset in `M` is `offset` and which `proof` projects to.
+///
+/// # Safety
+/// As for [`element`].
+pub const unsafe fn field<M, T: Copy>(_proof: fn(&M) -> &T, offset: usize) -> Place<M, T> {
+    // SAFETY: forwarded contract.
+    unsafe { Place::new_unchecked(offset) }
+}
+
+/// The [`Place`] of a field path of a model type: `place!(Model, a)`, `place!(Model, out.m[1])`.
+/// The path must go through struct fields only; the compiler checks that it names a value (or, with
+/// an index, an [`Elements`] field) of the place's type, and the index is checked against the length.
+#[macro_export]
+macro_rules! place {
+    ($model:ty, $($f:ident).+ [$i:expr]) => {
+        // SAFETY: `offset_of!` and the proof name the same field path, reached through struct fields
+        // (`offset_of!` accepts nothing else).
+        unsafe {
+            $crate::fmi2::contract::element::<$model, _>(
+                |m| &m.$($f).+,
+                ::core::mem::offset_of!($model, $($f).+),
+                $i,
+            )
+        }
+    };
+    ($model:ty, $($f:ident).+) => {
+        // SAFETY: as above.
+        unsafe { $crate::fmi2::contract::field::<$model, _>(|m| &m.$($f).+, ::core::mem::offset_of!($model, $($f).+)) }
+    };
+}
 
 /// The longest String value `fmi2SetString` accepts, in bytes (bounds what one call can allocate).
 pub const MAX_STRING_LEN: usize = 4096;

@@ -220,7 +220,7 @@ fn write_model_variables<M>(x: &mut Xml, vars: &[Variable<M>]) {
 fn write_type_element<M>(x: &mut Xml, v: &Variable<M>) {
     let mut owned: Vec<(&str, String)> = Vec::new();
     let tag = match v.access {
-        Access::Real { .. } => {
+        Access::Real(_) => {
             if let Some(u) = v.unit {
                 owned.push(("unit", u.name.to_owned()));
                 if let Some((display, _)) = u.display {
@@ -235,9 +235,9 @@ fn write_type_element<M>(x: &mut Xml, v: &Variable<M>) {
             }
             "Real"
         }
-        Access::Integer { .. } => "Integer",
-        Access::Boolean { .. } => "Boolean",
-        Access::String { .. } => "String",
+        Access::Integer(_) => "Integer",
+        Access::Boolean(_) => "Boolean",
+        Access::String(_) => "String",
     };
     match v.start {
         Some(Start::Real(s)) => owned.push(("start", real(s))),

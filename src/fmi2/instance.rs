@@ -5,8 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::contract::{Access, CoSimModel, ModelError, Start};
+use super::contract::{Access, CoSimModel, ModelError, Start, Text};
 use super::logger::Logger;
+use super::rules::is_settable;
 use super::state::Phase;
 use super::values::{non_finite_outputs, Table};
 
@@ -199,17 +200,16 @@ impl<M: CoSimModel> Instance<M> {
     }
 }
 
-/// `M::default()` with every table start value applied through its setter.
+/// `M::default()` with the start value of every variable a master may set written into it.
 pub fn fresh_model<M: CoSimModel>() -> M {
     let mut model = M::default();
-    for var in M::variables() {
-        match (&var.access, var.start) {
-            (Access::Real { set: Some(set), .. }, Some(Start::Real(x))) => set(&mut model, x),
-            (Access::Integer { set: Some(set), .. }, Some(Start::Integer(x))) => set(&mut model, x),
-            (Access::Boolean { set: Some(set), .. }, Some(Start::Boolean(x))) => set(&mut model, x),
-            (Access::String { set: Some(set), .. }, Some(Start::String(x))) => set(&mut model, x),
-            // No setter (outputs with initial=exact, constants): the model's Default provides the
-            // value; type mismatches are rejected by table validation before any instance exists.
+    for var in M::variables().iter().filter(|v| is_settable(v)) {
+        match (var.access, var.start) {
+            (Access::Real(at), Some(Start::Real(x))) => at.set(&mut model, x),
+            (Access::Integer(at), Some(Start::Integer(x))) => at.set(&mut model, x),
+            (Access::Boolean(at), Some(Start::Boolean(x))) => at.set(&mut model, x),
+            (Access::String(Text { set: Some(set), .. }), Some(Start::String(x))) => set(&mut model, x),
+            // Type mismatches are rejected by table validation before any instance exists.
             _ => {}
         }
     }

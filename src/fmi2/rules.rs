@@ -70,7 +70,7 @@ pub fn requires_start<M>(var: &Variable<M>) -> bool {
     var.causality == Causality::Input || matches!(effective_initial(var), Some(Initial::Exact | Initial::Approx))
 }
 
-/// Whether a master may ever set `var` (and so whether its table row must have a setter):
+/// Whether a master may ever set `var` (and so whether a String row must have a setter):
 /// parameters and inputs.
 pub fn is_settable<M>(var: &Variable<M>) -> bool {
     matches!(var.causality, Causality::Parameter | Causality::Input) && var.variability != Variability::Constant
@@ -79,20 +79,10 @@ pub fn is_settable<M>(var: &Variable<M>) -> bool {
 /// The FMI type name of a variable's accessor ("Real", "Integer", "Boolean").
 pub const fn type_name<M>(access: &Access<M>) -> &'static str {
     match access {
-        Access::Real { .. } => "Real",
-        Access::Integer { .. } => "Integer",
-        Access::Boolean { .. } => "Boolean",
-        Access::String { .. } => "String",
-    }
-}
-
-/// Whether `access` has a setter.
-pub const fn has_setter<M>(access: &Access<M>) -> bool {
-    match access {
-        Access::Real { set, .. } => set.is_some(),
-        Access::Integer { set, .. } => set.is_some(),
-        Access::Boolean { set, .. } => set.is_some(),
-        Access::String { set, .. } => set.is_some(),
+        Access::Real(_) => "Real",
+        Access::Integer(_) => "Integer",
+        Access::Boolean(_) => "Boolean",
+        Access::String(_) => "String",
     }
 }
 

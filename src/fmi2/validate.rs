@@ -8,8 +8,8 @@ use std::collections::{HashMap, HashSet};
 
 use super::contract::{Access, CoSimModel, Start, Unit, Variable};
 use super::rules::{
-    allowed_initials, causality_name, has_setter, initial_name, is_settable, requires_start, start_type_name,
-    type_name, variability_name,
+    allowed_initials, causality_name, initial_name, is_settable, requires_start, start_type_name, type_name,
+    variability_name,
 };
 
 /// Checks the whole model: its constants and its variable table.
@@ -46,7 +46,7 @@ pub fn validate_model<M: CoSimModel>() -> Result<(), Vec<String>> {
 /// Checks a variable table: unique names, unique value references per type, legal
 /// causality/variability/initial combinations, start values present exactly where the spec wants
 /// them and of the right type, Real-only attributes only on Reals, `min <= start <= max`, and a
-/// setter present exactly for the settable variables (parameters and inputs).
+/// String setter present exactly for the settable String variables (parameters and inputs).
 pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
     let mut errors = Vec::new();
     let mut names = HashSet::new();
@@ -76,12 +76,15 @@ pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
         check_start(var, &mut err);
         check_real_attributes(var, &mut err);
         let settable = is_settable(var);
-        if settable != has_setter(&var.access) {
-            err(if settable {
-                format!("causality {} needs a setter", causality_name(var.causality))
-            } else {
-                format!("causality {} must not have a setter", causality_name(var.causality))
-            });
+        // Places are written by the runtime only where a master may set them; Strings need a setter there.
+        if let Access::String(text) = var.access {
+            if settable != text.set.is_some() {
+                err(if settable {
+                    format!("causality {} needs a setter", causality_name(var.causality))
+                } else {
+                    format!("causality {} must not have a setter", causality_name(var.causality))
+                });
+            }
         }
     }
     if errors.is_empty() {
@@ -142,7 +145,7 @@ fn check_start<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
 
 /// `unit`, `min`, `max` only on Reals; bounds finite and ordered.
 fn check_real_attributes<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
-    let is_real = matches!(var.access, Access::Real { .. });
+    let is_real = matches!(var.access, Access::Real(_));
     if !is_real && (var.unit.is_some() || var.min.is_some() || var.max.is_some()) {
         err("unit/min/max are only supported on Real variables".into());
     }

@@ -1,11 +1,12 @@
 //! The one place a value is checked and applied: the value table of a model type, built once from its
 //! (validated) variable table and shared by every instance ([`table`]).
 //!
-//! Every `fmi2Get*`/`fmi2Set*` resolves its value references through [`Table::find`] (a direct index
-//! for value references below [`DENSE_LIMIT`], a binary search above) and checks each value against
-//! the precomputed [`Slot`] of its variable: settable in the current state (one mask test), and for
-//! Reals finite and within `[min, max]` (two compares). Only when a call is rejected are the reasons
-//! worded, by the `#[cold]` functions at the end of this file.
+//! Every `fmi2Get*`/`fmi2Set*` resolves its value references through the [`Index`] of its type (a
+//! direct index for value references below [`DENSE_LIMIT`], a binary search above) and checks each
+//! value against the precomputed [`Slot`] of its variable: settable in the current state (one mask
+//! test), and for Reals finite and within `[min, max]` (two compares). The value itself is then one
+//! load or store at the slot's [`Place`]. Only when a call is rejected are the reasons worded, by the
+//! `#[cold]` functions at the end of this file.
 //!
 //! Writes are all-or-nothing: every (value reference, value) pair of one call is validated first and
 //! only then applied.
@@ -14,8 +15,8 @@ use std::any::{Any, TypeId};
 use std::fmt::{Debug, Display};
 use std::sync::Mutex;
 
-use super::contract::{Access, Causality, CoSimModel, Variability, Variable, MAX_STRING_LEN};
-use super::rules::{causality_name, has_setter, type_name, variability_name};
+use super::contract::{Access, Causality, CoSimModel, Place, Text, Variable, MAX_STRING_LEN};
+use super::rules::{causality_name, is_settable, type_name, variability_name};
 use super::state::Phase;
 use super::validate::validate_model;
 
@@ -42,10 +43,10 @@ impl VarType {
     /// The type of a table row.
     pub const fn of<M>(access: &Access<M>) -> VarType {
         match access {
-            Access::Real { .. } => VarType::Real,
-            Access::Integer { .. } => VarType::Integer,
-            Access::Boolean { .. } => VarType::Boolean,
-            Access::String { .. } => VarType::String,
+            Access::Real(_) => VarType::Real,
+            Access::Integer(_) => VarType::Integer,
+            Access::Boolean(_) => VarType::Boolean,
+            Access::String(_) => VarType::String,
         }
     }
 }
@@ -53,10 +54,10 @@ impl VarType {
 /// Value references below this bound are found by direct indexing; larger ones by binary search.
 pub const DENSE_LIMIT: u32 = 4096;
 
-/// Everything a get or set of one variable needs, precomputed from its row: one dense-index entry.
-pub struct Slot<M: 'static> {
-    /// The accessors (copied from the row, so that a value costs no further indirection).
-    pub access: Access<M>,
+/// Everything a get or set of one variable needs, precomputed from its row: where the value lives
+/// (`at`: a [`Place`], or a String's accessors) and what a master may write there.
+pub struct Slot<A> {
+    pub at: A,
     /// Accepted Real values: `lo <= x <= hi`, the declared bounds or the finite doubles, so that NaN
     /// and ±infinity fail the same two compares.
     lo: f64,
@@ -69,108 +70,179 @@ pub struct Slot<M: 'static> {
     row: u16,
 }
 
-/// The value table of one model type: a slot per variable, found by (type, value reference).
+impl<A> Slot<A> {
+    /// The slot of `var`, row `row` of its table, whose value is at `at`.
+    fn of<M>(var: &Variable<M>, row: usize, at: A) -> Slot<A> {
+        Slot {
+            at,
+            lo: var.min.unwrap_or(f64::MIN),
+            hi: var.max.unwrap_or(f64::MAX),
+            settable: settable_phases(var),
+            parameter: var.causality == Causality::Parameter,
+            row: u16::try_from(row).expect("fewer than 65536 variables"),
+        }
+    }
+}
+
+/// The slots of one FMI type, by value reference.
+pub struct Index<A> {
+    /// `dense[vr]`: the slot of value reference `vr < DENSE_LIMIT` (`None`: no such variable).
+    dense: Vec<Option<Slot<A>>>,
+    /// (vr, slot) of the value references from [`DENSE_LIMIT`] on, sorted.
+    sparse: Vec<(u32, Slot<A>)>,
+}
+
+impl<A> Default for Index<A> {
+    fn default() -> Self {
+        Index {
+            dense: Vec::new(),
+            sparse: Vec::new(),
+        }
+    }
+}
+
+impl<A> Index<A> {
+    /// The slot of value reference `vr`: one bounds check and one load below [`DENSE_LIMIT`].
+    #[inline]
+    pub fn find(&self, vr: u32) -> Option<&Slot<A>> {
+        match self.dense.get(vr as usize) {
+            Some(slot) => slot.as_ref(),
+            None => self.find_sparse(vr),
+        }
+    }
+
+    /// [`Index::find`] beyond the dense index: a binary search.
+    #[inline(never)]
+    fn find_sparse(&self, vr: u32) -> Option<&Slot<A>> {
+        let k = self.sparse.binary_search_by_key(&vr, |&(v, _)| v).ok()?;
+        Some(&self.sparse[k].1)
+    }
+
+    fn insert(&mut self, vr: u32, slot: Slot<A>) {
+        if vr < DENSE_LIMIT {
+            if self.dense.len() <= vr as usize {
+                self.dense.resize_with(vr as usize + 1, || None);
+            }
+            self.dense[vr as usize] = Some(slot);
+        } else {
+            self.sparse.push((vr, slot));
+            self.sparse.sort_unstable_by_key(|&(v, _)| v);
+        }
+    }
+}
+
+/// The value table of one model type: an [`Index`] per FMI type.
 pub struct Table<M: 'static> {
     vars: &'static [Variable<M>],
-    /// `dense[type][vr]`: the slot of value reference `vr < DENSE_LIMIT` (`None`: no such variable).
-    dense: [Vec<Option<Slot<M>>>; 4],
-    /// (type, vr, slot) of the value references from [`DENSE_LIMIT`] on, sorted.
-    sparse: Vec<(VarType, u32, Slot<M>)>,
-    /// The getters of the Real outputs (checked for finiteness after every update).
-    real_outputs: Vec<fn(&M) -> f64>,
+    reals: Index<Place<M, f64>>,
+    integers: Index<Place<M, i32>>,
+    booleans: Index<Place<M, bool>>,
+    strings: Index<Text<M>>,
+    /// The Real outputs as runs of consecutive `f64`s (byte offset, count): checked for finiteness
+    /// after every update with one pass over each run.
+    output_runs: Vec<(usize, usize)>,
 }
 
 /// The states in which a master may set `var`, as a mask of [`Phase::bit`]s (spec 4.2.4 and the
-/// causality/variability of `var`): inputs and parameters with a setter before
-/// `fmi2ExitInitializationMode`; inputs and tunable parameters also in `StepComplete`.
+/// causality/variability of `var`): inputs and parameters before `fmi2ExitInitializationMode`;
+/// inputs and tunable parameters also in `StepComplete`.
 pub fn settable_phases<M>(var: &Variable<M>) -> u16 {
-    let settable_kind = matches!(var.causality, Causality::Parameter | Causality::Input);
-    if !settable_kind || !has_setter(&var.access) {
+    if !is_settable(var) {
         return 0;
     }
     let before_init = Phase::Instantiated.bit() | Phase::InitializationMode.bit();
-    if var.causality == Causality::Input || var.variability == Variability::Tunable {
+    if var.causality == Causality::Input || var.variability == super::contract::Variability::Tunable {
         before_init | Phase::StepComplete.bit()
     } else {
         before_init
     }
 }
 
+/// Runs of consecutive `f64`s covering `offsets` (each the offset of one `f64`), as (first offset, count).
+fn runs(mut offsets: Vec<usize>) -> Vec<(usize, usize)> {
+    offsets.sort_unstable();
+    offsets.dedup();
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    for off in offsets {
+        match runs.last_mut() {
+            Some((start, n)) if *start + *n * size_of::<f64>() == off => *n += 1,
+            _ => runs.push((off, 1)),
+        }
+    }
+    runs
+}
+
 impl<M: 'static> Table<M> {
     /// Indexes a (validated) variable table.
     pub fn build(vars: &'static [Variable<M>]) -> Table<M> {
-        let mut dense: [Vec<Option<Slot<M>>>; 4] = Default::default();
-        let mut sparse = Vec::new();
+        let mut t = Table {
+            vars,
+            reals: Index::default(),
+            integers: Index::default(),
+            booleans: Index::default(),
+            strings: Index::default(),
+            output_runs: Vec::new(),
+        };
+        let mut outputs = Vec::new();
         for (row, v) in vars.iter().enumerate() {
-            let (ty, vr) = (VarType::of(&v.access), v.value_reference);
-            let slot = Slot {
-                access: v.access,
-                lo: v.min.unwrap_or(f64::MIN),
-                hi: v.max.unwrap_or(f64::MAX),
-                settable: settable_phases(v),
-                parameter: v.causality == Causality::Parameter,
-                row: u16::try_from(row).expect("fewer than 65536 variables"),
-            };
-            if vr < DENSE_LIMIT {
-                let index = &mut dense[ty as usize];
-                if index.len() <= vr as usize {
-                    index.resize_with(vr as usize + 1, || None);
+            let vr = v.value_reference;
+            match v.access {
+                Access::Real(at) => {
+                    if v.causality == Causality::Output {
+                        outputs.push(at.offset());
+                    }
+                    t.reals.insert(vr, Slot::of(v, row, at));
                 }
-                index[vr as usize] = Some(slot);
-            } else {
-                sparse.push((ty, vr, slot));
+                Access::Integer(at) => t.integers.insert(vr, Slot::of(v, row, at)),
+                Access::Boolean(at) => t.booleans.insert(vr, Slot::of(v, row, at)),
+                Access::String(at) => t.strings.insert(vr, Slot::of(v, row, at)),
             }
         }
-        sparse.sort_unstable_by_key(|&(ty, vr, _)| (ty, vr));
-        let real_outputs = vars
-            .iter()
-            .filter(|v| v.causality == Causality::Output)
-            .filter_map(|v| match v.access {
-                Access::Real { get, .. } => Some(get),
-                _ => None,
-            })
-            .collect();
-        Table {
-            vars,
-            dense,
-            sparse,
-            real_outputs,
-        }
+        t.output_runs = runs(outputs);
+        t
     }
 
-    /// The slot of the `ty` variable with value reference `vr`: one bounds check and one load for
-    /// value references below [`DENSE_LIMIT`].
-    #[inline]
-    pub fn find(&self, ty: VarType, vr: u32) -> Option<&Slot<M>> {
-        match self.dense[ty as usize].get(vr as usize) {
-            Some(slot) => slot.as_ref(),
-            None => self.find_sparse(ty, vr),
-        }
-    }
-
-    /// [`Table::find`] beyond the dense index: a binary search.
-    #[inline(never)]
-    fn find_sparse(&self, ty: VarType, vr: u32) -> Option<&Slot<M>> {
-        let k = self.sparse.binary_search_by_key(&(ty, vr), |&(t, v, _)| (t, v)).ok()?;
-        Some(&self.sparse[k].2)
+    /// The String slots.
+    pub fn strings(&self) -> &Index<Text<M>> {
+        &self.strings
     }
 
     /// The variable table row of `slot`.
-    pub fn var(&self, slot: &Slot<M>) -> &'static Variable<M> {
+    pub fn var<A>(&self, slot: &Slot<A>) -> &'static Variable<M> {
         &self.vars[usize::from(slot.row)]
     }
 
-    /// Whether every Real output of `model` is finite.
+    /// Whether `vr` is a `ty` variable.
     #[inline]
-    pub fn outputs_finite(&self, model: &M) -> bool {
-        self.real_outputs.iter().all(|get| get(model).is_finite())
+    fn known(&self, ty: VarType, vr: u32) -> bool {
+        match ty {
+            VarType::Real => self.reals.find(vr).is_some(),
+            VarType::Integer => self.integers.find(vr).is_some(),
+            VarType::Boolean => self.booleans.find(vr).is_some(),
+            VarType::String => self.strings.find(vr).is_some(),
+        }
     }
 
-    /// `Err` naming every value reference of `vrs` that is not a `ty` variable, and why. Nothing is
+    /// Whether every Real output of `model` is finite: one pass over each run of them, no branch per value.
+    #[inline]
+    pub fn outputs_finite(&self, model: &M) -> bool {
+        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+        let base = std::ptr::from_ref(model).cast::<u8>();
+        self.output_runs.iter().all(|&(offset, n)| {
+            // SAFETY: a run covers `n` consecutive Real output places of `M`, each a valid `f64`
+            // (`Place`'s contract), so the `n · 8` bytes from `offset` are `f64`s inside `model`.
+            let xs = unsafe { std::slice::from_raw_parts(base.add(offset).cast::<f64>(), n) };
+            xs.iter()
+                .fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
+                == false
+        })
+    }
+
+    /// `Err` naming every value reference of `vrs` that is not a `K` variable, and why. Nothing is
     /// computed or written by it, so gets report bad value references before anything happens.
     #[inline]
     pub fn check_known(&self, ty: VarType, vrs: &[u32]) -> Result<(), String> {
-        if vrs.iter().all(|&vr| self.find(ty, vr).is_some()) {
+        if vrs.iter().all(|&vr| self.known(ty, vr)) {
             return Ok(());
         }
         Err(self.unknown(ty, vrs))
@@ -180,30 +252,27 @@ impl<M: 'static> Table<M> {
     /// references are skipped here.
     #[inline]
     pub fn get<K: Kind>(&self, model: &M, vrs: &[u32], out: &mut [K::C]) {
+        let index = K::index(self);
         for (slot, &vr) in out.iter_mut().zip(vrs) {
-            if let Some(var) = self.find(K::TYPE, vr) {
-                *slot = K::get(&var.access, model);
+            if let Some(s) = index.find(vr) {
+                *slot = K::to_c(s.at.get(model));
             }
         }
     }
 
     /// Checks a set of `values` in `phase`: every value reference known, its variable settable now,
-    /// and the value accepted ([`Kind::check`]) — a few compares per value, nothing allocated.
+    /// and the value accepted ([`Kind::accepts`]) — a few compares per value, nothing allocated.
     /// `Ok` says whether a parameter is among them; `Err` names every offending pair. Sets are
     /// all-or-nothing: a master's call applies ([`Table::apply`]) only what passed this check.
     #[inline]
     pub fn check<K: Kind>(&self, phase: Phase, vrs: &[u32], values: &[K::C]) -> Result<bool, String> {
-        let bit = phase.bit();
+        let (index, bit) = (K::index(self), phase.bit());
         let mut parameter = false;
-        let accepted = vrs.iter().zip(values).all(|(&vr, &x)| match self.find(K::TYPE, vr) {
-            Some(slot) if slot.settable & bit != 0 && K::accepts(slot, x) => {
-                parameter |= slot.parameter;
-                true
+        for (&vr, &x) in vrs.iter().zip(values) {
+            match index.find(vr) {
+                Some(s) if s.settable & bit != 0 && K::accepts(s, x) => parameter |= s.parameter,
+                _ => return Err(self.rejected::<K>(phase, vrs, values)),
             }
-            _ => false,
-        });
-        if !accepted {
-            return Err(self.rejected::<K>(phase, vrs, values));
         }
         Ok(parameter)
     }
@@ -211,17 +280,21 @@ impl<M: 'static> Table<M> {
     /// Writes `values`, which passed [`Table::check`], into `model`.
     #[inline]
     pub fn apply<K: Kind>(&self, model: &mut M, vrs: &[u32], values: &[K::C]) {
+        let index = K::index(self);
         for (&vr, &x) in vrs.iter().zip(values) {
-            if let Some(slot) = self.find(K::TYPE, vr) {
-                K::set(&slot.access, model, x);
+            if let Some(s) = index.find(vr) {
+                s.at.set(model, K::from_c(x));
             }
         }
     }
 
-    /// Resolves `vr` as a `ty` variable settable in `phase`, or explains why it is not one
+    /// Resolves `vr` as a String variable settable in `phase`, or explains why it is not one
     /// (the String setter's first check, per value).
-    pub fn settable(&self, ty: VarType, vr: u32, phase: Phase) -> Result<&'static Variable<M>, String> {
-        let slot = self.find(ty, vr).ok_or_else(|| self.unresolved(ty, vr))?;
+    pub fn settable_string(&self, vr: u32, phase: Phase) -> Result<&'static Variable<M>, String> {
+        let slot = self
+            .strings
+            .find(vr)
+            .ok_or_else(|| self.unresolved(VarType::String, vr))?;
         if slot.settable & phase.bit() != 0 {
             return Ok(self.var(slot));
         }
@@ -259,9 +332,9 @@ impl<M: 'static> Table<M> {
         }
     }
 
-    /// Why the variable of `row` cannot be set in `phase`.
+    /// Why the variable of `slot` cannot be set in `phase`.
     #[cold]
-    fn not_settable(&self, slot: &Slot<M>, phase: Phase) -> String {
+    fn not_settable<A>(&self, slot: &Slot<A>, phase: Phase) -> String {
         let var = self.var(slot);
         let what = format!(
             "variable '{}' (causality {}, variability {})",
@@ -279,7 +352,7 @@ impl<M: 'static> Table<M> {
     /// The message of a get with unknown value references.
     #[cold]
     fn unknown(&self, ty: VarType, vrs: &[u32]) -> String {
-        let problems = vrs.iter().enumerate().filter(|&(_, &vr)| self.find(ty, vr).is_none());
+        let problems = vrs.iter().enumerate().filter(|&(_, &vr)| !self.known(ty, vr));
         let (_, text) = list_bounded(problems.map(|(k, &vr)| format!("vr[{k}] = {vr}: {}", self.unresolved(ty, vr))));
         text
     }
@@ -287,13 +360,12 @@ impl<M: 'static> Table<M> {
     /// The message of a rejected set: the offending (value reference, value) pairs and why.
     #[cold]
     fn rejected<K: Kind>(&self, phase: Phase, vrs: &[u32], values: &[K::C]) -> String {
+        let index = K::index(self);
         let (count, text) = list_bounded(vrs.iter().zip(values).enumerate().filter_map(|(k, (&vr, &x))| {
-            let why = match self.settable(K::TYPE, vr, phase) {
-                Err(e) => e,
-                Ok(var) => {
-                    let slot = self.find(K::TYPE, vr)?;
-                    K::check(slot, x).err()?.message(var, x)
-                }
+            let why = match index.find(vr) {
+                None => self.unresolved(K::TYPE, vr),
+                Some(slot) if slot.settable & phase.bit() == 0 => self.not_settable(slot, phase),
+                Some(slot) => K::check(slot, x).err()?.message(self.var(slot), x),
             };
             Some(format!("vr[{k}] = {vr}, value {x:?}: {why}"))
         }));
@@ -325,21 +397,27 @@ pub fn table<M: CoSimModel>() -> Result<&'static Table<M>, &'static [String]> {
     }
 }
 
-/// One FMI value type as the value path sees it: the C type of its arrays, and how a value of it is
-/// read, checked and written through a row's accessor (whose type the index guarantees).
+/// One numeric FMI type as the value path sees it: the C type of its arrays, the Rust type of its
+/// places, and which values a master may set.
 pub trait Kind {
     /// The element type of the C arrays (`fmi2Real`, `fmi2Integer`, `fmi2Boolean`).
     type C: Copy + Debug + Display;
+    /// The type of the model's field.
+    type T: Copy;
     const TYPE: VarType;
-    fn get<M>(access: &Access<M>, model: &M) -> Self::C;
-    fn check<M>(_slot: &Slot<M>, _x: Self::C) -> Result<(), Rejection> {
+    /// The slots of this type.
+    fn index<M>(table: &Table<M>) -> &Index<Place<M, Self::T>>;
+    fn to_c(x: Self::T) -> Self::C;
+    fn from_c(x: Self::C) -> Self::T;
+    /// Why `x` may not be set (Reals outside their range); `Ok` for every value of other types.
+    fn check<A>(_slot: &Slot<A>, _x: Self::C) -> Result<(), Rejection> {
         Ok(())
     }
     /// [`Kind::check`] without the reason: the per-value test of the common, valid case.
-    fn accepts<M>(slot: &Slot<M>, x: Self::C) -> bool {
+    #[inline]
+    fn accepts<A>(slot: &Slot<A>, x: Self::C) -> bool {
         Self::check(slot, x).is_ok()
     }
-    fn set<M>(access: &Access<M>, model: &mut M, x: Self::C);
 }
 
 /// `fmi2Real`: finite and within the declared bounds.
@@ -351,16 +429,22 @@ pub struct Boolean;
 
 impl Kind for Real {
     type C = f64;
+    type T = f64;
     const TYPE: VarType = VarType::Real;
     #[inline]
-    fn get<M>(access: &Access<M>, model: &M) -> f64 {
-        match access {
-            Access::Real { get, .. } => get(model),
-            _ => 0.0,
-        }
+    fn index<M>(table: &Table<M>) -> &Index<Place<M, f64>> {
+        &table.reals
     }
     #[inline]
-    fn check<M>(slot: &Slot<M>, x: f64) -> Result<(), Rejection> {
+    fn to_c(x: f64) -> f64 {
+        x
+    }
+    #[inline]
+    fn from_c(x: f64) -> f64 {
+        x
+    }
+    #[inline]
+    fn check<A>(slot: &Slot<A>, x: f64) -> Result<(), Rejection> {
         if Self::accepts(slot, x) {
             Ok(())
         } else {
@@ -368,46 +452,44 @@ impl Kind for Real {
         }
     }
     #[inline]
-    fn accepts<M>(slot: &Slot<M>, x: f64) -> bool {
+    fn accepts<A>(slot: &Slot<A>, x: f64) -> bool {
         x >= slot.lo && x <= slot.hi
-    }
-    #[inline]
-    fn set<M>(access: &Access<M>, model: &mut M, x: f64) {
-        if let Access::Real { set: Some(set), .. } = access {
-            set(model, x);
-        }
     }
 }
 
 impl Kind for Integer {
     type C = i32;
+    type T = i32;
     const TYPE: VarType = VarType::Integer;
-    fn get<M>(access: &Access<M>, model: &M) -> i32 {
-        match access {
-            Access::Integer { get, .. } => get(model),
-            _ => 0,
-        }
+    #[inline]
+    fn index<M>(table: &Table<M>) -> &Index<Place<M, i32>> {
+        &table.integers
     }
-    fn set<M>(access: &Access<M>, model: &mut M, x: i32) {
-        if let Access::Integer { set: Some(set), .. } = access {
-            set(model, x);
-        }
+    #[inline]
+    fn to_c(x: i32) -> i32 {
+        x
+    }
+    #[inline]
+    fn from_c(x: i32) -> i32 {
+        x
     }
 }
 
 impl Kind for Boolean {
     type C = i32;
+    type T = bool;
     const TYPE: VarType = VarType::Boolean;
-    fn get<M>(access: &Access<M>, model: &M) -> i32 {
-        match access {
-            Access::Boolean { get, .. } => i32::from(get(model)),
-            _ => 0,
-        }
+    #[inline]
+    fn index<M>(table: &Table<M>) -> &Index<Place<M, bool>> {
+        &table.booleans
     }
-    fn set<M>(access: &Access<M>, model: &mut M, x: i32) {
-        if let Access::Boolean { set: Some(set), .. } = access {
-            set(model, x != 0);
-        }
+    #[inline]
+    fn to_c(x: bool) -> i32 {
+        i32::from(x)
+    }
+    #[inline]
+    fn from_c(x: i32) -> bool {
+        x != 0
     }
 }
 
@@ -423,7 +505,7 @@ pub enum Rejection {
 impl Rejection {
     /// Why `x` fails the bounds of `slot`.
     #[cold]
-    fn of_real<M>(slot: &Slot<M>, x: f64) -> Rejection {
+    fn of_real<A>(slot: &Slot<A>, x: f64) -> Rejection {
         if !x.is_finite() {
             Rejection::NotFinite
         } else if x < slot.lo {
@@ -478,8 +560,8 @@ pub fn check_values<M: CoSimModel>(model: &M, outputs: bool) -> Result<(), Strin
             .iter()
             .filter(checked)
             .filter_map(|var| match var.access {
-                Access::Real { get, .. } => {
-                    let x = get(model);
+                Access::Real(at) => {
+                    let x = at.get(model);
                     let (lo, hi) = (var.min.unwrap_or(f64::MIN), var.max.unwrap_or(f64::MAX));
                     let rejection = if !x.is_finite() {
                         Some(Rejection::NotFinite)
@@ -492,8 +574,8 @@ pub fn check_values<M: CoSimModel>(model: &M, outputs: bool) -> Result<(), Strin
                     };
                     rejection.map(|r| r.message(var, x))
                 }
-                Access::String { get, .. } => {
-                    let n = get(model).len();
+                Access::String(text) => {
+                    let n = (text.get)(model).len();
                     (n > MAX_STRING_LEN).then(|| format!("'{}' has {n} bytes, more than {MAX_STRING_LEN}", var.name))
                 }
                 _ => None,
@@ -513,8 +595,8 @@ pub fn non_finite_outputs<M: CoSimModel>(model: &M) -> Vec<String> {
         .iter()
         .filter(|v| v.causality == Causality::Output)
         .filter_map(|v| match v.access {
-            Access::Real { get, .. } => {
-                let x = get(model);
+            Access::Real(at) => {
+                let x = at.get(model);
                 (!x.is_finite()).then(|| format!("'{}' = {x}", v.name))
             }
             _ => None,
@@ -525,11 +607,23 @@ pub fn non_finite_outputs<M: CoSimModel>(model: &M) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::contract::{Initial, Start};
+    use crate::fmi2::contract::{Initial, Start, Variability};
 
-    type Three = [f64; 3];
+    #[derive(Default)]
+    struct Toy {
+        u: f64,
+        fixed: f64,
+        tunable: f64,
+        y: [f64; 2],
+        far: i32,
+    }
 
-    const fn real(name: &'static str, vr: u32, causality: Causality, variability: Variability) -> Variable<Three> {
+    const fn real(
+        name: &'static str,
+        vr: u32,
+        (causality, variability): (Causality, Variability),
+        at: Place<Toy, f64>,
+    ) -> Variable<Toy> {
         Variable {
             name,
             value_reference: vr,
@@ -541,65 +635,99 @@ mod tests {
             unit: None,
             min: None,
             max: None,
-            access: Access::Real {
-                get: |m| m[0],
-                set: None,
-            },
+            access: Access::Real(at),
         }
     }
 
-    static VARS: [Variable<Three>; 5] = [
-        Variable {
-            access: Access::Real {
-                get: |m| m[0],
-                set: Some(|m, x| m[0] = x),
-            },
-            ..real("u", 0, Causality::Input, Variability::Continuous)
-        },
+    const OUTPUT: (Causality, Variability) = (Causality::Output, Variability::Continuous);
+
+    static VARS: [Variable<Toy>; 6] = [
+        real(
+            "u",
+            0,
+            (Causality::Input, Variability::Continuous),
+            crate::place!(Toy, u),
+        ),
         Variable {
             min: Some(0.0),
             max: Some(2.0),
-            access: Access::Real {
-                get: |m| m[1],
-                set: Some(|m, x| m[1] = x),
-            },
-            ..real("fixed", 1, Causality::Parameter, Variability::Fixed)
+            ..real(
+                "fixed",
+                1,
+                (Causality::Parameter, Variability::Fixed),
+                crate::place!(Toy, fixed),
+            )
         },
+        real(
+            "tunable",
+            7,
+            (Causality::Parameter, Variability::Tunable),
+            crate::place!(Toy, tunable),
+        ),
         Variable {
-            access: Access::Real {
-                get: |m| m[2],
-                set: Some(|m, x| m[2] = x),
-            },
-            ..real("tunable", 7, Causality::Parameter, Variability::Tunable)
+            initial: Some(Initial::Calculated),
+            ..real("y", 3, OUTPUT, crate::place!(Toy, y[0]))
         },
         Variable {
             initial: Some(Initial::Calculated),
-            ..real("y", 3, Causality::Output, Variability::Continuous)
+            ..real("y2", 4, OUTPUT, crate::place!(Toy, y[1]))
         },
         Variable {
             initial: Some(Initial::Calculated),
-            access: Access::Integer { get: |_| 0, set: None },
-            ..real("far", DENSE_LIMIT + 5, Causality::Output, Variability::Discrete)
+            access: Access::Integer(crate::place!(Toy, far)),
+            ..real(
+                "far",
+                DENSE_LIMIT + 5,
+                (Causality::Output, Variability::Discrete),
+                crate::place!(Toy, u),
+            )
         },
     ];
 
     #[test]
     fn dense_and_sparse_value_references_resolve_to_their_rows() {
         let t = Table::build(&VARS);
-        let row = |ty, vr| t.find(ty, vr).map(|s| t.var(s).name);
-        assert_eq!(row(VarType::Real, 0), Some("u"));
-        assert_eq!(row(VarType::Real, 7), Some("tunable"));
-        assert_eq!(row(VarType::Integer, DENSE_LIMIT + 5), Some("far"));
-        assert_eq!(row(VarType::Real, DENSE_LIMIT + 5), None, "same vr, other type");
-        assert_eq!(row(VarType::Real, 2), None);
-        assert_eq!(row(VarType::Real, 9999), None);
-        assert_eq!(row(VarType::Boolean, 0), None);
+        assert_eq!(t.reals.find(0).map(|s| t.var(s).name), Some("u"));
+        assert_eq!(t.reals.find(7).map(|s| t.var(s).name), Some("tunable"));
+        assert_eq!(t.integers.find(DENSE_LIMIT + 5).map(|s| t.var(s).name), Some("far"));
+        assert!(t.reals.find(DENSE_LIMIT + 5).is_none(), "same vr, other type");
+        assert!(t.reals.find(2).is_none());
+        assert!(t.reals.find(9999).is_none());
+        assert!(t.booleans.find(0).is_none());
+    }
+
+    #[test]
+    fn places_are_the_fields_and_outputs_are_checked_as_one_run() {
+        let t = Table::build(&VARS);
+        let mut m = Toy::default();
+        t.apply::<Real>(&mut m, &[0, 7], &[1.5, -2.0]);
+        assert_eq!((m.u, m.tunable), (1.5, -2.0));
+        m.y = [3.0, 4.0];
+        m.far = -9;
+        let (mut reals, mut ints) = ([0.0; 2], [0; 1]);
+        t.get::<Real>(&m, &[4, 3], &mut reals);
+        t.get::<Integer>(&m, &[DENSE_LIMIT + 5], &mut ints);
+        assert_eq!((reals, ints), ([4.0, 3.0], [-9]));
+        assert_eq!(
+            t.output_runs,
+            [(std::mem::offset_of!(Toy, y), 2)],
+            "y[0], y[1]: one run"
+        );
+        assert!(t.outputs_finite(&m));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            m.y[1] = bad;
+            assert!(!t.outputs_finite(&m), "{bad}");
+        }
+        m.y[1] = f64::MAX;
+        m.u = f64::NAN;
+        assert!(t.outputs_finite(&m), "only outputs are checked");
+        assert_eq!(runs(vec![16, 0, 8, 40, 32]), [(0, 3), (32, 2)]);
     }
 
     #[test]
     fn sets_are_checked_all_or_nothing_and_report_parameters() {
         let t = Table::build(&VARS);
-        let mut m = [0.0; 3];
+        let mut m = Toy::default();
         let mut set = |phase, vrs: &[u32], values: &[f64]| {
             let parameter = t.check::<Real>(phase, vrs, values)?;
             t.apply::<Real>(&mut m, vrs, values);
@@ -619,7 +747,11 @@ mod tests {
             "{err}"
         );
         assert!(err.contains("unknown Real value reference 2"), "{err}");
-        assert_eq!(m, [6.0, 0.0, 5.0], "refused sets changed nothing");
+        assert_eq!(
+            (m.u, m.fixed, m.tunable),
+            (6.0, 0.0, 5.0),
+            "refused sets changed nothing"
+        );
         let mut out = [0.0; 2];
         assert!(t.check_known(VarType::Real, &[7, 0]).is_ok());
         t.get::<Real>(&m, &[7, 0], &mut out);

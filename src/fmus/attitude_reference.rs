@@ -7,7 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::table::{identity, variables, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
-use crate::fmi2::contract::{CoSimModel, Environment, ModelError, Restored, Variable, Warnings};
+use crate::fmi2::contract::{CoSimModel, Environment, ModelError, Restored, Warnings};
 use crate::model::command_generator::{CommandAxis, PrefilteredStep};
 use crate::model::defaults;
 use crate::model::reference::Sinusoids;

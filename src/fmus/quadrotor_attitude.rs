@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::table::{identity, variables, KGM2, NM, POSITIVE, RAD, RAD_S, S, UNBOUNDED};
-use crate::fmi2::contract::{CoSimModel, Environment, ModelError, Restored, Variable, Warnings};
+use crate::fmi2::contract::{CoSimModel, Environment, ModelError, Restored, Warnings};
 use crate::model::defaults;
 use crate::model::kinematics::THETA_LIMIT;
 use crate::model::plant::{AttitudePlant, AttitudeState, PlantError, MIN_SUBSTEP};

@@ -3,7 +3,17 @@
 //! [`variables!`], which writes a table once per variable group (per-axis rows expanded, start
 //! values from the model's defaults).
 
-use crate::fmi2::contract::{Access, Causality, Initial, Start, Unit, Variability, Variable};
+use nalgebra::Vector3;
+
+use crate::fmi2::contract::{Access, Causality, Elements, Initial, Place, Start, Unit, Variability, Variable};
+
+// SAFETY: `Vector3<f64>` is a `#[repr(C)]` `Matrix` whose first field, `data`, is a
+// `#[repr(transparent)]` `ArrayStorage([[f64; 3]; 1])` (the other field is a zero-sized marker):
+// three `f64`s in order from its first byte.
+unsafe impl Elements for Vector3<f64> {
+    type Item = f64;
+    const LEN: usize = 3;
+}
 
 /// The one place a row is assembled; the public constructors fix its FMI triple.
 #[allow(clippy::too_many_arguments)]
@@ -47,18 +57,10 @@ pub const fn output<M>(
     value_reference: u32,
     unit: Option<Unit>,
     description: &'static str,
-    get: fn(&M) -> f64,
+    at: Place<M, f64>,
 ) -> Variable<M> {
     let triple = (Causality::Output, Variability::Continuous, Some(Initial::Calculated));
-    row(
-        name,
-        value_reference,
-        description,
-        triple,
-        None,
-        unit,
-        Access::Real { get, set: None },
-    )
+    row(name, value_reference, description, triple, None, unit, Access::Real(at))
 }
 
 /// Adds a declared (and enforced) range `(min, max)` to a row.
@@ -99,56 +101,56 @@ pub const POSITIVE: (Option<f64>, Option<f64>) = (Some(0.0), None);
 /// - `input(NAMES, VR, START, UNIT, BOUNDS, DESCRIPTIONS, field)`, `parameter(…)` or `tunable(…)` with the same
 ///   arguments: with `NAMES` and `DESCRIPTIONS` three literals `[x, y, z]`, three rows, one per axis
 ///   i = 0, 1, 2: value reference `VR + i`, start value `START[i]` (a model default array), range
-///   `BOUNDS[i]` (`(min, max)`), accessor `m.field[i]`; with a single literal name, one row of
-///   `m.field`, `START` and `BOUNDS` a scalar and a pair;
+///   `BOUNDS[i]` (`(min, max)`), place `field[i]` (an array or `Vector3` field path); with a single
+///   literal name, one row of `field`, `START` and `BOUNDS` a scalar and a pair;
 /// - `output(NAMES, VR, UNIT, DESCRIPTIONS, field)`: the same without start value or range;
 /// - `integer(NAME, VR, START, DESCRIPTION, field)`: a fixed Integer parameter;
 /// - any other expression: a row as it stands.
 macro_rules! variables {
-    ($vis:vis static $table:ident: [$var:ty; $n:literal] = [$($body:tt)*];) => {
-        $vis static $table: [$var; $n] = variables!(@rows [] $($body)*);
+    ($vis:vis static $table:ident: [Variable<$m:ident>; $n:literal] = [$($body:tt)*];) => {
+        $vis static $table: [$crate::fmi2::contract::Variable<$m>; $n] = variables!(@rows $m [] $($body)*);
     };
-    (@rows [$($done:expr,)*]) => { [$($done,)*] };
-    (@rows [$($done:expr,)*] $kind:ident([$n0:literal, $n1:literal, $n2:literal], $vr:literal, $start:expr, $unit:expr,
+    (@rows $m:ident [$($done:expr,)*]) => { [$($done,)*] };
+    (@rows $m:ident [$($done:expr,)*] $kind:ident([$n0:literal, $n1:literal, $n2:literal], $vr:literal, $start:expr, $unit:expr,
         $bounds:expr, [$d0:literal, $d1:literal, $d2:literal], $($f:ident).+) $(, $($rest:tt)*)?) => {
-        variables!(@rows [$($done,)*
-            variables!(@settable $kind, $n0, $vr + 0, $start[0], $unit, $bounds[0], $d0, |m| m.$($f).+[0], |m, v| m.$($f).+[0] = v),
-            variables!(@settable $kind, $n1, $vr + 1, $start[1], $unit, $bounds[1], $d1, |m| m.$($f).+[1], |m, v| m.$($f).+[1] = v),
-            variables!(@settable $kind, $n2, $vr + 2, $start[2], $unit, $bounds[2], $d2, |m| m.$($f).+[2], |m, v| m.$($f).+[2] = v),
+        variables!(@rows $m [$($done,)*
+            variables!(@settable $kind, $n0, $vr + 0, $start[0], $unit, $bounds[0], $d0, $crate::place!($m, $($f).+[0])),
+            variables!(@settable $kind, $n1, $vr + 1, $start[1], $unit, $bounds[1], $d1, $crate::place!($m, $($f).+[1])),
+            variables!(@settable $kind, $n2, $vr + 2, $start[2], $unit, $bounds[2], $d2, $crate::place!($m, $($f).+[2])),
         ] $($($rest)*)?)
     };
-    (@rows [$($done:expr,)*] $kind:ident($name:literal, $vr:literal, $start:expr, $unit:expr, $bounds:expr,
+    (@rows $m:ident [$($done:expr,)*] $kind:ident($name:literal, $vr:literal, $start:expr, $unit:expr, $bounds:expr,
         $desc:literal, $($f:ident).+) $(, $($rest:tt)*)?) => {
-        variables!(@rows [$($done,)*
-            variables!(@settable $kind, $name, $vr, $start, $unit, $bounds, $desc, |m| m.$($f).+, |m, v| m.$($f).+ = v),
+        variables!(@rows $m [$($done,)*
+            variables!(@settable $kind, $name, $vr, $start, $unit, $bounds, $desc, $crate::place!($m, $($f).+)),
         ] $($($rest)*)?)
     };
-    (@rows [$($done:expr,)*] output([$n0:literal, $n1:literal, $n2:literal], $vr:literal, $unit:expr,
+    (@rows $m:ident [$($done:expr,)*] output([$n0:literal, $n1:literal, $n2:literal], $vr:literal, $unit:expr,
         [$d0:literal, $d1:literal, $d2:literal], $($f:ident).+) $(, $($rest:tt)*)?) => {
-        variables!(@rows [$($done,)*
-            $crate::fmus::table::output($n0, $vr + 0, $unit, $d0, |m| m.$($f).+[0]),
-            $crate::fmus::table::output($n1, $vr + 1, $unit, $d1, |m| m.$($f).+[1]),
-            $crate::fmus::table::output($n2, $vr + 2, $unit, $d2, |m| m.$($f).+[2]),
+        variables!(@rows $m [$($done,)*
+            $crate::fmus::table::output($n0, $vr + 0, $unit, $d0, $crate::place!($m, $($f).+[0])),
+            $crate::fmus::table::output($n1, $vr + 1, $unit, $d1, $crate::place!($m, $($f).+[1])),
+            $crate::fmus::table::output($n2, $vr + 2, $unit, $d2, $crate::place!($m, $($f).+[2])),
         ] $($($rest)*)?)
     };
-    (@rows [$($done:expr,)*] integer($name:literal, $vr:literal, $start:expr, $desc:expr, $($f:ident).+)
+    (@rows $m:ident [$($done:expr,)*] integer($name:literal, $vr:literal, $start:expr, $desc:expr, $($f:ident).+)
         $(, $($rest:tt)*)?) => {
-        variables!(@rows [$($done,)*
+        variables!(@rows $m [$($done,)*
             $crate::fmus::table::row($name, $vr, $desc, $crate::fmus::table::PARAMETER,
                 Some($crate::fmi2::contract::Start::Integer($start)), None,
-                $crate::fmi2::contract::Access::Integer { get: |m| m.$($f).+, set: Some(|m, v| m.$($f).+ = v) }),
+                $crate::fmi2::contract::Access::Integer($crate::place!($m, $($f).+))),
         ] $($($rest)*)?)
     };
-    (@rows [$($done:expr,)*] $row:expr $(, $($rest:tt)*)?) => {
-        variables!(@rows [$($done,)* $row,] $($($rest)*)?)
+    (@rows $m:ident [$($done:expr,)*] $row:expr $(, $($rest:tt)*)?) => {
+        variables!(@rows $m [$($done,)* $row,] $($($rest)*)?)
     };
     (@settable input, $($args:tt)*) => { variables!(@real $crate::fmus::table::INPUT, $($args)*) };
     (@settable parameter, $($args:tt)*) => { variables!(@real $crate::fmus::table::PARAMETER, $($args)*) };
     (@settable tunable, $($args:tt)*) => { variables!(@real $crate::fmus::table::TUNABLE, $($args)*) };
-    (@real $triple:expr, $name:expr, $vr:expr, $start:expr, $unit:expr, $bounds:expr, $desc:expr, $get:expr, $set:expr) => {
+    (@real $triple:expr, $name:expr, $vr:expr, $start:expr, $unit:expr, $bounds:expr, $desc:expr, $at:expr) => {
         $crate::fmus::table::bounded(
             $crate::fmus::table::row($name, $vr, $desc, $triple, Some($crate::fmi2::contract::Start::Real($start)), $unit,
-                $crate::fmi2::contract::Access::Real { get: $get, set: Some($set) }),
+                $crate::fmi2::contract::Access::Real($at)),
             $bounds,
         )
     };

@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::table::{identity, row, variables, KGM2, NM, PARAMETER, PER_S, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
-use crate::fmi2::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Variable, Warnings};
+use crate::fmi2::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Warnings};
 use crate::model::controller::{Controller, ControllerKind};
 use crate::model::defaults;
 use crate::model::kinematics::wrap_angle;
@@ -238,7 +238,7 @@ static VARIABLES: [Variable<UsdeSmcController>; 51] = [
         "Take each attitude error e = x - x_ref the shortest way round, in (-pi, pi] (a yaw command of +179 deg at -179 deg \
          is 2 deg away, not 358 deg); false: the raw difference, as in the paper",
         PARAMETER, Some(Start::Boolean(true)), None,
-        Access::Boolean { get: |m| m.wrap_angle_errors, set: Some(|m, v| m.wrap_angle_errors = v) }),
+        Access::Boolean(crate::place!(UsdeSmcController, wrap_angle_errors))),
 ];
 }
 

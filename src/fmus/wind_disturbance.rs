@@ -16,7 +16,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::table::{identity, row, variables, NM, PARAMETER, POSITIVE, RAD, RAD_S, S, UNBOUNDED};
-use crate::fmi2::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Variable, Warnings};
+use crate::fmi2::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Text, Warnings};
 use crate::model::defaults;
 use crate::model::reference::Sinusoids;
 use crate::model::time_table::TimeTable;
@@ -133,7 +133,7 @@ static VARIABLES: [Variable<WindDisturbance>; 26] = [
     row("csv_file", 122,
         "CSV file time,D_x,D_y,D_z added to D (linear interpolation, held beyond the ends), absolute or relative to the FMU's resources folder; empty = none",
         PARAMETER, Some(Start::String("")), None,
-        Access::String { get: |m| &m.csv_file, set: Some(|m, v| m.csv_file = v.to_owned()) }),
+        Access::String(Text { get: |m| &m.csv_file, set: Some(|m, v| m.csv_file = v.to_owned()) })),
 ];
 }
 

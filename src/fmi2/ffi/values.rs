@@ -9,7 +9,7 @@ use fmi_sys::fmi2::{
     fmi2Boolean, fmi2Component, fmi2Integer, fmi2Real, fmi2Status, fmi2Status_fmi2OK, fmi2String, fmi2ValueReference,
 };
 
-use super::super::contract::{Access, Causality, CoSimModel, MAX_STRING_LEN};
+use super::super::contract::{Access, Causality, CoSimModel, Text, MAX_STRING_LEN};
 use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
 use super::super::instance::Instance;
 use super::super::logger::c_text;
@@ -150,8 +150,8 @@ pub unsafe fn get_string<M: CoSimModel>(
         inst.table.check_known(VarType::String, vrs).map_err(Failure::Usage)?;
         inst.strings.clear();
         for &vr in vrs {
-            if let Some(Access::String { get, .. }) = inst.table.find(VarType::String, vr).map(|s| &s.access) {
-                inst.strings.push(c_text(get(&inst.model)));
+            if let Some(slot) = inst.table.strings().find(vr) {
+                inst.strings.push(c_text((slot.at.get)(&inst.model)));
             }
         }
         for (slot, text) in out.iter_mut().zip(&inst.strings) {
@@ -234,7 +234,7 @@ pub unsafe fn set_string<M: CoSimModel>(
         };
         // The variable's problem and the value's, each reported (both, if both are wrong).
         let problems = vrs.iter().zip(values).enumerate().flat_map(|(k, (&vr, &p))| {
-            let var = table.settable(VarType::String, vr, phase).err();
+            let var = table.settable_string(vr, phase).err();
             let var = var.map(|e| format!("vr[{k}] = {vr}: {e}"));
             var.into_iter().chain(text(k, p).err())
         });
@@ -246,13 +246,13 @@ pub unsafe fn set_string<M: CoSimModel>(
             .iter()
             .zip(values)
             .enumerate()
-            .map(|(k, (&vr, &p))| Ok((table.settable(VarType::String, vr, phase)?, text(k, p)?)))
+            .map(|(k, (&vr, &p))| Ok((table.settable_string(vr, phase)?, text(k, p)?)))
             .collect::<Result<_, String>>()
             .map_err(Failure::Usage)?;
         let parameter = applied.iter().any(|(var, _)| var.causality == Causality::Parameter);
         inst.set_values(Func::SetString.name(), parameter, |model| {
             for (var, value) in applied {
-                if let Access::String { set: Some(set), .. } = var.access {
+                if let Access::String(Text { set: Some(set), .. }) = var.access {
                     set(model, value);
                 }
             }
