@@ -90,12 +90,12 @@ pub unsafe fn with_instance<M: CoSimModel>(
         }
         body(inst)
     });
-    let name = func.name();
     match result {
         Ok(Ok(status)) => status,
         Ok(Err(Failure::Usage(msg))) => {
             inst.logger.error(&format!(
-                "{name}: {msg} [state {:?}, instance unchanged]",
+                "{}: {msg} [state {:?}, instance unchanged]",
+                func.name(),
                 inst.rt.phase
             ));
             fmi2Status_fmi2Error
@@ -104,15 +104,17 @@ pub unsafe fn with_instance<M: CoSimModel>(
             let from = inst.rt.phase;
             inst.rt.phase = Phase::Error;
             inst.logger.error(&format!(
-                "{name}: {msg} [state {from:?} -> Error; call fmi2Reset, fmi2SetFMUstate or fmi2FreeInstance]"
+                "{}: {msg} [state {from:?} -> Error; call fmi2Reset, fmi2SetFMUstate or fmi2FreeInstance]",
+                func.name()
             ));
             fmi2Status_fmi2Error
         }
         Ok(Err(Failure::Discard(msg))) => {
-            inst.logger.discard(&format!("{name}: {msg} [instance unchanged]"));
+            inst.logger
+                .discard(&format!("{}: {msg} [instance unchanged]", func.name()));
             fmi2Status_fmi2Discard
         }
-        Err(panic) => contain_panic(inst, name, &panic),
+        Err(panic) => contain_panic(inst, func.name(), &panic),
     }
 }
 
@@ -136,12 +138,10 @@ fn contain_panic<M: CoSimModel>(inst: &mut Instance<M>, name: &str, msg: &str) -
 /// absurd arguments: non-NULL unless `n == 0`, aligned, and `n` elements spanning at most
 /// `isize::MAX` bytes without wrapping around the address space. `false` for `n == 0` (no slice
 /// needs building); every violation is a usage error naming `what`.
+#[inline]
 fn check_array<T>(ptr: *const T, n: usize, what: &str) -> Result<bool, Failure> {
     if n == 0 {
         return Ok(false);
-    }
-    if ptr.is_null() {
-        return usage(format!("{what} is NULL but {n} elements were announced"));
     }
     let size = std::mem::size_of::<T>().max(1);
     let fits = n
@@ -149,21 +149,31 @@ fn check_array<T>(ptr: *const T, n: usize, what: &str) -> Result<bool, Failure> 
         .filter(|bytes| *bytes <= isize::MAX as usize)
         .and_then(|bytes| (ptr as usize).checked_add(bytes))
         .is_some();
-    if !fits {
-        return usage(format!(
-            "{what}: {n} elements of {size} bytes were announced, more than any address space holds"
-        ));
-    }
-    if !ptr.is_aligned() {
-        return usage(format!("{what} = {ptr:?} is not aligned for its element type"));
+    if ptr.is_null() || !fits || !ptr.is_aligned() {
+        return Err(bad_array(ptr, n, what));
     }
     Ok(true)
+}
+
+/// Why [`check_array`] refused `(ptr, n)`.
+#[cold]
+#[inline(never)]
+fn bad_array<T>(ptr: *const T, n: usize, what: &str) -> Failure {
+    let size = std::mem::size_of::<T>().max(1);
+    Failure::Usage(if ptr.is_null() {
+        format!("{what} is NULL but {n} elements were announced")
+    } else if !ptr.is_aligned() && n.checked_mul(size).is_some_and(|b| b <= isize::MAX as usize) {
+        format!("{what} = {ptr:?} is not aligned for its element type")
+    } else {
+        format!("{what}: {n} elements of {size} bytes were announced, more than any address space holds")
+    })
 }
 
 /// `n` elements at `ptr` as a slice, after [`check_array`]; NULL is accepted only when `n == 0`.
 ///
 /// # Safety
 /// A non-null `ptr` must point to `n` readable, initialised elements for the returned lifetime.
+#[inline]
 pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
     if !check_array(ptr, n, what)? {
         return Ok(&[]);
@@ -177,6 +187,7 @@ pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T
 ///
 /// # Safety
 /// A non-null `ptr` must point to `n` writable elements for the returned lifetime.
+#[inline]
 pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Failure> {
     if !check_array(ptr, n, what)? {
         return Ok(&mut []);

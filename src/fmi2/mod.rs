@@ -36,7 +36,8 @@ mod guard;
 mod handle;
 pub mod instance;
 pub mod logger;
-mod panic;
+#[doc(hidden)]
+pub mod panic;
 pub mod rules;
 pub mod state;
 pub mod validate;

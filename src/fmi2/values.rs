@@ -223,18 +223,16 @@ impl<M: 'static> Table<M> {
         }
     }
 
-    /// Whether every Real output of `model` is finite: one pass over each run of them, no branch per value.
+    /// Whether every Real output of `model` is finite: one pass over each run of them, no branch per
+    /// value (`x - x` is 0 for a finite `x` and NaN otherwise, so the sum is 0 exactly when all are).
     #[inline]
     pub fn outputs_finite(&self, model: &M) -> bool {
-        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
         let base = std::ptr::from_ref(model).cast::<u8>();
         self.output_runs.iter().all(|&(offset, n)| {
             // SAFETY: a run covers `n` consecutive Real output places of `M`, each a valid `f64`
             // (`Place`'s contract), so the `n · 8` bytes from `offset` are `f64`s inside `model`.
             let xs = unsafe { std::slice::from_raw_parts(base.add(offset).cast::<f64>(), n) };
-            xs.iter()
-                .fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
-                == false
+            xs.iter().fold(0.0, |sum, &x| sum + (x - x)) == 0.0
         })
     }
 
