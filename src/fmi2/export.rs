@@ -75,7 +75,6 @@ macro_rules! __fmi2_entry_points {
                 #[no_mangle]
                 #[allow(non_snake_case)]
                 pub unsafe extern "C" fn $c_name($($arg: $ty),*) -> $ret {
-                    $crate::fmi2::panic::mark_exported();
                     // SAFETY: forwarded contract.
                     unsafe { $crate::fmi2::ffi::$generic::<$model>($($arg),*) }
                 }

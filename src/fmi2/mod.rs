@@ -36,8 +36,7 @@ mod guard;
 mod handle;
 pub mod instance;
 pub mod logger;
-#[doc(hidden)]
-pub mod panic;
+mod panic;
 pub mod rules;
 pub mod state;
 pub mod validate;

@@ -8,16 +8,10 @@
 //! only records the panic's message and location; the caller then reports them through the master's
 //! logger. Panics outside FMI calls — where the runtime is linked into a Rust process, as in the
 //! in-process tests — go to the hook that was installed before, unchanged.
-//!
-//! Which panics are inside an FMI call: in an FMU's shared library, every one — its copy of the
-//! runtime runs only when the master calls one of the exported functions, which say so
-//! ([`mark_exported`]), so no per-call bookkeeping is needed. Linked into a Rust process, a per-thread
-//! depth counter tells ([`contain`] keeps it).
 
 use std::any::Any;
 use std::cell::{Cell, RefCell};
 use std::panic::{self, AssertUnwindSafe, PanicHookInfo};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Once;
 
 thread_local! {
@@ -29,23 +23,11 @@ thread_local! {
 
 static INSTALL: Once = Once::new();
 
-/// Set by every exported C entry point of an FMU ([`crate::export_fmi2!`]): this copy of the runtime
-/// runs in an FMU's shared library, where no Rust code runs outside FMI calls.
-static EXPORTED: AtomicBool = AtomicBool::new(false);
-
-/// Says that this copy of the runtime was entered through an FMU's exported C functions (one plain
-/// store; called by each of them).
-#[doc(hidden)]
-#[inline]
-pub fn mark_exported() {
-    EXPORTED.store(true, Ordering::Relaxed);
-}
-
 fn install_hook() {
     INSTALL.call_once(|| {
         let previous = panic::take_hook();
         panic::set_hook(Box::new(move |info: &PanicHookInfo<'_>| {
-            if !EXPORTED.load(Ordering::Relaxed) && IN_CALL.with(Cell::get) == 0 {
+            if IN_CALL.with(Cell::get) == 0 {
                 previous(info);
                 return;
             }
@@ -79,16 +61,13 @@ pub fn payload_text(payload: &(dyn Any + Send)) -> String {
 /// location ("… at src/…:line:column") if it panicked. Nothing is printed either way.
 pub fn contain<R>(f: impl FnOnce() -> R) -> Result<R, String> {
     install_hook();
-    let result = if EXPORTED.load(Ordering::Relaxed) {
-        panic::catch_unwind(AssertUnwindSafe(f))
-    } else {
-        IN_CALL.with(|depth| {
-            depth.set(depth.get() + 1);
-            let result = panic::catch_unwind(AssertUnwindSafe(f));
-            depth.set(depth.get() - 1);
-            result
-        })
-    };
+    // One thread-local access per call (in a shared library each costs a `__tls_get_addr` call).
+    let result = IN_CALL.with(|depth| {
+        depth.set(depth.get() + 1);
+        let result = panic::catch_unwind(AssertUnwindSafe(f));
+        depth.set(depth.get() - 1);
+        result
+    });
     result.map_err(|payload| {
         LAST_PANIC
             .with(|slot| slot.try_borrow_mut().ok().and_then(|mut s| s.take()))
