@@ -1,13 +1,22 @@
 //! One FMI 2.0 Co-Simulation instance loaded from a `.fmu` file, with name → value-reference lookup.
+//!
+//! The `fmi` crate unpacks the archive, parses modelDescription.xml and loads the library; the
+//! instance itself is made and called here, through the library's function pointers: the three calls
+//! of every step (`fmi2SetReal`, `fmi2GetReal`, `fmi2DoStep`) cost a length check, an indirect call
+//! and a status compare, with no symbol re-check or status conversion on the way (issue 16). A
+//! status other than `fmi2OK` goes through the `fmi` crate's conversion ([`Fmi2Status`]), so a
+//! warning passes and anything worse is a [`CosimError::Fmi`] (with the FMU's logged messages when
+//! run under [`super::fmu_log::capture`]), as before.
 
 use std::collections::HashMap;
+use std::ffi::CString;
 use std::path::Path;
 
+use fmi::fmi2::binding::{self, fmi2Component, fmi2Status, Fmi2Binding};
 use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
-use fmi::fmi2::Fmi2Error;
+use fmi::fmi2::{CallbackFunctions, Fmi2Status};
 use fmi::schema::fmi2::{Causality, ScalarVariableElement};
-use fmi::traits::FmiImport;
+use fmi::traits::{FmiImport, FmiStatus};
 
 use super::structure::output_dependencies;
 use super::CosimError;
@@ -33,10 +42,23 @@ pub struct VarInfo {
     pub index: usize,
 }
 
-/// A loaded FMU instance.
+/// `fmi2SetReal` / `fmi2GetReal` / `fmi2DoStep` of the loaded library.
+type SetReal = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
+type GetReal = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;
+type DoStep = unsafe extern "C" fn(fmi2Component, f64, f64, binding::fmi2Boolean) -> fmi2Status;
+
+/// A loaded FMU instance. Dropping it frees the instance (`fmi2FreeInstance`), then unloads the
+/// library, then deletes the unpacked files (field order).
 pub struct Slave {
-    // Field order matters: the instance (and its library) must go before the import's unpacked files.
-    instance: InstanceCS,
+    /// The instance, valid from `fmi2Instantiate` until [`Slave`]'s drop frees it.
+    component: fmi2Component,
+    /// The per-step calls, resolved once from `binding`'s library (which outlives them: same struct).
+    set_real: SetReal,
+    get_real: GetReal,
+    do_step: DoStep,
+    binding: Fmi2Binding,
+    /// What `fmi2Instantiate` was given; the FMU may keep the pointer, so it lives as long as the instance.
+    _callbacks: Box<CallbackFunctions>,
     _import: Fmi2Import,
     name: String,
     vars: HashMap<String, VarInfo>,
@@ -83,9 +105,26 @@ impl Slave {
             path: path.display().to_string(),
             message,
         })?;
-        let instance = import.instantiate_cs(instance_name, false, false).map_err(load_err)?;
+        let description = |message| CosimError::Description {
+            path: path.display().to_string(),
+            message,
+        };
+        let model_identifier = match &import.model_description().co_simulation {
+            Some(cs) => cs.model_identifier.clone(),
+            None => return Err(load_err(fmi::Error::UnsupportedFmuType("CoSimulation".to_owned()))),
+        };
+        let binding = import.binding(&model_identifier).map_err(load_err)?;
+        let set_real = symbol(&binding.fmi2SetReal, "fmi2SetReal").map_err(description)?;
+        let get_real = symbol(&binding.fmi2GetReal, "fmi2GetReal").map_err(description)?;
+        let do_step = symbol(&binding.fmi2DoStep, "fmi2DoStep").map_err(description)?;
+        let (component, callbacks) = instantiate(&import, &binding, instance_name).map_err(load_err)?;
         Ok(Self {
-            instance,
+            component,
+            set_real,
+            get_real,
+            do_step,
+            binding,
+            _callbacks: callbacks,
             _import: import,
             name: instance_name.to_owned(),
             vars,
@@ -141,13 +180,30 @@ impl Slave {
         Ok(v.value_reference)
     }
 
-    fn fmi(&self, call: &'static str, t: f64) -> impl FnOnce(Fmi2Error) -> CosimError + '_ {
-        move |source| CosimError::Fmi {
-            fmu: self.name.clone(),
-            call,
-            t,
-            source,
+    /// `Ok` for `fmi2OK`; any other status of `call` at `t` goes to [`Slave::status_error`].
+    #[inline(always)]
+    fn check(&self, status: fmi2Status, call: &'static str, t: f64) -> Result<(), CosimError> {
+        if status == binding::fmi2Status_fmi2OK {
+            Ok(())
+        } else {
+            self.status_error(status, call, t)
         }
+    }
+
+    /// A status other than `fmi2OK`, converted by the `fmi` crate: `fmi2Warning` passes, anything
+    /// worse is a [`CosimError::Fmi`].
+    #[cold]
+    #[inline(never)]
+    fn status_error(&self, status: fmi2Status, call: &'static str, t: f64) -> Result<(), CosimError> {
+        Fmi2Status::from(status)
+            .ok()
+            .map(|_| ())
+            .map_err(|source| CosimError::Fmi {
+                fmu: self.name.clone(),
+                call,
+                t,
+                source,
+            })
     }
 
     /// Sets a parameter (or input start value) by name; `value` is converted to the variable's type
@@ -160,68 +216,140 @@ impl Slave {
             actual: format!("{:?} given {value}", v.kind),
             expected,
         };
+        let vr = [v.value_reference];
         match v.kind {
-            Kind::Real => self.set_real(&[v.value_reference], &[value], 0.0),
+            Kind::Real => self.set_real(&vr, &[value], 0.0),
             Kind::Integer if value.fract() == 0.0 && value.abs() <= i32::MAX as f64 => {
-                let r = self.instance.set_integer(&[v.value_reference], &[value as i32]);
-                r.map(|_| ()).map_err(self.fmi("fmi2SetInteger", 0.0))
+                // SAFETY: a live instance of this library; one value reference, one value.
+                let status = unsafe {
+                    self.binding
+                        .fmi2SetInteger(self.component, vr.as_ptr(), 1, &(value as i32))
+                };
+                self.check(status, "fmi2SetInteger", 0.0)
             }
             Kind::Integer => Err(bad("a whole number")),
             Kind::Boolean if value == 0.0 || value == 1.0 => {
-                let r = self.instance.set_boolean(&[v.value_reference], &[value as i32]);
-                r.map(|_| ()).map_err(self.fmi("fmi2SetBoolean", 0.0))
+                // SAFETY: as for fmi2SetInteger.
+                let status = unsafe {
+                    self.binding
+                        .fmi2SetBoolean(self.component, vr.as_ptr(), 1, &(value as i32))
+                };
+                self.check(status, "fmi2SetBoolean", 0.0)
             }
             Kind::Boolean => Err(bad("0 or 1")),
             Kind::Other => Err(bad("Real, Integer or Boolean")),
         }
     }
 
-    /// `fmi2SetupExperiment` (start time `t0`, stop time `t_end`) and `fmi2EnterInitializationMode`.
+    /// `fmi2SetupExperiment` (start time `t0`, stop time `t_end`, no tolerance) and
+    /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization(&mut self, t0: f64, t_end: f64) -> Result<(), CosimError> {
-        self.instance
-            .setup_experiment(None, t0, Some(t_end))
-            .map_err(self.fmi("fmi2SetupExperiment", t0))?;
-        self.instance
-            .enter_initialization_mode()
-            .map_err(self.fmi("fmi2EnterInitializationMode", t0))?;
-        Ok(())
+        // SAFETY: a live instance of this library.
+        let status = unsafe { self.binding.fmi2SetupExperiment(self.component, 0, 0.0, t0, 1, t_end) };
+        self.check(status, "fmi2SetupExperiment", t0)?;
+        // SAFETY: as above.
+        let status = unsafe { self.binding.fmi2EnterInitializationMode(self.component) };
+        self.check(status, "fmi2EnterInitializationMode", t0)
     }
 
     /// `fmi2ExitInitializationMode`.
     pub fn exit_initialization(&mut self, t0: f64) -> Result<(), CosimError> {
-        self.instance
-            .exit_initialization_mode()
-            .map_err(self.fmi("fmi2ExitInitializationMode", t0))?;
-        Ok(())
+        // SAFETY: a live instance of this library.
+        let status = unsafe { self.binding.fmi2ExitInitializationMode(self.component) };
+        self.check(status, "fmi2ExitInitializationMode", t0)
     }
 
+    /// `fmi2SetReal` of `values` to `vrs` (`t`: the time the error names).
+    ///
+    /// # Panics
+    /// If `vrs` and `values` differ in length.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64], t: f64) -> Result<(), CosimError> {
-        self.instance
-            .set_real(vrs, values)
-            .map(|_| ())
-            .map_err(self.fmi("fmi2SetReal", t))
+        assert_eq!(
+            vrs.len(),
+            values.len(),
+            "fmi2SetReal: value references and values differ in length"
+        );
+        // SAFETY: a live instance of the library `set_real` comes from; both arrays hold `vrs.len()` elements.
+        let status = unsafe { (self.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        self.check(status, "fmi2SetReal", t)
     }
 
+    /// `fmi2GetReal` of `vrs` into `values` (`t`: the time the error names).
+    ///
+    /// # Panics
+    /// If `vrs` and `values` differ in length.
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64], t: f64) -> Result<(), CosimError> {
-        let r = self.instance.get_real(vrs, values);
-        r.map(|_| ()).map_err(self.fmi("fmi2GetReal", t))
+        assert_eq!(
+            vrs.len(),
+            values.len(),
+            "fmi2GetReal: value references and values differ in length"
+        );
+        // SAFETY: as for set_real; `values` is writable for `vrs.len()` elements.
+        let status = unsafe { (self.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+        self.check(status, "fmi2GetReal", t)
     }
 
-    /// `fmi2DoStep(t, h)`.
+    /// `fmi2DoStep(t, h)`, with `noSetFMUStatePriorToCurrentPoint` true.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CosimError> {
-        self.instance
-            .do_step(t, h, true)
-            .map(|_| ())
-            .map_err(self.fmi("fmi2DoStep", t))
+        // SAFETY: a live instance of the library `do_step` comes from.
+        let status = unsafe { (self.do_step)(self.component, t, h, 1) };
+        self.check(status, "fmi2DoStep", t)
     }
 
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Result<(), CosimError> {
-        self.instance
-            .terminate()
-            .map(|_| ())
-            .map_err(self.fmi("fmi2Terminate", f64::NAN))
+        // SAFETY: a live instance of this library.
+        let status = unsafe { self.binding.fmi2Terminate(self.component) };
+        self.check(status, "fmi2Terminate", f64::NAN)
     }
+}
+
+impl Drop for Slave {
+    fn drop(&mut self) {
+        // SAFETY: `component` came from this library's fmi2Instantiate and is freed only here; the
+        // library itself is unloaded after this, when `binding` drops.
+        unsafe { self.binding.fmi2FreeInstance(self.component) };
+    }
+}
+
+/// The function pointer `name` of a loaded library, or why it is missing.
+fn symbol<F: Copy, E: std::fmt::Display>(loaded: &Result<F, E>, name: &str) -> Result<F, String> {
+    loaded.as_ref().copied().map_err(|e| format!("{name}: {e}"))
+}
+
+/// `fmi2Instantiate` for Co-Simulation, as the `fmi` crate's `instantiate_cs(name, false, false)`:
+/// invisible, logging off, the `fmi` crate's callbacks (its logger hands the FMU's messages to the
+/// `log` crate, [`super::fmu_log`]).
+fn instantiate(
+    import: &Fmi2Import,
+    binding: &Fmi2Binding,
+    instance_name: &str,
+) -> Result<(fmi2Component, Box<CallbackFunctions>), fmi::Error> {
+    let callbacks = Box::<CallbackFunctions>::default();
+    let c_string = |s: &str| CString::new(s).map_err(|_| fmi::Error::Instantiation);
+    let name = c_string(instance_name)?;
+    let guid = c_string(&import.model_description().guid)?;
+    let resources = c_string(&import.canonical_resource_path_string())?;
+    // SAFETY: every string is NUL-terminated and outlives the call; `callbacks` is a
+    // `fmi2CallbackFunctions` (`#[repr(C)]`) kept alive by the caller as long as the instance.
+    let component = unsafe {
+        binding.fmi2Instantiate(
+            name.as_ptr(),
+            binding::fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            resources.as_ptr(),
+            &*callbacks as *const CallbackFunctions as *const binding::fmi2CallbackFunctions,
+            0,
+            0,
+        )
+    };
+    if component.is_null() {
+        return Err(fmi::Error::Instantiation);
+    }
+    Ok((component, callbacks))
 }
 
 /// [`output_dependencies`] of the unpacked modelDescription.xml, by value reference.
