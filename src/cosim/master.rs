@@ -32,12 +32,72 @@ enum Source {
 }
 
 impl Source {
-    /// The value at this step: from the externals or the output cache.
-    fn value(self, ext: &[f64], cache: &[f64]) -> f64 {
+    /// Where this source's value is in the step's value buffer laid out by `layout`.
+    fn position(self, layout: &Layout) -> usize {
         match self {
-            Source::Output { slot, .. } => cache[slot],
-            Source::External(i) => ext[i],
+            Source::Output { slot, .. } => layout.slot_position[slot],
+            Source::External(i) => layout.externals + i,
         }
+    }
+}
+
+/// Where [`Master::run`] keeps the values of one step, in one buffer: the values read from the
+/// slaves, slave by slave in visiting order (so that each slave's `fmi2GetReal` writes straight into
+/// its range), then the external signals.
+struct Layout {
+    /// Position in the buffer of each read slot (index into [`Master::reads`]).
+    slot_position: Vec<usize>,
+    /// Where the external signals start (= the number of values read).
+    externals: usize,
+    /// The buffer's length.
+    len: usize,
+}
+
+impl Layout {
+    fn new(m: &Master) -> Self {
+        let mut slot_position = vec![0; m.reads.len()];
+        let mut next = 0;
+        for i in 0..m.slaves.len() {
+            for (k, _) in m.reads.iter().enumerate().filter(|(_, r)| r.0 == i) {
+                slot_position[k] = next;
+                next += 1;
+            }
+        }
+        Layout {
+            slot_position,
+            externals: next,
+            len: next + m.externals.len(),
+        }
+    }
+}
+
+/// Positions to copy out of the step's value buffer, checked once against the buffer's length when
+/// built so that the copies in the loop need no bounds check per value.
+struct Gather {
+    positions: Vec<usize>,
+    /// Every position is below this (the length of the buffer gathered from).
+    bound: usize,
+}
+
+impl Gather {
+    /// # Panics
+    /// If a position is not below `bound`.
+    fn new(positions: Vec<usize>, bound: usize) -> Self {
+        assert!(positions.iter().all(|&p| p < bound), "gather position out of range");
+        Gather { positions, bound }
+    }
+
+    /// The values at the positions, in order.
+    ///
+    /// # Panics
+    /// If `from` is shorter than the bound the positions were checked against.
+    #[inline]
+    fn values<'a>(&'a self, from: &'a [f64]) -> impl ExactSizeIterator<Item = f64> + 'a {
+        assert!(from.len() >= self.bound, "gather from a buffer shorter than its bound");
+        self.positions.iter().map(move |&p| {
+            // SAFETY: `p < self.bound <= from.len()` (checked in `new` and just above).
+            unsafe { *from.get_unchecked(p) }
+        })
     }
 }
 
@@ -200,15 +260,17 @@ impl Master {
         }
     }
 
-    /// The source of every recorded column and the per-slave step plan (which resolves every value
-    /// read, so the columns come first).
-    fn prepare(&mut self) -> (Vec<Source>, Plan) {
+    /// Where every recorded column is in the step's value buffer, and the step plan (which lays out
+    /// that buffer once every value read is known, so the columns are resolved first).
+    fn prepare(&mut self) -> (Gather, Plan) {
         let columns = self.columns.clone();
-        let recorded = columns
+        let recorded: Vec<Source> = columns
             .iter()
             .map(|(_, slave, vr)| self.recorded_source(*slave, *vr))
             .collect();
-        (recorded, Plan::new(self))
+        let plan = Plan::new(self);
+        let positions = recorded.iter().map(|s| s.position(&plan.layout)).collect();
+        (Gather::new(positions, plan.layout.len), plan)
     }
 
     /// How [`Master::run`] will set the inputs, per slave in visiting order: (instance name, value
@@ -259,8 +321,7 @@ impl Master {
         // Everything a step needs is allocated here, once: the loop below allocates nothing.
         let columns = self.columns.clone();
         let (recorded, mut plan) = self.prepare();
-        let mut ext = vec![0.0; self.externals.len()];
-        let mut cache = vec![0.0; self.reads.len()];
+        let mut values = vec![0.0; plan.layout.len];
         let width = self.columns.len() + 1;
         let mut rec = Recording {
             columns: std::iter::once("time".to_owned())
@@ -269,24 +330,21 @@ impl Master {
             data: Vec::with_capacity(width * n_steps),
         };
         let noise = self.noise.get_or_insert_with(|| Gaussian::new(0));
+        let externals_at = plan.layout.externals;
         for n in 0..n_steps {
             let t = t0 + n as f64 * h;
-            externals(t, &mut ext);
+            externals(t, &mut values[externals_at..]);
             for (slave, sp) in self.slaves.iter_mut().zip(&mut plan.slaves) {
-                sp.early.apply(slave, &ext, &cache, noise, t)?;
+                sp.early.apply(slave, &values, noise, t)?;
                 if !sp.read_vrs.is_empty() {
-                    slave.get_real(&sp.read_vrs, &mut sp.got, t)?;
-                }
-                for (slot, v) in sp.read_slots.iter().zip(&sp.got) {
-                    cache[*slot] = *v;
+                    slave.get_real(&sp.read_vrs, &mut values[sp.read_at..sp.read_at + sp.read_vrs.len()], t)?;
                 }
             }
             for (slave, sp) in self.slaves.iter_mut().zip(&mut plan.slaves) {
-                sp.late.apply(slave, &ext, &cache, noise, t)?;
+                sp.late.apply(slave, &values, noise, t)?;
             }
             rec.data.push(t);
-            rec.data
-                .extend(recorded.iter().map(|source| source.value(&ext, &cache)));
+            rec.data.extend(recorded.values(&values));
             for s in &mut self.slaves {
                 s.do_step(t, h)?;
             }
@@ -300,39 +358,42 @@ impl Master {
 }
 
 /// The inputs of one slave set in one `fmi2SetReal` call: where each value comes from.
-#[derive(Default)]
 struct InputGroup {
-    /// (source, noise standard deviation) per input, in the order of `vrs`.
-    sources: Vec<(Source, f64)>,
+    /// Where each input's value is in the step's value buffer, in the order of `vrs`.
+    sources: Gather,
+    /// (index into `vrs`, standard deviation) of the inputs that get noise, in the order of `vrs`:
+    /// the others are plain copies.
+    noisy: Vec<(usize, f64)>,
     vrs: Vec<u32>,
     /// Buffer for the values.
     values: Vec<f64>,
 }
 
 impl InputGroup {
-    fn new(m: &Master, links: impl Iterator<Item = usize>) -> Self {
+    fn new(m: &Master, layout: &Layout, links: impl Iterator<Item = usize>) -> Self {
         let links: Vec<Link> = links.map(|k| m.links[k]).collect();
         InputGroup {
-            sources: links.iter().map(|l| (l.source, l.noise_std)).collect(),
+            sources: Gather::new(links.iter().map(|l| l.source.position(layout)).collect(), layout.len),
+            // `Gaussian::add_to` draws only for a positive standard deviation: the others need no call.
+            noisy: (links.iter().enumerate())
+                .filter(|(_, l)| l.noise_std > 0.0)
+                .map(|(j, l)| (j, l.noise_std))
+                .collect(),
             vrs: links.iter().map(|l| l.vr).collect(),
             values: vec![0.0; links.len()],
         }
     }
 
-    /// Sets the inputs from the output cache and the externals.
-    fn apply(
-        &mut self,
-        slave: &mut Slave,
-        ext: &[f64],
-        cache: &[f64],
-        noise: &mut Gaussian,
-        t: f64,
-    ) -> Result<(), CosimError> {
+    /// Sets the inputs from the step's value buffer, noise added in input order (one draw each).
+    fn apply(&mut self, slave: &mut Slave, from: &[f64], noise: &mut Gaussian, t: f64) -> Result<(), CosimError> {
         if self.vrs.is_empty() {
             return Ok(());
         }
-        for (v, &(source, noise_std)) in self.values.iter_mut().zip(&self.sources) {
-            *v = noise.add_to(source.value(ext, cache), noise_std);
+        for (v, x) in self.values.iter_mut().zip(self.sources.values(from)) {
+            *v = x;
+        }
+        for &(j, std) in &self.noisy {
+            self.values[j] = noise.add_to(self.values[j], std);
         }
         slave.set_real(&self.vrs, &self.values, t)
     }
@@ -346,17 +407,18 @@ struct SlavePlan {
     /// Inputs set after all slaves are read (same or later source, or no read output depends on them).
     late: InputGroup,
     read_vrs: Vec<u32>,
-    read_slots: Vec<usize>,
-    /// Buffer for the values of `read_vrs`.
-    got: Vec<f64>,
+    /// Where the values of `read_vrs` go in the step's value buffer (that many from here).
+    read_at: usize,
 }
 
 struct Plan {
+    layout: Layout,
     slaves: Vec<SlavePlan>,
 }
 
 impl Plan {
     fn new(m: &Master) -> Self {
+        let layout = Layout::new(m);
         let slaves = (0..m.slaves.len())
             .map(|i| {
                 let reads: Vec<(usize, u32)> = m
@@ -368,15 +430,15 @@ impl Plan {
                     .collect();
                 let (early, late) = m.split_inputs(i, &reads);
                 SlavePlan {
-                    early: InputGroup::new(m, early.into_iter()),
-                    late: InputGroup::new(m, late.into_iter()),
+                    early: InputGroup::new(m, &layout, early.into_iter()),
+                    late: InputGroup::new(m, &layout, late.into_iter()),
                     read_vrs: reads.iter().map(|r| r.1).collect(),
-                    read_slots: reads.iter().map(|r| r.0).collect(),
-                    got: vec![0.0; reads.len()],
+                    // The slave's reads are consecutive in the buffer (Layout::new), in this order.
+                    read_at: reads.first().map_or(0, |r| layout.slot_position[r.0]),
                 }
             })
             .collect();
-        Self { slaves }
+        Self { layout, slaves }
     }
 }
 
