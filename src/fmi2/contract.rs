@@ -180,26 +180,42 @@ pub const unsafe fn field<M, T: Copy>(_proof: fn(&M) -> &T, offset: usize) -> Pl
     unsafe { Place::new_unchecked(offset) }
 }
 
+/// The type proof of a field path: `f` as it is (it fixes the path's type for [`field`] and
+/// [`element`], which never call it).
+pub const fn proof<M, T>(f: fn(&M) -> &T) -> fn(&M) -> &T {
+    f
+}
+
 /// The [`Place`] of a field path of a model type: `place!(Model, a)`, `place!(Model, out.m[1])`.
 /// The path must go through struct fields only; the compiler checks that it names a value (or, with
-/// an index, an [`Elements`] field) of the place's type, and the index is checked against the length.
+/// an index, an [`Elements`] field) of the place's type, and the index is checked against the length:
+///
+/// ```compile_fail,E0308
+/// struct Model { n: i32 }
+/// // `n` is not an f64:
+/// static P: quadrotor_fmu::fmi2::contract::Place<Model, f64> = quadrotor_fmu::place!(Model, n);
+/// ```
+///
+/// ```compile_fail,E0080
+/// struct Model { a: [f64; 3] }
+/// // `a` has three elements:
+/// static P: quadrotor_fmu::fmi2::contract::Place<Model, f64> = quadrotor_fmu::place!(Model, a[3]);
+/// ```
 #[macro_export]
 macro_rules! place {
-    ($model:ty, $($f:ident).+ [$i:expr]) => {
+    ($model:ty, $($f:ident).+ [$i:expr]) => {{
+        let proof = $crate::fmi2::contract::proof::<$model, _>(|m| &m.$($f).+);
+        let (offset, index) = (::core::mem::offset_of!($model, $($f).+), $i);
         // SAFETY: `offset_of!` and the proof name the same field path, reached through struct fields
         // (`offset_of!` accepts nothing else).
-        unsafe {
-            $crate::fmi2::contract::element::<$model, _>(
-                |m| &m.$($f).+,
-                ::core::mem::offset_of!($model, $($f).+),
-                $i,
-            )
-        }
-    };
-    ($model:ty, $($f:ident).+) => {
+        unsafe { $crate::fmi2::contract::element(proof, offset, index) }
+    }};
+    ($model:ty, $($f:ident).+) => {{
+        let proof = $crate::fmi2::contract::proof::<$model, _>(|m| &m.$($f).+);
+        let offset = ::core::mem::offset_of!($model, $($f).+);
         // SAFETY: as above.
-        unsafe { $crate::fmi2::contract::field::<$model, _>(|m| &m.$($f).+, ::core::mem::offset_of!($model, $($f).+)) }
-    };
+        unsafe { $crate::fmi2::contract::field(proof, offset) }
+    }};
 }
 
 /// The longest String value `fmi2SetString` accepts, in bytes (bounds what one call can allocate).

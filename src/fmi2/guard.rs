@@ -75,46 +75,61 @@ pub unsafe fn with_instance<M: CoSimModel>(
         inst.logger.call(|| format!("{}({})", func.name(), trace()));
         let phase = inst.rt.phase;
         if !func.is_allowed_in(phase) {
-            // A master that ignores fmi2Discard (fmpy's simulate_fmu does) lands here next: say why.
-            let after_discard = if phase == Phase::StepFailed {
-                "; the last fmi2DoStep returned fmi2Discard (its reason is the logStatusDiscard message before \
-                 this one) and the master went on as if it had succeeded: after a discard, restore a saved FMU \
-                 state (fmi2SetFMUstate) and retry, or end the run with fmi2Terminate or fmi2Reset"
-            } else {
-                ""
-            };
-            return usage(format!(
-                "not allowed in state {phase:?} (allowed in: {}){after_discard}",
-                func.allowed_list()
-            ));
+            return report(inst, func, not_allowed(func, phase));
         }
-        body(inst)
+        match body(inst) {
+            Ok(status) => status,
+            Err(failure) => report(inst, func, failure),
+        }
     });
     match result {
-        Ok(Ok(status)) => status,
-        Ok(Err(Failure::Usage(msg))) => {
+        Ok(status) => status,
+        Err(panic) => contain_panic(inst, func.name(), &panic),
+    }
+}
+
+/// Why `func` may not be called in `phase`.
+#[cold]
+fn not_allowed(func: Func, phase: Phase) -> Failure {
+    // A master that ignores fmi2Discard (fmpy's simulate_fmu does) lands here next: say why.
+    let after_discard = if phase == Phase::StepFailed {
+        "; the last fmi2DoStep returned fmi2Discard (its reason is the logStatusDiscard message before \
+         this one) and the master went on as if it had succeeded: after a discard, restore a saved FMU \
+         state (fmi2SetFMUstate) and retry, or end the run with fmi2Terminate or fmi2Reset"
+    } else {
+        ""
+    };
+    Failure::Usage(format!(
+        "not allowed in state {phase:?} (allowed in: {}){after_discard}",
+        func.allowed_list()
+    ))
+}
+
+/// Logs a failed call of `func` and returns its status; a model failure moves the instance to `Error`.
+#[cold]
+#[inline(never)]
+fn report<M: CoSimModel>(inst: &mut Instance<M>, func: Func, failure: Failure) -> fmi2Status {
+    let name = func.name();
+    match failure {
+        Failure::Usage(msg) => {
             inst.logger.error(&format!(
-                "{}: {msg} [state {:?}, instance unchanged]",
-                func.name(),
+                "{name}: {msg} [state {:?}, instance unchanged]",
                 inst.rt.phase
             ));
             fmi2Status_fmi2Error
         }
-        Ok(Err(Failure::Model(msg))) => {
+        Failure::Model(msg) => {
             let from = inst.rt.phase;
             inst.rt.phase = Phase::Error;
             inst.logger.error(&format!(
-                "{}: {msg} [state {from:?} -> Error; call fmi2Reset, fmi2SetFMUstate or fmi2FreeInstance]",
-                func.name()
+                "{name}: {msg} [state {from:?} -> Error; call fmi2Reset, fmi2SetFMUstate or fmi2FreeInstance]"
             ));
             fmi2Status_fmi2Error
         }
-        Ok(Err(Failure::Discard(msg))) => {
-            inst.logger
-                .discard(&format!("{}: {msg} [instance unchanged]", func.name()));
+        Failure::Discard(msg) => {
+            inst.logger.discard(&format!("{name}: {msg} [instance unchanged]"));
             fmi2Status_fmi2Discard
         }
-        Err(panic) => contain_panic(inst, func.name(), &panic),
     }
 }
 

@@ -9,7 +9,7 @@ use super::contract::{Access, CoSimModel, ModelError, Start, Text};
 use super::logger::Logger;
 use super::rules::is_settable;
 use super::state::Phase;
-use super::values::{non_finite_outputs, Table};
+use super::values::{non_finite_outputs, Kind, Table};
 
 /// A 64-bit FNV-1a hash, used to tag instances and FMU states with the model's GUID.
 pub const fn fnv1a(bytes: &[u8]) -> u64 {
@@ -148,6 +148,16 @@ impl<M: CoSimModel> Instance<M> {
         } else {
             self.refresh_outputs_at(end)
         }
+    }
+
+    /// One `fmi2SetReal`/`fmi2SetInteger`/`fmi2SetBoolean` call of `func`: every value checked by the
+    /// table ([`Table::check`]), then all applied through [`Instance::set_values`]. A function of its
+    /// own, so that its two loops keep their pointers in registers.
+    #[inline(never)]
+    pub fn set<K: Kind>(&mut self, func: &str, vrs: &[u32], values: &[K::C]) -> Result<fmi_sys::fmi2::fmi2Status, String> {
+        let table = self.table;
+        let parameter = table.check::<K>(self.rt.phase, vrs, values)?;
+        self.set_values(func, parameter, |model| table.apply::<K>(model, vrs, values))
     }
 
     /// Applies a set that passed its checks: `apply` writes the values, `parameter` (from the

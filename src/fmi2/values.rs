@@ -224,7 +224,7 @@ impl<M: 'static> Table<M> {
     }
 
     /// Whether every Real output of `model` is finite: one pass over each run of them, no branch per
-    /// value (`x - x` is 0 for a finite `x` and NaN otherwise, so the sum is 0 exactly when all are).
+    /// value (`0 · x` is ±0 for a finite `x` and NaN otherwise, so the sum is 0 exactly when all are).
     #[inline]
     pub fn outputs_finite(&self, model: &M) -> bool {
         let base = std::ptr::from_ref(model).cast::<u8>();
@@ -232,7 +232,7 @@ impl<M: 'static> Table<M> {
             // SAFETY: a run covers `n` consecutive Real output places of `M`, each a valid `f64`
             // (`Place`'s contract), so the `n · 8` bytes from `offset` are `f64`s inside `model`.
             let xs = unsafe { std::slice::from_raw_parts(base.add(offset).cast::<f64>(), n) };
-            xs.iter().fold(0.0, |sum, &x| sum + (x - x)) == 0.0
+            xs.iter().fold(0.0, |sum, &x| sum + 0.0 * x) == 0.0
         })
     }
 

@@ -72,10 +72,7 @@ unsafe fn set_typed<M: CoSimModel, K: Kind>(
         if nvr == 0 {
             return Ok(fmi2Status_fmi2OK);
         }
-        let (table, phase) = (inst.table, inst.rt.phase);
-        let parameter = table.check::<K>(phase, vrs, values).map_err(Failure::Usage)?;
-        inst.set_values(func.name(), parameter, |model| table.apply::<K>(model, vrs, values))
-            .map_err(Failure::Usage)
+        inst.set::<K>(func.name(), vrs, values).map_err(Failure::Usage)
     };
     // SAFETY: `c` as the FMI standard describes (forwarded contract); `show` reads `nvr` elements.
     unsafe {
