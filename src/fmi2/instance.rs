@@ -112,6 +112,7 @@ impl<M: CoSimModel> Instance<M> {
     }
 
     /// [`Instance::refresh_outputs`] for communication point `t`.
+    #[inline]
     fn refresh_outputs_at(&mut self, t: f64) -> Result<(), ModelError> {
         if self.rt.outputs_stale {
             let saved = self.model.save_outputs();
@@ -154,7 +155,12 @@ impl<M: CoSimModel> Instance<M> {
     /// table ([`Table::check`]), then all applied through [`Instance::set_values`]. A function of its
     /// own, so that its two loops keep their pointers in registers.
     #[inline(never)]
-    pub fn set<K: Kind>(&mut self, func: &str, vrs: &[u32], values: &[K::C]) -> Result<fmi_sys::fmi2::fmi2Status, String> {
+    pub fn set<K: Kind>(
+        &mut self,
+        func: &str,
+        vrs: &[u32],
+        values: &[K::C],
+    ) -> Result<fmi_sys::fmi2::fmi2Status, String> {
         let table = self.table;
         let parameter = table.check::<K>(self.rt.phase, vrs, values)?;
         self.set_values(func, parameter, |model| table.apply::<K>(model, vrs, values))
@@ -199,14 +205,22 @@ impl<M: CoSimModel> Instance<M> {
     }
 
     /// `Err` naming the Real outputs that are not finite.
+    #[inline]
     fn check_outputs(&self) -> Result<(), ModelError> {
         if self.table.outputs_finite(&self.model) {
             return Ok(());
         }
-        Err(ModelError::Error(format!(
+        Err(self.non_finite_outputs())
+    }
+
+    /// The error of [`Instance::check_outputs`].
+    #[cold]
+    #[inline(never)]
+    fn non_finite_outputs(&self) -> ModelError {
+        ModelError::Error(format!(
             "the model produced non-finite outputs: {}",
             non_finite_outputs(&self.model).join(", ")
-        )))
+        ))
     }
 }
 
