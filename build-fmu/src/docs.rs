@@ -4,7 +4,8 @@
 
 use quadrotor_fmu::fmi2::contract::{CoSimModel, Start};
 use quadrotor_fmu::fmi2::description::unit_label;
-use quadrotor_fmu::fmi2::rules::{causality_name, type_name, variability_name};
+use quadrotor_fmu::fmi2::rules::{causality_name, variability_name};
+use quadrotor_fmu::fmi2::values::VarType;
 use quadrotor_fmu::fmus::usde_smc_controller::{LoopBehaviour, STEP_LIMITS};
 use quadrotor_fmu::model::controller::ControllerKind;
 
@@ -150,7 +151,7 @@ pub fn index_html<M: CoSimModel>(reference: Option<&reference::Files>) -> String
             v.value_reference,
             causality_name(v.causality),
             variability_name(v.variability),
-            type_name(&v.access),
+            VarType::of(&v.access).name(),
             v.unit.map_or_else(|| "1".to_owned(), unit_label),
             escape(&start_text(v.start)),
             escape(v.description)

@@ -1,9 +1,11 @@
 //! The contract between the generic FMI 2.0 Co-Simulation runtime and one FMU adapter.
 //!
 //! An adapter implements [`CoSimModel`]: a plain Rust value holding parameters, inputs, states and
-//! outputs, plus one static [`Variable`] table. The table is the single source of truth: the runtime
-//! drives `fmi2Get*`/`fmi2Set*` through its accessors, applies its start values on instantiation and
-//! reset, and generates `modelDescription.xml` from it. Nothing here knows what the model computes.
+//! outputs, plus one static [`Variable`] table. The table is the single source of truth: it names
+//! where each value lives in the model value (a [`Place`], made by [`place!`](crate::place)), and the
+//! runtime reads and writes `fmi2Get*`/`fmi2Set*` values there, applies the start values on
+//! instantiation and reset, and generates `modelDescription.xml` from it. Nothing here knows what the
+//! model computes.
 
 use std::marker::PhantomData;
 use std::path::PathBuf;
@@ -351,7 +353,8 @@ pub type Warnings = Vec<String>;
 /// One FMU's model, seen by the generic runtime.
 ///
 /// Lifecycle as driven by the runtime:
-/// 1. `Default::default()` then every table start value is applied through its setter (instantiate, reset).
+/// 1. `Default::default()`, then the start value of every variable a master may set is written into it
+///    (instantiate, reset).
 /// 2. Masters set parameters/inputs; `exit_initialization` validates parameters and initialises states.
 /// 3. Whenever the outputs are stale — after initialisation, after a step, after setting a parameter,
 ///    or an input if the model has direct feedthrough — the runtime calls `update_outputs` before the

@@ -1,8 +1,8 @@
 //! The FMI 2.0 rules about causality, variability and `initial` (spec section 2.2.7), as plain
 //! functions over the enums of [`super::contract`]. Used by table validation, the XML generator and the
-//! setters.
+//! value table.
 
-use super::contract::{Access, Causality, Initial, Start, Variability, Variable};
+use super::contract::{Causality, Initial, Start, Variability, Variable};
 
 /// The XML spelling of a causality.
 pub const fn causality_name(c: Causality) -> &'static str {
@@ -74,16 +74,6 @@ pub fn requires_start<M>(var: &Variable<M>) -> bool {
 /// parameters and inputs.
 pub fn is_settable<M>(var: &Variable<M>) -> bool {
     matches!(var.causality, Causality::Parameter | Causality::Input) && var.variability != Variability::Constant
-}
-
-/// The FMI type name of a variable's accessor ("Real", "Integer", "Boolean").
-pub const fn type_name<M>(access: &Access<M>) -> &'static str {
-    match access {
-        Access::Real(_) => "Real",
-        Access::Integer(_) => "Integer",
-        Access::Boolean(_) => "Boolean",
-        Access::String(_) => "String",
-    }
 }
 
 /// The FMI type name of a start value.

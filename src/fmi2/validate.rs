@@ -8,9 +8,9 @@ use std::collections::{HashMap, HashSet};
 
 use super::contract::{Access, CoSimModel, Start, Unit, Variable};
 use super::rules::{
-    allowed_initials, causality_name, initial_name, is_settable, requires_start, start_type_name, type_name,
-    variability_name,
+    allowed_initials, causality_name, initial_name, is_settable, requires_start, start_type_name, variability_name,
 };
+use super::values::VarType;
 
 /// Checks the whole model: its constants and its variable table.
 ///
@@ -60,7 +60,7 @@ pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
         if !names.insert(var.name) {
             err("duplicate name".into());
         }
-        let ty = type_name(&var.access);
+        let ty = VarType::of(&var.access).name();
         if let Some(other) = refs.insert((ty, var.value_reference), var.name) {
             err(format!(
                 "value reference {} is already used by {ty} variable '{other}'",
@@ -126,7 +126,7 @@ fn check_start<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
         _ => {}
     }
     let Some(start) = var.start else { return };
-    let ty = type_name(&var.access);
+    let ty = VarType::of(&var.access).name();
     if start_type_name(&start) != ty {
         err(format!(
             "start value is {}, but the variable is {ty}",

@@ -16,7 +16,7 @@ use std::fmt::{Debug, Display};
 use std::sync::Mutex;
 
 use super::contract::{Access, Causality, CoSimModel, Place, Text, Variable, MAX_STRING_LEN};
-use super::rules::{causality_name, is_settable, type_name, variability_name};
+use super::rules::{causality_name, is_settable, variability_name};
 use super::state::Phase;
 use super::validate::validate_model;
 
@@ -310,7 +310,7 @@ impl<M: 'static> Table<M> {
         others.sort_by_key(|v| VarType::of(&v.access));
         let others: Vec<String> = others
             .iter()
-            .map(|var| format!("{} variable '{}'", type_name(&var.access), var.name))
+            .map(|var| format!("{} variable '{}'", VarType::of(&var.access).name(), var.name))
             .collect();
         let has_strings = self.vars.iter().any(|v| VarType::of(&v.access) == VarType::String);
         let none = if ty == VarType::String && !has_strings {

@@ -364,7 +364,7 @@ pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
 /// `c` must be NULL or a live instance of this FMU.
 pub unsafe fn reset<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     let body = |inst: &mut Instance<M>| {
-        // Fatal until the rebuild succeeded: a panic in `Default`/setters cannot be recovered.
+        // Fatal until the rebuild succeeded: a panic in `Default` or a String setter cannot be recovered.
         inst.rt.phase = Phase::Fatal;
         inst.reset();
         Ok(fmi2Status_fmi2OK)
