@@ -26,6 +26,16 @@ fn tolerance(t: f64) -> f64 {
     COMM_POINT_REL_TOLERANCE * t.abs().max(1.0)
 }
 
+/// `lo < x < hi`; false for NaN (two compares, where `is_finite` costs bit arithmetic).
+fn between(lo: f64, x: f64, hi: f64) -> bool {
+    lo < x && x < hi
+}
+
+/// `|d| <= tol`; false for NaN and infinite `d`.
+fn within(d: f64, tol: f64) -> bool {
+    d.abs() <= tol
+}
+
 /// `fmi2DoStep`: advances the model over `[t, t + h)`.
 ///
 /// - `h` must be finite and > 0, `t` must equal the FMU's time (see [`COMM_POINT_REL_TOLERANCE`]),
@@ -46,18 +56,19 @@ pub unsafe fn do_step<M: CoSimModel>(
 ) -> fmi2Status {
     let (t, h) = (current_communication_point, communication_step_size);
     let body = |inst: &mut Instance<M>| {
-        if !(h.is_finite() && h > 0.0) {
+        if !between(0.0, h, f64::INFINITY) {
             return usage(format!("communicationStepSize = {h} must be finite and > 0"));
         }
         let now = inst.rt.time;
-        if !t.is_finite() || (t - now).abs() > tolerance(now) {
+        // A NaN or infinite `t` fails too: its distance to the FMU's time is not within the tolerance.
+        if !within(t - now, tolerance(now)) {
             return usage(format!(
                 "currentCommunicationPoint = {t} does not match the FMU's time {now} (difference {:e}, tolerance {:e})",
                 t - now,
                 tolerance(now)
             ));
         }
-        if !(t + h).is_finite() {
+        if !between(f64::NEG_INFINITY, t + h, f64::INFINITY) {
             return usage(format!(
                 "step from {t} with h = {h} ends at {}, which is not a finite time",
                 t + h
