@@ -15,6 +15,11 @@
 //!
 //! Recorded columns that are inputs fed by a noise-free connection or an external signal are taken
 //! from the value the master sets (its source), not read back from the slave.
+//!
+//! Per step the loop copies ranges, not single values: the external signals are placed in the step's
+//! value buffer where the fewest ranges are copied, an input group whose values lie consecutively in
+//! that buffer (with no noise) is set straight from it, empty groups make no call, and each recorded
+//! row is written in place into a buffer sized for the whole run.
 
 use std::collections::HashMap;
 
@@ -43,21 +48,31 @@ impl Source {
 
 /// Where [`Master::run`] keeps the values of one step, in one buffer: the values read from the
 /// slaves, slave by slave in visiting order (so that each slave's `fmi2GetReal` writes straight into
-/// its range), then the external signals.
+/// its range), with the external signals as one block between two slaves' ranges (so that the
+/// externals closure fills one range). Where that block goes is chosen by [`Master::prepare`]: an
+/// input group whose values are consecutive in the buffer is set straight from it, and the copies
+/// that remain are of ranges, not single values.
 struct Layout {
     /// Position in the buffer of each read slot (index into [`Master::reads`]).
     slot_position: Vec<usize>,
-    /// Where the external signals start (= the number of values read).
+    /// Where the external signals start.
     externals: usize,
     /// The buffer's length.
     len: usize,
 }
 
 impl Layout {
-    fn new(m: &Master) -> Self {
+    /// The layout with the external signals placed before the reads of slave `externals_before`
+    /// (after every read when it is the number of slaves).
+    fn new(m: &Master, externals_before: usize) -> Self {
         let mut slot_position = vec![0; m.reads.len()];
         let mut next = 0;
-        for i in 0..m.slaves.len() {
+        let mut externals = 0;
+        for i in 0..=m.slaves.len() {
+            if i == externals_before {
+                externals = next;
+                next += m.externals.len();
+            }
             for (k, _) in m.reads.iter().enumerate().filter(|(_, r)| r.0 == i) {
                 slot_position[k] = next;
                 next += 1;
@@ -65,39 +80,69 @@ impl Layout {
         }
         Layout {
             slot_position,
-            externals: next,
-            len: next + m.externals.len(),
+            externals,
+            len: next,
         }
     }
 }
 
-/// Positions to copy out of the step's value buffer, checked once against the buffer's length when
-/// built so that the copies in the loop need no bounds check per value.
+/// A range of consecutive values copied from the step's value buffer.
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    /// Where the range starts in the buffer copied from.
+    from: usize,
+    /// Where it goes in the buffer copied into.
+    to: usize,
+    len: usize,
+}
+
+/// Positions to copy out of the step's value buffer, merged into ranges of consecutive positions and
+/// checked once against the buffers' lengths when built, so that the copies in the loop are one
+/// `memcpy` per range with no bounds check.
 struct Gather {
-    positions: Vec<usize>,
+    runs: Vec<Run>,
     /// Every position is below this (the length of the buffer gathered from).
     bound: usize,
+    /// The number of positions (the length of the buffer gathered into).
+    len: usize,
 }
 
 impl Gather {
     /// # Panics
     /// If a position is not below `bound`.
-    fn new(positions: Vec<usize>, bound: usize) -> Self {
+    fn new(positions: &[usize], bound: usize) -> Self {
         assert!(positions.iter().all(|&p| p < bound), "gather position out of range");
-        Gather { positions, bound }
+        let mut runs: Vec<Run> = Vec::new();
+        for (to, &from) in positions.iter().enumerate() {
+            match runs.last_mut() {
+                Some(r) if r.from + r.len == from => r.len += 1,
+                _ => runs.push(Run { from, to, len: 1 }),
+            }
+        }
+        Gather {
+            runs,
+            bound,
+            len: positions.len(),
+        }
     }
 
-    /// The values at the positions, in order.
+    /// Copies the values at the positions, in order, into `into`.
     ///
     /// # Panics
-    /// If `from` is shorter than the bound the positions were checked against.
+    /// If `from` is shorter than the bound the positions were checked against, or `into` is not as
+    /// long as the number of positions.
     #[inline]
-    fn values<'a>(&'a self, from: &'a [f64]) -> impl ExactSizeIterator<Item = f64> + 'a {
+    fn copy(&self, from: &[f64], into: &mut [f64]) {
         assert!(from.len() >= self.bound, "gather from a buffer shorter than its bound");
-        self.positions.iter().map(move |&p| {
-            // SAFETY: `p < self.bound <= from.len()` (checked in `new` and just above).
-            unsafe { *from.get_unchecked(p) }
-        })
+        assert_eq!(into.len(), self.len, "gather into a buffer of another length");
+        for r in &self.runs {
+            // SAFETY: `r.from + r.len <= self.bound <= from.len()` and `r.to + r.len <= self.len ==
+            // into.len()` (the runs cover the positions checked in `new`, each once and in order);
+            // `from` and `into` are distinct borrows, so they do not overlap.
+            unsafe {
+                std::ptr::copy_nonoverlapping(from.as_ptr().add(r.from), into.as_mut_ptr().add(r.to), r.len);
+            }
+        }
     }
 }
 
@@ -260,17 +305,25 @@ impl Master {
         }
     }
 
-    /// Where every recorded column is in the step's value buffer, and the step plan (which lays out
-    /// that buffer once every value read is known, so the columns are resolved first).
+    /// Where every recorded column is in the step's value buffer, and the step plan. The buffer is
+    /// laid out once every value read is known (so the columns are resolved first), with the
+    /// external signals where the fewest ranges are copied per step (the first such place).
     fn prepare(&mut self) -> (Gather, Plan) {
         let columns = self.columns.clone();
         let recorded: Vec<Source> = columns
             .iter()
             .map(|(_, slave, vr)| self.recorded_source(*slave, *vr))
             .collect();
-        let plan = Plan::new(self);
-        let positions = recorded.iter().map(|s| s.position(&plan.layout)).collect();
-        (Gather::new(positions, plan.layout.len), plan)
+        let planned = (0..=self.slaves.len()).map(|externals_before| {
+            let plan = Plan::new(self, Layout::new(self, externals_before));
+            let positions: Vec<usize> = recorded.iter().map(|s| s.position(&plan.layout)).collect();
+            let gather = Gather::new(&positions, plan.layout.len);
+            (gather.runs.len() + plan.copies(), gather, plan)
+        });
+        let (_, gather, plan) = planned
+            .min_by_key(|(copies, ..)| *copies)
+            .expect("at least one place for the externals");
+        (gather, plan)
     }
 
     /// How [`Master::run`] will set the inputs, per slave in visiting order: (instance name, value
@@ -281,7 +334,13 @@ impl Master {
         self.slaves
             .iter()
             .zip(plan.slaves)
-            .map(|(s, p)| (s.name().to_owned(), p.early.vrs, p.late.vrs))
+            .map(|(s, p)| {
+                (
+                    s.name().to_owned(),
+                    InputGroup::vrs_of(p.early),
+                    InputGroup::vrs_of(p.late),
+                )
+            })
             .collect()
     }
 
@@ -318,38 +377,45 @@ impl Master {
         for s in &mut self.slaves {
             s.exit_initialization(t0)?;
         }
-        // Everything a step needs is allocated here, once: the loop below allocates nothing.
+        // Everything a step needs is allocated here, once: the loop below allocates nothing, and
+        // each step's recorded row is written in place.
         let columns = self.columns.clone();
         let (recorded, mut plan) = self.prepare();
         let mut values = vec![0.0; plan.layout.len];
         let width = self.columns.len() + 1;
-        let mut rec = Recording {
-            columns: std::iter::once("time".to_owned())
-                .chain(columns.into_iter().map(|(c, ..)| c))
-                .collect(),
-            data: Vec::with_capacity(width * n_steps),
-        };
+        let mut data = vec![0.0; width * n_steps];
         let noise = self.noise.get_or_insert_with(|| Gaussian::new(0));
-        let externals_at = plan.layout.externals;
-        for n in 0..n_steps {
+        let externals_at = plan.layout.externals..plan.layout.externals + self.externals.len();
+        for (n, row) in data.chunks_exact_mut(width).enumerate() {
             let t = t0 + n as f64 * h;
-            externals(t, &mut values[externals_at..]);
+            externals(t, &mut values[externals_at.clone()]);
             for (slave, sp) in self.slaves.iter_mut().zip(&mut plan.slaves) {
-                sp.early.apply(slave, &values, noise, t)?;
+                if let Some(early) = &mut sp.early {
+                    early.apply(slave, &values, noise, t)?;
+                }
                 if !sp.read_vrs.is_empty() {
                     slave.get_real(&sp.read_vrs, &mut values[sp.read_at..sp.read_at + sp.read_vrs.len()], t)?;
                 }
             }
             for (slave, sp) in self.slaves.iter_mut().zip(&mut plan.slaves) {
-                sp.late.apply(slave, &values, noise, t)?;
+                if let Some(late) = &mut sp.late {
+                    late.apply(slave, &values, noise, t)?;
+                }
             }
-            rec.data.push(t);
-            rec.data.extend(recorded.values(&values));
+            let (time, rest) = row.split_first_mut().expect("a row holds the time");
+            *time = t;
+            recorded.copy(&values, rest);
             for s in &mut self.slaves {
                 s.do_step(t, h)?;
             }
             progress(n + 1);
         }
+        let rec = Recording {
+            columns: std::iter::once("time".to_owned())
+                .chain(columns.into_iter().map(|(c, ..)| c))
+                .collect(),
+            data,
+        };
         for s in &mut self.slaves {
             s.terminate()?;
         }
@@ -357,41 +423,70 @@ impl Master {
     }
 }
 
-/// The inputs of one slave set in one `fmi2SetReal` call: where each value comes from.
+/// The inputs of one slave set in one `fmi2SetReal` call: where each value comes from. Only
+/// non-empty groups are made (an empty one costs no call at all).
 struct InputGroup {
     /// Where each input's value is in the step's value buffer, in the order of `vrs`.
     sources: Gather,
+    /// The range of the step's value buffer that holds the values as they are set, when there is
+    /// one: the sources are consecutive and no input gets noise. Then nothing is copied.
+    direct: Option<std::ops::Range<usize>>,
     /// (index into `vrs`, standard deviation) of the inputs that get noise, in the order of `vrs`:
     /// the others are plain copies.
     noisy: Vec<(usize, f64)>,
     vrs: Vec<u32>,
-    /// Buffer for the values.
+    /// Buffer for the values (when not `direct`).
     values: Vec<f64>,
 }
 
 impl InputGroup {
-    fn new(m: &Master, layout: &Layout, links: impl Iterator<Item = usize>) -> Self {
-        let links: Vec<Link> = links.map(|k| m.links[k]).collect();
-        InputGroup {
-            sources: Gather::new(links.iter().map(|l| l.source.position(layout)).collect(), layout.len),
-            // `Gaussian::add_to` draws only for a positive standard deviation: the others need no call.
-            noisy: (links.iter().enumerate())
-                .filter(|(_, l)| l.noise_std > 0.0)
-                .map(|(j, l)| (j, l.noise_std))
-                .collect(),
+    /// The group of `links` (indices into [`Master::links`]), or `None` when there are none.
+    fn new(m: &Master, layout: &Layout, links: &[usize]) -> Option<Self> {
+        if links.is_empty() {
+            return None;
+        }
+        let links: Vec<Link> = links.iter().map(|&k| m.links[k]).collect();
+        let positions: Vec<usize> = links.iter().map(|l| l.source.position(layout)).collect();
+        let sources = Gather::new(&positions, layout.len);
+        // `Gaussian::add_to` draws only for a positive standard deviation: the others need no call.
+        let noisy: Vec<(usize, f64)> = (links.iter().enumerate())
+            .filter(|(_, l)| l.noise_std > 0.0)
+            .map(|(j, l)| (j, l.noise_std))
+            .collect();
+        let direct = match sources.runs[..] {
+            [run] if noisy.is_empty() => Some(run.from..run.from + run.len),
+            _ => None,
+        };
+        Some(InputGroup {
+            sources,
+            direct,
+            noisy,
             vrs: links.iter().map(|l| l.vr).collect(),
             values: vec![0.0; links.len()],
+        })
+    }
+
+    /// The value references of `group` (none for no group).
+    fn vrs_of(group: Option<Self>) -> Vec<u32> {
+        group.map(|g| g.vrs).unwrap_or_default()
+    }
+
+    /// The number of ranges copied per step.
+    fn copies(&self) -> usize {
+        if self.direct.is_some() {
+            0
+        } else {
+            self.sources.runs.len()
         }
     }
 
     /// Sets the inputs from the step's value buffer, noise added in input order (one draw each).
+    #[inline]
     fn apply(&mut self, slave: &mut Slave, from: &[f64], noise: &mut Gaussian, t: f64) -> Result<(), CosimError> {
-        if self.vrs.is_empty() {
-            return Ok(());
+        if let Some(range) = &self.direct {
+            return slave.set_real(&self.vrs, &from[range.clone()], t);
         }
-        for (v, x) in self.values.iter_mut().zip(self.sources.values(from)) {
-            *v = x;
-        }
+        self.sources.copy(from, &mut self.values);
         for &(j, std) in &self.noisy {
             self.values[j] = noise.add_to(self.values[j], std);
         }
@@ -403,9 +498,9 @@ impl InputGroup {
 struct SlavePlan {
     /// Inputs set before the slave is read (an external or earlier source that a read output may
     /// depend on, or a noisy one).
-    early: InputGroup,
+    early: Option<InputGroup>,
     /// Inputs set after all slaves are read (same or later source, or no read output depends on them).
-    late: InputGroup,
+    late: Option<InputGroup>,
     read_vrs: Vec<u32>,
     /// Where the values of `read_vrs` go in the step's value buffer (that many from here).
     read_at: usize,
@@ -417,8 +512,7 @@ struct Plan {
 }
 
 impl Plan {
-    fn new(m: &Master) -> Self {
-        let layout = Layout::new(m);
+    fn new(m: &Master, layout: Layout) -> Self {
         let slaves = (0..m.slaves.len())
             .map(|i| {
                 let reads: Vec<(usize, u32)> = m
@@ -430,8 +524,8 @@ impl Plan {
                     .collect();
                 let (early, late) = m.split_inputs(i, &reads);
                 SlavePlan {
-                    early: InputGroup::new(m, &layout, early.into_iter()),
-                    late: InputGroup::new(m, &layout, late.into_iter()),
+                    early: InputGroup::new(m, &layout, &early),
+                    late: InputGroup::new(m, &layout, &late),
                     read_vrs: reads.iter().map(|r| r.1).collect(),
                     // The slave's reads are consecutive in the buffer (Layout::new), in this order.
                     read_at: reads.first().map_or(0, |r| layout.slot_position[r.0]),
@@ -439,6 +533,12 @@ impl Plan {
             })
             .collect();
         Self { layout, slaves }
+    }
+
+    /// The number of ranges the input groups copy per step.
+    fn copies(&self) -> usize {
+        let groups = self.slaves.iter().flat_map(|s| s.early.iter().chain(&s.late));
+        groups.map(InputGroup::copies).sum()
     }
 }
 
