@@ -96,13 +96,10 @@ struct Run {
     len: usize,
 }
 
-/// Positions to copy out of the step's value buffer, merged into ranges of consecutive positions and
-/// checked once against the buffers' lengths when built, so that the copies in the loop are one
-/// `memcpy` per range with no bounds check.
+/// Positions to copy out of the step's value buffer, merged into ranges of consecutive positions, so
+/// that the copies in the loop are one slice copy (and one bounds check) per range.
 struct Gather {
     runs: Vec<Run>,
-    /// Every position is below this (the length of the buffer gathered from).
-    bound: usize,
     /// The number of positions (the length of the buffer gathered into).
     len: usize,
 }
@@ -121,27 +118,20 @@ impl Gather {
         }
         Gather {
             runs,
-            bound,
             len: positions.len(),
         }
     }
 
-    /// Copies the values at the positions, in order, into `into`.
+    /// Copies the values at the positions, in order, into `into`: one slice copy per range.
     ///
     /// # Panics
-    /// If `from` is shorter than the bound the positions were checked against, or `into` is not as
+    /// If `from` is shorter than the `bound` the positions were checked against, or `into` is not as
     /// long as the number of positions.
     #[inline]
     fn copy(&self, from: &[f64], into: &mut [f64]) {
-        assert!(from.len() >= self.bound, "gather from a buffer shorter than its bound");
         assert_eq!(into.len(), self.len, "gather into a buffer of another length");
         for r in &self.runs {
-            // SAFETY: `r.from + r.len <= self.bound <= from.len()` and `r.to + r.len <= self.len ==
-            // into.len()` (the runs cover the positions checked in `new`, each once and in order);
-            // `from` and `into` are distinct borrows, so they do not overlap.
-            unsafe {
-                std::ptr::copy_nonoverlapping(from.as_ptr().add(r.from), into.as_mut_ptr().add(r.to), r.len);
-            }
+            into[r.to..r.to + r.len].copy_from_slice(&from[r.from..r.from + r.len]);
         }
     }
 }
