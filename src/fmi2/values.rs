@@ -223,17 +223,24 @@ impl<M: 'static> Table<M> {
         }
     }
 
-    /// Whether every Real output of `model` is finite: one pass over each run of them, no branch per
-    /// value (`0 · x` is ±0 for a finite `x` and NaN otherwise, so the sum is 0 exactly when all are).
+    /// Whether every Real output of `model` is finite: one pass over each run of them with integer
+    /// operations only, no branch per value. A double is NaN or ±infinity exactly when its exponent
+    /// bits are all ones; adding one to the exponent field then carries into the sign bit, so the OR of
+    /// `(bits & EXPONENT) + 2^52` over a run has its sign bit set exactly when some value is not
+    /// finite. Integer OR is associative, so the compiler vectorises the pass.
     #[inline]
     pub fn outputs_finite(&self, model: &M) -> bool {
+        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+        const EXPONENT_ONE: u64 = 1 << 52;
         let base = std::ptr::from_ref(model).cast::<u8>();
-        self.output_runs.iter().all(|&(offset, n)| {
+        let carries = self.output_runs.iter().fold(0, |carries, &(offset, n)| {
             // SAFETY: a run covers `n` consecutive Real output places of `M`, each a valid `f64`
             // (`Place`'s contract), so the `n · 8` bytes from `offset` are `f64`s inside `model`.
             let xs = unsafe { std::slice::from_raw_parts(base.add(offset).cast::<f64>(), n) };
-            xs.iter().fold(0.0, |sum, &x| sum + 0.0 * x) == 0.0
-        })
+            xs.iter()
+                .fold(carries, |c, x| c | ((x.to_bits() & EXPONENT) + EXPONENT_ONE))
+        });
+        carries >> 63 == 0
     }
 
     /// `Err` naming every value reference of `vrs` that is not a `K` variable, and why. Nothing is
@@ -712,11 +719,14 @@ mod tests {
             "y[0], y[1]: one run"
         );
         assert!(t.outputs_finite(&m));
-        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for bad in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             m.y[1] = bad;
             assert!(!t.outputs_finite(&m), "{bad}");
         }
-        m.y[1] = f64::MAX;
+        for good in [f64::MAX, f64::MIN, -0.0, 5e-324, -f64::MIN_POSITIVE] {
+            m.y = [good, -good];
+            assert!(t.outputs_finite(&m), "{good}");
+        }
         m.u = f64::NAN;
         assert!(t.outputs_finite(&m), "only outputs are checked");
         assert_eq!(runs(vec![16, 0, 8, 40, 32]), [(0, 3), (32, 2)]);
