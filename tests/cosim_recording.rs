@@ -92,23 +92,16 @@ fn the_main_entry_point_records_what_the_scenario_file_asks_for() {
         "scenarios/paper-simulation.toml asks for every output"
     );
     let dist = root().join("dist");
-    assert_eq!(
-        run(&file, &dist, GainUnits::Rad, |_| {})
+    let columns = |file: &ScenarioFile| {
+        run(file, &dist, GainUnits::Rad, |_| {})
             .unwrap()
             .recording
             .columns
-            .len(),
-        34
-    );
+            .len()
+    };
+    assert_eq!(columns(&file), 34);
     file.record = Record::Wired;
-    assert_eq!(
-        run(&file, &dist, GainUnits::Rad, |_| {})
-            .unwrap()
-            .recording
-            .columns
-            .len(),
-        25
-    );
+    assert_eq!(columns(&file), 25);
     let other = ScenarioFile::load(&root().join("scenarios/paper-experiment.toml")).unwrap();
     assert_eq!(other.record, Record::Wired, "the default");
 }
