@@ -31,7 +31,7 @@ fn initialised(fmu: &str) -> Fmu {
 
 fn main() {
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(10_000);
-    for fmu in FMUS {
+    for fmu in ALL_FMUS {
         // One instance first, so the library, the registry and the allocator's arenas exist.
         let warm: Vec<Fmu> = (0..100).map(|_| initialised(fmu)).collect();
         let before = rss_kib();

@@ -67,7 +67,7 @@ fn cycle(fmu: &str, k: usize) {
 
 fn main() {
     let cycles: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
-    for fmu in FMUS.into_iter().chain(EXTERNAL) {
+    for fmu in ALL_FMUS {
         eprintln!("{fmu}: {} ({cycles} cycles)", library_path(fmu).display());
         for k in 0..cycles {
             cycle(fmu, k);
@@ -79,6 +79,6 @@ fn main() {
     let c = i.c;
     drop(i);
     // SAFETY: the FMU must reject the freed instance (its cell says so) without an invalid read.
-    assert_eq!(unsafe { (api.do_step)(c, 0.0, 1e-3, 0) }, ERROR);
+    assert_eq!(unsafe { api.driver.do_step(c, 0.0, 1e-3, false) }, ERROR);
     eprintln!("valgrind_cycles: {cycles} cycles of each FMU done");
 }

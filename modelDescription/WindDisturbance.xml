@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WindDisturbance" guid="{b3c1e8f0-4d2a-4a6b-9e37-5f0c2d8a1b94}" description="Disturbance torque on the body axes: sinusoids, a (1 - cos) gust, Gauss-Markov turbulence and CSV playback" author="the quadrotor-fmu contributors" version="0.1.0" copyright="Copyright (c) 2026 the quadrotor-fmu contributors" license="MIT OR Apache-2.0" generationTool="quadrotor-fmu 0.1.0 (Rust FMI 2.0 export runtime)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WindDisturbance" guid="{b3c1e8f0-4d2a-4a6b-9e37-5f0c2d8a1b94}" description="Disturbance torque on the body axes: sinusoids, a (1 - cos) gust, Gauss-Markov turbulence and CSV playback; finite outputs over the time domain |t| &lt;= 1e9 s" author="the quadrotor-fmu contributors" version="0.1.0" copyright="Copyright (c) 2026 the quadrotor-fmu contributors" license="MIT OR Apache-2.0" generationTool="quadrotor-fmu 0.1.0 (Rust FMI 2.0 export runtime)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WindDisturbance" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N.m">
@@ -40,95 +40,95 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="D_x_offset" valueReference="100" description="Constant part of D_x (paper: 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="1.0"/>
+    <ScalarVariable name="D_x_offset" valueReference="100" description="Constant part of D_x (paper: 1; |.| &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="D_y_offset" valueReference="101" description="Constant part of D_y (paper: 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="1.0"/>
+    <ScalarVariable name="D_y_offset" valueReference="101" description="Constant part of D_y (paper: 1; |.| &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 6 -->
-    <ScalarVariable name="D_z_offset" valueReference="102" description="Constant part of D_z (paper: 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="1.0"/>
+    <ScalarVariable name="D_z_offset" valueReference="102" description="Constant part of D_z (paper: 1; |.| &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="D_x_amplitude" valueReference="103" description="Amplitude of the sinusoid amplitude*sin(omega*t + phase) in D_x (paper: 0.5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="0.5"/>
+    <ScalarVariable name="D_x_amplitude" valueReference="103" description="Amplitude of the sinusoid amplitude*sin(omega*t + phase) in D_x (paper: 0.5; |.| &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="D_y_amplitude" valueReference="104" description="Amplitude of the sinusoid in D_y (paper: 0.4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="0.4"/>
+    <ScalarVariable name="D_y_amplitude" valueReference="104" description="Amplitude of the sinusoid in D_y (paper: 0.4; |.| &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="0.4"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="D_z_amplitude" valueReference="105" description="Amplitude of the sinusoid in D_z (paper: 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="1.0"/>
+    <ScalarVariable name="D_z_amplitude" valueReference="105" description="Amplitude of the sinusoid in D_z (paper: 1; |.| &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="D_x_omega" valueReference="106" description="Angular frequency of the sinusoid in D_x (paper: 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" start="2.0"/>
+    <ScalarVariable name="D_x_omega" valueReference="106" description="Angular frequency of the sinusoid in D_x (paper: 2; |.| &lt;= 1e4 rad/s: omega*t resolved over |t| &lt;= 1e9 s)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="-10000.0" max="10000.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="D_y_omega" valueReference="107" description="Angular frequency of the sinusoid in D_y (paper: 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" start="1.0"/>
+    <ScalarVariable name="D_y_omega" valueReference="107" description="Angular frequency of the sinusoid in D_y (paper: 1; |.| &lt;= 1e4 rad/s)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="-10000.0" max="10000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="D_z_omega" valueReference="108" description="Angular frequency of the sinusoid in D_z (paper: 1.6)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" start="1.6"/>
+    <ScalarVariable name="D_z_omega" valueReference="108" description="Angular frequency of the sinusoid in D_z (paper: 1.6; |.| &lt;= 1e4 rad/s)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="-10000.0" max="10000.0" start="1.6"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="D_x_phase" valueReference="109" description="Phase of the sinusoid in D_x (paper: pi/2, a cosine)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="1.5707963267948966"/>
+    <ScalarVariable name="D_x_phase" valueReference="109" description="Phase of the sinusoid in D_x (paper: pi/2, a cosine; |.| &lt;= 1e3 rad)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-1000.0" max="1000.0" start="1.5707963267948966"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="D_y_phase" valueReference="110" description="Phase of the sinusoid in D_y (paper: 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    <ScalarVariable name="D_y_phase" valueReference="110" description="Phase of the sinusoid in D_y (paper: 0; |.| &lt;= 1e3 rad)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="D_z_phase" valueReference="111" description="Phase of the sinusoid in D_z (paper: pi/2, a cosine)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="1.5707963267948966"/>
+    <ScalarVariable name="D_z_phase" valueReference="111" description="Phase of the sinusoid in D_z (paper: pi/2, a cosine; |.| &lt;= 1e3 rad)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-1000.0" max="1000.0" start="1.5707963267948966"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="D_x_gust" valueReference="112" description="Peak of the (1 - cos) gust in D_x: peak*(1 - cos(2*pi*(t - gust_start)/gust_duration))/2 during the gust" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="0.0"/>
+    <ScalarVariable name="D_x_gust" valueReference="112" description="Peak of the (1 - cos) gust in D_x: peak*(1 - cos(2*pi*(t - gust_start)/gust_duration))/2 during the gust (|.| &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="D_y_gust" valueReference="113" description="Peak of the (1 - cos) gust in D_y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="0.0"/>
+    <ScalarVariable name="D_y_gust" valueReference="113" description="Peak of the (1 - cos) gust in D_y (|.| &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="D_z_gust" valueReference="114" description="Peak of the (1 - cos) gust in D_z" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="0.0"/>
+    <ScalarVariable name="D_z_gust" valueReference="114" description="Peak of the (1 - cos) gust in D_z (|.| &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="gust_start" valueReference="115" description="Start time of the gust" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.0"/>
+    <ScalarVariable name="gust_start" valueReference="115" description="Start time of the gust (|.| &lt;= 1e9 s, the time domain)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="-1000000000.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="gust_duration" valueReference="116" description="Duration of the gust (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" start="1.0"/>
+    <ScalarVariable name="gust_duration" valueReference="116" description="Duration of the gust (&gt; 0, &lt;= 1e9 s)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="1000000000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="D_x_turbulence_std" valueReference="117" description="Standard deviation of the Gauss-Markov turbulence in D_x (0: none)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="D_x_turbulence_std" valueReference="117" description="Standard deviation of the Gauss-Markov turbulence in D_x (0: none; &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="D_y_turbulence_std" valueReference="118" description="Standard deviation of the Gauss-Markov turbulence in D_y (0: none)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="D_y_turbulence_std" valueReference="118" description="Standard deviation of the Gauss-Markov turbulence in D_y (0: none; &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="D_z_turbulence_std" valueReference="119" description="Standard deviation of the Gauss-Markov turbulence in D_z (0: none)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="D_z_turbulence_std" valueReference="119" description="Standard deviation of the Gauss-Markov turbulence in D_z (0: none; &lt;= 1e3 N.m)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="turbulence_tau" valueReference="120" description="Correlation time of the turbulence (&gt; 0): autocorrelation std^2*exp(-|lag|/turbulence_tau)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" start="0.5"/>
+    <ScalarVariable name="turbulence_tau" valueReference="120" description="Correlation time of the turbulence (&gt; 0, &lt;= 1e9 s): autocorrelation std^2*exp(-|lag|/turbulence_tau)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="1000000000.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="seed" valueReference="121" description="Seed of the turbulence generator (xorshift64* + Box-Muller): the same seed gives the same torques" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="csv_file" valueReference="122" description="CSV file time,D_x,D_y,D_z added to D (linear interpolation, held beyond the ends), absolute or relative to the FMU&apos;s resources folder; empty = none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="csv_file" valueReference="122" description="CSV file time,D_x,D_y,D_z added to D (linear interpolation, held beyond the ends), absolute or relative to the FMU&apos;s resources folder; a regular file of at most 4 MiB and 20000 rows, every slope finite; empty = none" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
   </ModelVariables>

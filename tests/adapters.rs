@@ -175,7 +175,7 @@ fn invalid_tuned_gains_are_refused_with_a_message() {
     ctrl.exit_initialization(&Environment::default()).unwrap();
     set_real(&mut ctrl, "a", 0.0);
     let err = ctrl.tuned().unwrap_err();
-    assert!(err.contains("a = 0"), "{err}");
+    assert!(err.contains("'a' = 0 rejected: must be > 0"), "{err}");
     set_real(&mut ctrl, "a", 3.0);
     set_real(&mut ctrl, "k3_2", 0.4);
     let warnings = ctrl.tuned().unwrap();
@@ -201,7 +201,7 @@ fn invalid_parameters_fail_initialisation_with_a_message_naming_them() {
         .exit_initialization(&Environment::default())
         .unwrap_err()
         .to_string();
-    assert!(err.contains("k = 0"), "{err}");
+    assert!(err.contains("'k' = 0 rejected: must be > 0"), "{err}");
 
     let mut ctrl: UsdeSmcController = instantiate();
     set_integer(&mut ctrl, "gain_units", 7);

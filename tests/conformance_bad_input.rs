@@ -1,17 +1,23 @@
-//! Bad arguments and bad values (issue #7, items 2 and 3) against the REAL built shared libraries:
-//! every case gets the status the spec prescribes and a message naming the variable or condition;
-//! usage errors leave the instance unchanged (byte-identical serialized FMU state); no NaN is ever
-//! returned as an output.
+//! Bad arguments and bad values (issue #7, items 2 and 3; issue #22, item 5) against the REAL built
+//! shared libraries, for every FMU and every face: every case gets the status the spec prescribes
+//! and a message naming the variable or condition; usage errors leave the instance unchanged
+//! (byte-identical serialized FMU state); no NaN is ever returned as an output.
+//!
+//! The generic cases are derived from each FMU's variable table: every settable variable's
+//! non-finite values and declared bounds (inclusive, so the bound itself is accepted and the next
+//! representable value beyond it refused), every output's setter, every String's length cap and
+//! encoding. FMU-specific semantic cases (what a model refuses at initialisation or in a step)
+//! follow them.
 //!
 //! `bad_input_catalogue` runs every case and writes the table of (input, status, message) to
-//! `<target>/conformance/bad_inputs.md` (also printed with `--nocapture`).
+//! `<target>/conformance/bad_inputs.md` (also printed with `--nocapture`), with the count per FMU.
 
 mod common;
 
 use std::ptr::{null, null_mut};
 
 use common::*;
-use fmi_sys::fmi2::*;
+use quadrotor_fmu::fmi2::contract::MAX_STRING_LEN;
 
 /// The state a case starts from.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -22,25 +28,20 @@ enum Prep {
 }
 
 struct Row {
+    face: &'static str,
     fmu: &'static str,
     input: String,
-    status: fmi2Status,
+    status: Status,
     message: String,
 }
 
 struct Catalogue {
+    face: &'static Face,
     rows: Vec<Row>,
 }
 
-fn blob(i: &Fmu) -> Vec<fmi2Byte> {
-    let s = i.state();
-    let b = i.serialize(s);
-    i.free_state(s);
-    b
-}
-
-fn fresh(fmu: &str, prep: Prep) -> Fmu {
-    let i = Fmu::new(fmu);
+fn fresh(face: &'static Face, fmu: &str, prep: Prep) -> Fmu {
+    let i = Fmu::on(face, fmu);
     match prep {
         Prep::Instantiated => {}
         Prep::Init => {
@@ -53,6 +54,11 @@ fn fresh(fmu: &str, prep: Prep) -> Fmu {
 }
 
 impl Catalogue {
+    /// The face's name of entry point `f` ("GetReal" → "fmi2GetReal").
+    fn f(&self, f: &str) -> String {
+        self.face.func(f)
+    }
+
     /// Runs `act` on a fresh instance of `fmu` prepared as `prep`; checks the status, that the new
     /// message (at the status's level) contains every needle, and for usage errors that the
     /// instance is unchanged.
@@ -62,13 +68,13 @@ impl Catalogue {
         fmu: &'static str,
         prep: Prep,
         input: &str,
-        expect: fmi2Status,
+        expect: Status,
         needles: &[&str],
         unchanged: bool,
-        act: impl FnOnce(&Fmu) -> fmi2Status,
+        act: impl FnOnce(&Fmu) -> Status,
     ) {
-        let i = fresh(fmu, prep);
-        let before = blob(&i);
+        let i = fresh(self.face, fmu, prep);
+        let before = i.blob();
         let n_logs = i.logs().len();
         let status = act(&i);
         let level = match expect {
@@ -98,14 +104,15 @@ impl Catalogue {
             assert!(!message.is_empty(), "{fmu}: {input}: no message logged");
         }
         if unchanged {
-            assert_eq!(blob(&i), before, "{fmu}: {input}: the failed call changed the instance");
+            assert_eq!(i.blob(), before, "{fmu}: {input}: the failed call changed the instance");
         }
-        // Whatever happened, outputs read with fmi2OK are finite.
+        // Whatever happened, outputs read with OK are finite.
         let (s, v) = i.get_reals(&i.api.real_outputs());
         if s == OK {
             assert!(v.iter().all(|x| x.is_finite()), "{fmu}: {input}: outputs {v:?}");
         }
         self.rows.push(Row {
+            face: self.face.version,
             fmu,
             input: input.to_owned(),
             status,
@@ -113,402 +120,393 @@ impl Catalogue {
         });
     }
 
-    /// A case without an instance to log to (NULL or foreign component, fmi2Instantiate failures).
-    fn row(&mut self, fmu: &'static str, input: &str, status: fmi2Status, message: String) {
+    /// A case without an instance to log to (NULL or foreign component, Instantiate failures).
+    fn row(&mut self, fmu: &'static str, input: &str, status: Status, message: String) {
         self.rows.push(Row {
+            face: self.face.version,
             fmu,
             input: input.to_owned(),
             status,
             message,
         });
     }
+}
 
-    fn write(&self) {
-        let mut md = String::from("| FMU | bad input | status | message logged |\n|---|---|---|---|\n");
-        for r in &self.rows {
-            md.push_str(&format!(
-                "| {} | {} | {} | {} |\n",
-                r.fmu,
-                r.input.replace('|', "\\|"),
-                status_name(r.status),
-                r.message.replace('|', "\\|")
-            ));
+/// Writes every catalogue's rows to `<target>/conformance/bad_inputs.md`, with the count per FMU.
+fn write(catalogues: &[Catalogue]) {
+    let mut md = String::from("| face | FMU | bad input | status | message logged |\n|---|---|---|---|---|\n");
+    let rows = || catalogues.iter().flat_map(|c| &c.rows);
+    for r in rows() {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            r.face,
+            r.fmu,
+            r.input.replace('|', "\\|"),
+            status_name(r.status),
+            r.message.replace('|', "\\|")
+        ));
+    }
+    md.push('\n');
+    for fmu in ALL_FMUS {
+        for face in FACES {
+            let n = rows().filter(|r| r.fmu == fmu && r.face == face.version).count();
+            md.push_str(&format!("{} {fmu}: {n} cases\n", face.version));
         }
-        let dir = target_dir().join("conformance");
-        let _ = std::fs::create_dir_all(&dir);
-        let path = dir.join("bad_inputs.md");
-        let _ = std::fs::write(&path, &md);
-        eprintln!("{md}\n({} cases, written to {})", self.rows.len(), path.display());
+    }
+    let dir = target_dir().join("conformance");
+    let _ = std::fs::create_dir_all(&dir);
+    let path = dir.join("bad_inputs.md");
+    let _ = std::fs::write(&path, &md);
+    eprintln!("{md}\n({} cases, written to {})", rows().count(), path.display());
+}
+
+/// The variable a bad value is set on, and the state in which it may be set: the first variable
+/// settable between steps (an input or a tunable parameter) when ready, else the first fixed
+/// Real parameter before initialisation.
+fn settable(api: &Api) -> (Prep, &Var) {
+    match api.real_settable_between_steps() {
+        Some(v) => (Prep::Ready, v),
+        None => (Prep::Instantiated, api.fixed_real_parameter()),
     }
 }
 
-/// `$CARGO_TARGET_DIR` or `<workspace>/target`.
-fn target_dir() -> std::path::PathBuf {
-    match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(d) => {
-            let d = std::path::PathBuf::from(d);
-            if d.is_absolute() {
-                d
-            } else {
-                workspace_root().join(d)
-            }
-        }
-        None => workspace_root().join("target"),
+/// The FMU after `fmu` in [`ALL_FMUS`] (for foreign instances and states).
+fn other(fmu: &str) -> &'static str {
+    let k = ALL_FMUS.iter().position(|n| *n == fmu).expect("a known FMU");
+    ALL_FMUS[(k + 1) % ALL_FMUS.len()]
+}
+
+fn arguments(c: &mut Catalogue, fmu: &'static str) {
+    let api = api_on(c.face, fmu);
+    let (prep, input) = settable(api);
+    let (input, input_vr) = (input.name.as_str(), input.vr);
+    let output = api.real_output();
+    let (output, output_vr) = (output.name.as_str(), output.vr);
+    let (get_real, set_real) = (c.f("GetReal"), c.f("SetReal"));
+    let strings = api.vars_where(|v| v.ty == Ty::String);
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{get_real} vr = NULL, nvr = 1"),
+        ERROR,
+        &[&get_real, "vr is NULL but 1 elements"],
+        true,
+        |i| {
+            let mut v = 0.0;
+            // SAFETY: the FMU must reject NULL before reading.
+            unsafe { i.driver().get_f64(i.c, null(), 1, &mut v, 1) }
+        },
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{get_real} value = NULL, nvr = 1"),
+        ERROR,
+        &["value is NULL"],
+        true,
+        |i| {
+            // SAFETY: as above.
+            unsafe { i.driver().get_f64(i.c, &output_vr, 1, null_mut(), 1) }
+        },
+    );
+    c.case(
+        fmu,
+        prep,
+        &format!("{set_real} value = NULL, nvr = 1"),
+        ERROR,
+        &[&set_real, "value is NULL"],
+        true,
+        |i| {
+            // SAFETY: as above.
+            unsafe { i.driver().set_f64(i.c, &input_vr, 1, null(), 1) }
+        },
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{get_real} / {set_real} with nvr = 0 and NULL arrays"),
+        OK,
+        &[],
+        true,
+        |i| {
+            // SAFETY: nvr = 0: nothing is read or written.
+            let a = unsafe { i.driver().get_f64(i.c, null(), 0, null_mut(), 0) };
+            // SAFETY: as above.
+            let b = unsafe { i.driver().set_f64(i.c, null(), 0, null(), 0) };
+            a.max(b)
+        },
+    );
+    let unknown = api.unknown_vr();
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{get_real} unknown vr {unknown}"),
+        ERROR,
+        &[&format!("unknown Real value reference {unknown}")],
+        true,
+        |i| i.get_reals(&[unknown]).0,
+    );
+    c.case(
+        fmu,
+        prep,
+        &format!("{set_real} unknown vr {unknown}"),
+        ERROR,
+        &[&format!("unknown Real value reference {unknown}"), "none applied"],
+        true,
+        |i| i.set_reals(&[unknown], &[1.0]),
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{} on Real vr of '{output}'", c.f("GetInteger")),
+        ERROR,
+        &["is not an Integer variable", output],
+        true,
+        |i| i.get_ints(&[output_vr]).0,
+    );
+    c.case(
+        fmu,
+        prep,
+        &format!("{} on Real vr of '{input}'", c.f("SetBoolean")),
+        ERROR,
+        &["is not a Boolean variable", input],
+        true,
+        |i| i.set_bools(&[input_vr], &[1]),
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{set_real} on output '{output}'"),
+        ERROR,
+        &[output, "causality output", "cannot be set by a master"],
+        true,
+        |i| i.set_real(output, 1.0),
+    );
+    // A String call on a variable that is not a String (and, on an FMU with Strings, on one that is).
+    let none = "no String variables";
+    let not_string: &[&str] = if strings.is_empty() {
+        &["is not a String variable", none]
+    } else {
+        &["is not a String variable"]
+    };
+    c.case(
+        fmu,
+        Prep::Instantiated,
+        &format!("{} on Real vr of '{output}'", c.f("SetString")),
+        ERROR,
+        not_string,
+        true,
+        |i| i.set_strings(&[output_vr], &[b"x\0"]),
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{} on Real vr of '{output}'", c.f("GetString")),
+        ERROR,
+        not_string,
+        true,
+        |i| i.get_strings(&[output_vr]).0,
+    );
+    let string_vr = strings.first().map_or(output_vr, |v| v.vr);
+    c.case(
+        fmu,
+        Prep::Instantiated,
+        &format!("{} with invalid UTF-8 (0xff 0xfe)", c.f("SetString")),
+        ERROR,
+        &[
+            &c.f("SetString"),
+            "not valid UTF-8",
+            if strings.is_empty() { none } else { "" },
+        ],
+        true,
+        |i| i.set_strings(&[string_vr], &[b"\xff\xfe\0"]),
+    );
+    c.case(
+        fmu,
+        Prep::Instantiated,
+        &format!("{} value[0] = NULL", c.f("SetString")),
+        ERROR,
+        &["value[0] is NULL"],
+        true,
+        |i| {
+            let p: *const std::os::raw::c_char = null();
+            // SAFETY: the FMU must reject the NULL string.
+            unsafe { i.driver().set_str(i.c, &string_vr, 1, &p, 1) }
+        },
+    );
+    let logging = c.f("SetDebugLogging");
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{logging} categories = NULL, nCategories = 2"),
+        ERROR,
+        &[&logging, "categories is NULL but 2 elements"],
+        true,
+        |i| {
+            // SAFETY: the FMU must reject NULL before reading.
+            unsafe { i.driver().set_debug_logging(i.c, true, 2, null()) }
+        },
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{logging} categories[0] = NULL"),
+        ERROR,
+        &["categories[0] is NULL"],
+        true,
+        |i| {
+            let cats: [*const std::os::raw::c_char; 1] = [null()];
+            // SAFETY: one (NULL) element.
+            unsafe { i.driver().set_debug_logging(i.c, true, 1, cats.as_ptr()) }
+        },
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{logging} unknown category \"logEverything\""),
+        ERROR,
+        &["unknown log category \"logEverything\"", "logAll", "nothing changed"],
+        true,
+        |i| i.debug_logging(true, &["logCalls", "logEverything"]),
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{logging} categories = NULL, nCategories = 0 (all)"),
+        OK,
+        &[],
+        true,
+        |i| i.debug_logging(true, &[]),
+    );
+    for which in 0..api.driver.unsupported_count() {
+        let probe = fresh(c.face, fmu, Prep::Ready);
+        // SAFETY: valid arguments (a probe call to learn the name).
+        let (name, needle, _) = unsafe { probe.driver().unsupported(probe.c, which) };
+        c.case(
+            fmu,
+            Prep::Ready,
+            &format!("{name} (unsupported)"),
+            ERROR,
+            &[name, needle],
+            true,
+            |i| {
+                // SAFETY: valid arguments; the function is unsupported and must say so.
+                unsafe { i.driver().unsupported(i.c, which) }.2
+            },
+        );
     }
-}
-
-fn set_vr(i: &Fmu, vr: u32, v: f64) -> fmi2Status {
-    i.set_reals(&[vr], &[v])
-}
-
-fn arguments(c: &mut Catalogue) {
-    for fmu in FMUS {
-        let input = if fmu == PLANT { "M_x" } else { "phi" };
-        let output = if fmu == PLANT { "phi" } else { "M_x" };
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2GetReal vr = NULL, nvr = 1",
-            ERROR,
-            &["fmi2GetReal", "vr is NULL but 1 elements"],
-            true,
-            |i| {
-                let mut v = 0.0;
-                // SAFETY: the FMU must reject NULL before reading.
-                unsafe { (i.api.get_real)(i.c, null(), 1, &mut v) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2GetReal value = NULL, nvr = 1",
-            ERROR,
-            &["value is NULL"],
-            true,
-            |i| {
-                let vr = i.vr(output);
-                // SAFETY: as above.
-                unsafe { (i.api.get_real)(i.c, &vr, 1, null_mut()) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2SetReal value = NULL, nvr = 1",
-            ERROR,
-            &["fmi2SetReal", "value is NULL"],
-            true,
-            |i| {
-                let vr = i.vr(input);
-                // SAFETY: as above.
-                unsafe { (i.api.set_real)(i.c, &vr, 1, null()) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2GetReal / fmi2SetReal with nvr = 0 and NULL arrays",
-            OK,
-            &[],
-            true,
-            |i| {
-                // SAFETY: nvr = 0: nothing is read or written.
-                let a = unsafe { (i.api.get_real)(i.c, null(), 0, null_mut()) };
-                // SAFETY: nvr = 0: nothing is read or written.
-                let b = unsafe { (i.api.set_real)(i.c, null(), 0, null()) };
-                a.max(b)
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2GetReal unknown vr 9999",
-            ERROR,
-            &["unknown Real value reference 9999"],
-            true,
-            |i| i.get_reals(&[9999]).0,
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2SetReal unknown vr 9999",
-            ERROR,
-            &["unknown Real value reference 9999", "none applied"],
-            true,
-            |i| set_vr(i, 9999, 1.0),
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            &format!("fmi2GetInteger on Real vr of '{output}'"),
-            ERROR,
-            &["is not an Integer variable", output],
-            true,
-            |i| {
-                let vr = i.vr(output);
-                let mut v = 0;
-                // SAFETY: valid pointers.
-                unsafe { (i.api.get_integer)(i.c, &vr, 1, &mut v) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            &format!("fmi2SetBoolean on Real vr of '{input}'"),
-            ERROR,
-            &["is not a Boolean variable", input],
-            true,
-            |i| {
-                let vr = i.vr(input);
-                // SAFETY: valid pointers.
-                unsafe { (i.api.set_boolean)(i.c, &vr, 1, &1) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            &format!("fmi2SetReal on output '{output}'"),
-            ERROR,
-            &[output, "causality output", "cannot be set by a master"],
-            true,
-            |i| i.set_real(output, 1.0),
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2SetString with invalid UTF-8 (0xff 0xfe)",
-            ERROR,
-            &["fmi2SetString", "not valid UTF-8", "no String variables"],
-            true,
-            |i| {
-                let vr = 0u32;
-                let s = c"\xff\xfe".as_ptr();
-                // SAFETY: a NUL-terminated (non-UTF-8) string.
-                unsafe { (i.api.set_string)(i.c, &vr, 1, &s) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2SetString value[0] = NULL",
-            ERROR,
-            &["value[0] is NULL"],
-            true,
-            |i| {
-                let vr = 0u32;
-                let s: fmi2String = null();
-                // SAFETY: the FMU must reject the NULL string.
-                unsafe { (i.api.set_string)(i.c, &vr, 1, &s) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2GetString vr 0",
-            ERROR,
-            &["is not a String variable", "no String variables"],
-            true,
-            |i| {
-                let vr = 0u32;
-                let mut s: fmi2String = null();
-                // SAFETY: valid pointers.
-                unsafe { (i.api.get_string)(i.c, &vr, 1, &mut s) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2SetDebugLogging categories = NULL, nCategories = 2",
-            ERROR,
-            &["fmi2SetDebugLogging", "categories is NULL but 2 elements"],
-            true,
-            |i| {
-                // SAFETY: the FMU must reject NULL before reading.
-                unsafe { (i.api.set_debug_logging)(i.c, 1, 2, null()) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2SetDebugLogging categories[0] = NULL",
-            ERROR,
-            &["categories[0] is NULL"],
-            true,
-            |i| {
-                let cats: [fmi2String; 1] = [null()];
-                // SAFETY: one (NULL) element.
-                unsafe { (i.api.set_debug_logging)(i.c, 1, 1, cats.as_ptr()) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2SetDebugLogging unknown category \"logEverything\"",
-            ERROR,
-            &["unknown log category \"logEverything\"", "logAll", "nothing changed"],
-            true,
-            |i| {
-                let a = cstr("logCalls");
-                let b = cstr("logEverything");
-                let cats = [a.as_ptr(), b.as_ptr()];
-                // SAFETY: two valid strings.
-                unsafe { (i.api.set_debug_logging)(i.c, 1, 2, cats.as_ptr()) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2SetDebugLogging categories = NULL, nCategories = 0 (all)",
-            OK,
-            &[],
-            true,
-            |i| {
-                // SAFETY: nCategories = 0 means all categories.
-                unsafe { (i.api.set_debug_logging)(i.c, 0, 0, null()) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2GetStatus value = NULL",
-            ERROR,
-            &["fmi2GetStatus", "output pointer value is NULL"],
-            true,
-            |i| {
-                // SAFETY: the FMU must reject NULL.
-                unsafe { (i.api.get_status)(i.c, fmi2StatusKind_fmi2DoStepStatus, null_mut()) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2GetRealStatus(fmi2PendingStatus)",
-            DISCARD,
-            &["fmi2PendingStatus is not provided"],
-            true,
-            |i| {
-                let mut r = 0.0;
-                // SAFETY: valid out pointer.
-                unsafe { (i.api.get_real_status)(i.c, fmi2StatusKind_fmi2PendingStatus, &mut r) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2GetDirectionalDerivative",
-            ERROR,
-            &["providesDirectionalDerivative"],
-            true,
-            |i| {
-                let (vr, mut out) = (0u32, 0.0);
-                // SAFETY: valid pointers.
-                unsafe { (i.api.get_directional_derivative)(i.c, &vr, 1, &vr, 1, &1.0, &mut out) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2SetRealInputDerivatives",
-            ERROR,
-            &["canInterpolateInputs"],
-            true,
-            |i| {
-                let vr = i.vr(input);
-                // SAFETY: valid pointers.
-                unsafe { (i.api.set_real_input_derivatives)(i.c, &vr, 1, &1, &1.0) }
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2CancelStep (no step pending)",
-            ERROR,
-            &["fmi2CancelStep", "not allowed"],
-            true,
-            |i| {
-                // SAFETY: live instance.
-                unsafe { (i.api.cancel_step)(i.c) }
-            },
-        );
-        fmu_state_arguments(c, fmu);
-        null_and_foreign_components(c, fmu);
+    if std::ptr::eq(c.face, &FMI2) {
+        fmi2_status_arguments(c, fmu);
+    }
+    fmu_state_arguments(c, fmu);
+    null_and_foreign_components(c, fmu);
+    if std::ptr::eq(c.face, &FMI2) {
         instantiate_arguments(c, fmu);
     }
+}
+
+/// FMI 2.0's status queries: a NULL out pointer, a kind it does not provide.
+fn fmi2_status_arguments(c: &mut Catalogue, fmu: &'static str) {
+    use fmi_sys::fmi2::{fmi2StatusKind_fmi2DoStepStatus, fmi2StatusKind_fmi2PendingStatus};
+    c.case(
+        fmu,
+        Prep::Ready,
+        "fmi2GetStatus value = NULL",
+        ERROR,
+        &["fmi2GetStatus", "output pointer value is NULL"],
+        true,
+        |i| {
+            // SAFETY: the FMU must reject NULL.
+            FMI2.status(unsafe { (i.api.fmi2.get_status)(i.c, fmi2StatusKind_fmi2DoStepStatus, null_mut()) })
+        },
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        "fmi2GetRealStatus(fmi2PendingStatus)",
+        DISCARD,
+        &["fmi2PendingStatus is not provided"],
+        true,
+        |i| {
+            let mut r = 0.0;
+            // SAFETY: valid out pointer.
+            FMI2.status(unsafe { (i.api.fmi2.get_real_status)(i.c, fmi2StatusKind_fmi2PendingStatus, &mut r) })
+        },
+    );
 }
 
 fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2FreeFMUstate with *FMUstate = NULL",
+        &format!("{} with *FMUstate = NULL", c.f("FreeFMUstate")),
         OK,
         &[],
         true,
         |i| {
-            let mut p: fmi2FMUstate = null_mut();
-            // SAFETY: a NULL state is a no-op.
-            unsafe { (i.api.free_fmu_state)(i.c, &mut p) }
+            // A NULL state is a no-op.
+            i.try_free_state(&mut null_mut())
         },
     );
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2FreeFMUstate with FMUstate = NULL (no slot)",
+        &format!("{} with FMUstate = NULL (no slot)", c.f("FreeFMUstate")),
         ERROR,
-        &["fmi2FreeFMUstate", "FMUstate is NULL"],
+        &[&c.f("FreeFMUstate"), "FMUstate is NULL"],
         true,
         |i| {
             // SAFETY: the FMU must reject NULL.
-            unsafe { (i.api.free_fmu_state)(i.c, null_mut()) }
+            unsafe { i.driver().free_state(i.c, null_mut()) }
         },
     );
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2GetFMUstate with FMUstate = NULL (no slot)",
+        &format!("{} with FMUstate = NULL (no slot)", c.f("GetFMUstate")),
         ERROR,
         &["FMUstate is NULL"],
         true,
         |i| {
             // SAFETY: the FMU must reject NULL.
-            unsafe { (i.api.get_fmu_state)(i.c, null_mut()) }
+            unsafe { i.driver().get_state(i.c, null_mut()) }
         },
     );
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2SetFMUstate(NULL)",
+        &format!("{}(NULL)", c.f("SetFMUstate")),
         ERROR,
-        &["fmi2SetFMUstate", "FMUstate is NULL"],
+        &[&c.f("SetFMUstate"), "FMUstate is NULL"],
         true,
         |i| i.set_state(null_mut()),
     );
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2SerializedFMUstateSize(NULL state)",
+        &format!("{}(NULL state)", c.f("SerializedFMUstateSize")),
         ERROR,
         &["FMUstate is NULL"],
         true,
         |i| {
             let mut n = 0;
             // SAFETY: the FMU must reject NULL.
-            unsafe { (i.api.serialized_fmu_state_size)(i.c, null_mut(), &mut n) }
+            unsafe { i.driver().serialized_state_size(i.c, null_mut(), &mut n) }
         },
     );
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2SerializeFMUstate with a buffer 1 byte too small",
+        &format!("{} with a buffer 1 byte too small", c.f("SerializeFMUstate")),
         ERROR,
-        &["fmi2SerializeFMUstate", "does not match the serialized size"],
+        &[&c.f("SerializeFMUstate"), "does not match the serialized size"],
         true,
         |i| {
             let s = i.state();
             let n = i.serialize(s).len();
-            let mut buf = vec![0 as fmi2Byte; n - 1];
+            let mut buf = vec![0u8; n - 1];
             // SAFETY: `buf` has n - 1 bytes and that is the size passed.
-            let st = unsafe { (i.api.serialize_fmu_state)(i.c, s, buf.as_mut_ptr(), n - 1) };
+            let st = unsafe { i.driver().serialize_state(i.c, s, buf.as_mut_ptr(), n - 1) };
             i.free_state(s);
             st
         },
@@ -516,7 +514,7 @@ fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2SerializeFMUstate with serializedState = NULL",
+        &format!("{} with serializedState = NULL", c.f("SerializeFMUstate")),
         ERROR,
         &["serializedState is NULL"],
         true,
@@ -524,7 +522,7 @@ fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
             let s = i.state();
             let n = i.serialize(s).len();
             // SAFETY: the FMU must reject NULL.
-            let st = unsafe { (i.api.serialize_fmu_state)(i.c, s, null_mut(), n) };
+            let st = unsafe { i.driver().serialize_state(i.c, s, null_mut(), n) };
             i.free_state(s);
             st
         },
@@ -532,7 +530,7 @@ fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2DeSerializeFMUstate of 0 bytes",
+        &format!("{} of 0 bytes", c.f("DeSerializeFMUstate")),
         ERROR,
         &["cannot deserialize", "bad magic"],
         true,
@@ -541,7 +539,7 @@ fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2DeSerializeFMUstate of a blob truncated by 1 byte",
+        &format!("{} of a blob truncated by 1 byte", c.f("DeSerializeFMUstate")),
         ERROR,
         &["truncated"],
         true,
@@ -555,7 +553,7 @@ fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2DeSerializeFMUstate of a blob with one payload bit flipped",
+        &format!("{} of a blob with one payload bit flipped", c.f("DeSerializeFMUstate")),
         ERROR,
         &["corrupted FMU state: checksum"],
         true,
@@ -571,25 +569,25 @@ fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2DeSerializeFMUstate of random bytes",
+        &format!("{} of random bytes", c.f("DeSerializeFMUstate")),
         ERROR,
         &["bad magic"],
         true,
         |i| {
-            let b: Vec<fmi2Byte> = (0..200).map(|k| (k * 37 % 251) as fmi2Byte).collect();
+            let b: Vec<u8> = (0..200).map(|k| (k * 37 % 251) as u8).collect();
             i.deserialize(&b).0
         },
     );
-    let other = if fmu == PLANT { CONTROLLER } else { PLANT };
+    let other = other(fmu);
     c.case(
         fmu,
         Prep::Ready,
-        &format!("fmi2DeSerializeFMUstate of a {other} blob"),
+        &format!("{} of a {other} blob", c.f("DeSerializeFMUstate")),
         ERROR,
         &["belongs to another FMU", other],
         true,
         |i| {
-            let o = Fmu::new(other);
+            let o = Fmu::on(i.api.face(), other);
             o.init();
             let s = o.state();
             let b = o.serialize(s);
@@ -600,12 +598,12 @@ fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
     c.case(
         fmu,
         Prep::Ready,
-        &format!("fmi2SetFMUstate with a {other} FMU state pointer"),
+        &format!("{} with a {other} FMU state pointer", c.f("SetFMUstate")),
         ERROR,
         &["is not an FMU state of", fmu],
         true,
         |i| {
-            let o = Fmu::new(other);
+            let o = Fmu::on(i.api.face(), other);
             o.init();
             let s = o.state();
             let st = i.set_state(s);
@@ -616,7 +614,7 @@ fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2SetFMUstate with an already freed FMU state",
+        &format!("{} with an already freed FMU state", c.f("SetFMUstate")),
         ERROR,
         &["is not an FMU state of", "already freed"],
         true,
@@ -630,44 +628,55 @@ fn fmu_state_arguments(c: &mut Catalogue, fmu: &'static str) {
     c.case(
         fmu,
         Prep::Ready,
-        "fmi2FreeFMUstate twice (stale copy of the pointer)",
+        &format!("{} twice (stale copy of the pointer)", c.f("FreeFMUstate")),
         ERROR,
-        &["fmi2FreeFMUstate", "already freed"],
+        &[&c.f("FreeFMUstate"), "already freed"],
         true,
         |i| {
             let s = i.state();
             let mut stale = s;
             i.free_state(s);
-            // SAFETY: the FMU must reject the stale pointer: its cell (memory the FMU keeps) says it was freed.
-            unsafe { (i.api.free_fmu_state)(i.c, &mut stale) }
+            // The FMU must reject the stale pointer: its cell (memory the FMU keeps) says it was freed.
+            i.try_free_state(&mut stale)
         },
     );
 }
 
 fn null_and_foreign_components(c: &mut Catalogue, fmu: &'static str) {
-    let api = api(fmu);
+    let api = api_on(c.face, fmu);
+    let d = api.driver;
     let mut v = 0.0;
     let vr = 0u32;
     // SAFETY: NULL components must be rejected without being dereferenced.
     let statuses = unsafe {
         [
-            (api.do_step)(null_mut(), 0.0, 1e-3, 0),
-            (api.get_real)(null_mut(), &vr, 1, &mut v),
-            (api.set_real)(null_mut(), &vr, 1, &v),
-            (api.enter_initialization_mode)(null_mut()),
-            (api.reset)(null_mut()),
-            (api.set_fmu_state)(null_mut(), null_mut()),
+            d.do_step(null_mut(), 0.0, 1e-3, false),
+            d.get_f64(null_mut(), &vr, 1, &mut v, 1),
+            d.set_f64(null_mut(), &vr, 1, &v, 1),
+            d.enter_initialization_mode(null_mut()),
+            d.reset(null_mut()),
+            d.set_state(null_mut(), null_mut()),
         ]
     };
     assert!(statuses.iter().all(|s| *s == ERROR), "{fmu}: {statuses:?}");
     // SAFETY: NULL is ignored.
-    unsafe { (api.free_instance)(null_mut()) };
-    c.row(fmu, "c = NULL (fmi2DoStep, fmi2GetReal, fmi2SetReal, fmi2EnterInitializationMode, fmi2Reset, fmi2SetFMUstate; fmi2FreeInstance ignores it)", ERROR, "(none: no instance, so no logger)".into());
+    unsafe { d.free_instance(null_mut()) };
+    let names = [
+        "DoStep",
+        "GetReal",
+        "SetReal",
+        "EnterInitializationMode",
+        "Reset",
+        "SetFMUstate",
+    ]
+    .map(|f| c.f(f));
+    let input = format!("c = NULL ({}; {} ignores it)", names.join(", "), c.f("FreeInstance"));
+    c.row(fmu, &input, ERROR, "(none: no instance, so no logger)".into());
 
-    let other = if fmu == PLANT { CONTROLLER } else { PLANT };
-    let o = Fmu::new(other);
+    let other = other(fmu);
+    let o = Fmu::on(c.face, other);
     // SAFETY: a live instance of the other FMU: its tag does not match, so it is not used.
-    let s = unsafe { (api.do_step)(o.c, 0.0, 1e-3, 0) };
+    let s = unsafe { d.do_step(o.c, 0.0, 1e-3, false) };
     assert_eq!(s, ERROR);
     c.row(
         fmu,
@@ -676,17 +685,21 @@ fn null_and_foreign_components(c: &mut Catalogue, fmu: &'static str) {
         "(none: rejected by the instance tag before any use)".into(),
     );
 
-    let stale = Fmu::new(fmu);
+    let stale = Fmu::on(c.face, fmu);
     let ptr = stale.c;
     drop(stale);
     // SAFETY: the FMU must reject a freed instance: its cell (memory the FMU keeps) says it was freed.
-    let s = unsafe { (api.do_step)(ptr, 0.0, 1e-3, 0) };
+    let s = unsafe { d.do_step(ptr, 0.0, 1e-3, false) };
     assert_eq!(s, ERROR);
     // SAFETY: as above; a double free must be ignored.
-    unsafe { (api.free_instance)(ptr) };
+    unsafe { d.free_instance(ptr) };
     c.row(
         fmu,
-        "c = an instance already freed (fmi2DoStep; then fmi2FreeInstance again)",
+        &format!(
+            "c = an instance already freed ({}; then {} again)",
+            c.f("DoStep"),
+            c.f("FreeInstance")
+        ),
         s,
         "(none: not a live instance; the second free is ignored)".into(),
     );
@@ -696,14 +709,17 @@ fn null_and_foreign_components(c: &mut Catalogue, fmu: &'static str) {
 type InstantiateCase<'a> = (
     &'a str,
     Option<&'a [u8]>,
-    fmi2Type,
+    fmi_sys::fmi2::fmi2Type,
     Option<String>,
-    &'a fmi2CallbackFunctions,
+    &'a fmi_sys::fmi2::fmi2CallbackFunctions,
     &'a str,
 );
 
+/// FMI 2.0's fmi2Instantiate: its fmuType, GUID and callback struct.
 fn instantiate_arguments(c: &mut Catalogue, fmu: &'static str) {
+    use fmi_sys::fmi2::*;
     let api = api(fmu);
+    let fns = api.fmi2;
     capture();
     let f = callbacks();
     let mut no_logger = callbacks();
@@ -801,7 +817,7 @@ fn instantiate_arguments(c: &mut Catalogue, fmu: &'static str) {
         let g = g.map(|g| cstr(&g));
         // SAFETY: every pointer is NULL or a NUL-terminated string / valid callback struct.
         let comp = unsafe {
-            (api.instantiate)(
+            (fns.instantiate)(
                 name_c.as_ref().map_or(null(), |n| n.as_ptr().cast()),
                 ty,
                 g.as_ref().map_or(null(), |g| g.as_ptr()),
@@ -841,7 +857,7 @@ fn instantiate_arguments(c: &mut Catalogue, fmu: &'static str) {
     // NULL functions pointer.
     // SAFETY: the FMU must reject NULL callbacks.
     let comp = unsafe {
-        (api.instantiate)(
+        (fns.instantiate)(
             guid.as_ptr(),
             fmi2Type_fmi2CoSimulation,
             guid.as_ptr(),
@@ -860,133 +876,253 @@ fn instantiate_arguments(c: &mut Catalogue, fmu: &'static str) {
     );
 }
 
-fn values(c: &mut Catalogue) {
-    for fmu in FMUS {
-        let input = if fmu == PLANT { "D_y" } else { "q" };
-        let param = if fmu == PLANT { "psi_0" } else { "b" };
+/// The generic value cases of `fmu`, from its variable table.
+fn values(c: &mut Catalogue, fmu: &'static str) {
+    let api = api_on(c.face, fmu);
+    let set_real = c.f("SetReal");
+    for v in api.vars_where(|v| v.ty == Ty::Real && (v.is_input() || v.is_parameter())) {
+        let name = v.name.as_str();
+        // Parameters are set before initialisation; inputs also between steps.
+        let prep = if v.is_input() { Prep::Ready } else { Prep::Instantiated };
         for (label, x) in [("NaN", f64::NAN), ("+Inf", f64::INFINITY), ("-Inf", f64::NEG_INFINITY)] {
+            let needles: &[&str] = &[name, "not finite", "none applied"];
             c.case(
                 fmu,
-                Prep::Ready,
-                &format!("fmi2SetReal input '{input}' = {label}"),
+                prep,
+                &format!("{set_real} '{name}' = {label}"),
                 ERROR,
-                &[input, "not finite", "none applied"],
+                needles,
                 true,
-                |i| i.set_real(input, x),
-            );
-            c.case(
-                fmu,
-                Prep::Instantiated,
-                &format!("fmi2SetReal parameter '{param}' = {label}"),
-                ERROR,
-                &[param, "not finite"],
-                true,
-                |i| i.set_real(param, x),
+                |i| i.set_real(name, x),
             );
         }
-        c.case(
-            fmu,
-            Prep::Ready,
-            &format!("fmi2SetReal ['{input}' = 0.1, '{input}' = NaN] in one call"),
-            ERROR,
-            &["1 of 2 values rejected, none applied"],
-            true,
-            |i| {
-                let vr = i.vr(input);
-                i.set_reals(&[vr, vr], &[0.1, f64::NAN])
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Instantiated,
-            "fmi2SetupExperiment startTime = NaN",
-            ERROR,
-            &["startTime = NaN is not finite"],
-            true,
-            |i| i.setup(f64::NAN, None),
-        );
-        c.case(
-            fmu,
-            Prep::Instantiated,
-            "fmi2SetupExperiment stopTime = Inf (defined)",
-            ERROR,
-            &["stopTime = inf must be finite"],
-            true,
-            |i| i.setup(0.0, Some(f64::INFINITY)),
-        );
-        c.case(
-            fmu,
-            Prep::Instantiated,
-            "fmi2SetupExperiment stopTime 0.5 < startTime 1",
-            ERROR,
-            &["stopTime = 0.5 must be finite and >= startTime = 1"],
-            true,
-            |i| i.setup(1.0, Some(0.5)),
-        );
-        for (label, h) in [("0", 0.0), ("-1e-3", -1e-3), ("NaN", f64::NAN), ("+Inf", f64::INFINITY)] {
+        // Declared bounds are inclusive: the bound is accepted, the next value beyond it refused.
+        if let Some(lo) = v.min {
             c.case(
                 fmu,
-                Prep::Ready,
-                &format!("fmi2DoStep h = {label}"),
+                prep,
+                &format!("{set_real} '{name}' = min {lo}"),
+                OK,
+                &[],
+                false,
+                |i| i.set_real(name, lo),
+            );
+            let below = lo.next_down();
+            let needle = format!("'{name}' = ");
+            c.case(
+                fmu,
+                prep,
+                &format!("{set_real} '{name}' = {below:e} (below min)"),
                 ERROR,
-                &[
-                    "fmi2DoStep",
-                    "communicationStepSize",
-                    "must be finite and > 0",
-                    "instance unchanged",
-                ],
+                &[&needle, "rejected: below min"],
                 true,
-                |i| i.step(0.0, h),
+                |i| i.set_real(name, below),
             );
         }
+        if let Some(hi) = v.max {
+            c.case(
+                fmu,
+                prep,
+                &format!("{set_real} '{name}' = max {hi}"),
+                OK,
+                &[],
+                false,
+                |i| i.set_real(name, hi),
+            );
+            let above = hi.next_up();
+            let needle = format!("'{name}' = ");
+            c.case(
+                fmu,
+                prep,
+                &format!("{set_real} '{name}' = {above:e} (above max)"),
+                ERROR,
+                &[&needle, "rejected: above max"],
+                true,
+                |i| i.set_real(name, above),
+            );
+        }
+    }
+    for v in api.vars_where(|v| v.is_output()) {
+        let name = v.name.as_str();
+        let needles: &[&str] = &[name, "causality output", "cannot be set by a master"];
+        let vr = v.vr;
+        let act = |i: &Fmu| match v.ty {
+            Ty::Real => i.set_reals(&[vr], &[0.0]),
+            Ty::Integer => i.set_ints(&[vr], &[0]),
+            Ty::Boolean => i.set_bools(&[vr], &[0]),
+            Ty::String => i.set_strings(&[vr], &[b"\0"]),
+        };
         c.case(
             fmu,
             Prep::Ready,
-            "fmi2DoStep currentCommunicationPoint = 0.5 at FMU time 0",
+            &format!("set output '{name}'"),
             ERROR,
-            &["currentCommunicationPoint = 0.5 does not match the FMU's time 0"],
+            needles,
             true,
-            |i| i.step(0.5, 1e-3),
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2DoStep currentCommunicationPoint = NaN",
-            ERROR,
-            &["currentCommunicationPoint = NaN"],
-            true,
-            |i| i.step(f64::NAN, 1e-3),
-        );
-        c.case(
-            fmu,
-            Prep::Ready,
-            "fmi2DoStep repeated at the same communication point (after a step from 0)",
-            ERROR,
-            &["currentCommunicationPoint = 0 does not match the FMU's time 0.001"],
-            false,
-            |i| {
-                assert_eq!(i.step(0.0, 1e-3), OK);
-                i.step(0.0, 1e-3)
-            },
-        );
-        c.case(
-            fmu,
-            Prep::Instantiated,
-            "fmi2DoStep beyond stopTime (stopTime 0.0105, step 0.01 → 0.02)",
-            ERROR,
-            &["ends at 0.02 after stopTime = 0.0105"],
-            false,
-            |i| {
-                assert_eq!(i.setup(0.0, Some(0.0105)), OK);
-                assert_eq!(i.enter_init(), OK);
-                assert_eq!(i.exit_init(), OK);
-                assert_eq!(i.step(0.0, 0.01), OK);
-                i.step(0.01, 0.01)
-            },
+            act,
         );
     }
-    plant_values(c);
-    controller_values(c);
+    for v in api.vars_where(|v| v.ty == Ty::String && v.is_parameter()) {
+        let name = v.name.as_str();
+        let at_cap = "a".repeat(MAX_STRING_LEN);
+        c.case(
+            fmu,
+            Prep::Instantiated,
+            &format!("{} '{name}' of {MAX_STRING_LEN} bytes (the cap)", c.f("SetString")),
+            OK,
+            &[],
+            false,
+            |i| i.set_string(name, &at_cap),
+        );
+        let over = "a".repeat(MAX_STRING_LEN + 1);
+        let needle = format!(
+            "value[0] has {} bytes, more than the {MAX_STRING_LEN}",
+            MAX_STRING_LEN + 1
+        );
+        c.case(
+            fmu,
+            Prep::Instantiated,
+            &format!("{} '{name}' of {} bytes", c.f("SetString"), MAX_STRING_LEN + 1),
+            ERROR,
+            &[&needle],
+            true,
+            |i| i.set_string(name, &over),
+        );
+        c.case(
+            fmu,
+            Prep::Instantiated,
+            &format!("{} '{name}' invalid UTF-8", c.f("SetString")),
+            ERROR,
+            &[&c.f("SetString"), "not valid UTF-8"],
+            true,
+            |i| i.set_strings(&[v.vr], &[b"\xc3\x28\0"]),
+        );
+    }
+    let (prep, input) = settable(api);
+    let input = input.name.as_str();
+    let vr = api.vr(input);
+    c.case(
+        fmu,
+        prep,
+        &format!("{set_real} ['{input}' = start, '{input}' = NaN] in one call"),
+        ERROR,
+        &["1 of 2 values rejected, none applied"],
+        true,
+        |i| {
+            let x = i.var(input).start.unwrap_or(0.0);
+            i.set_reals(&[vr, vr], &[x, f64::NAN])
+        },
+    );
+    if std::ptr::eq(c.face, &FMI2) {
+        experiment_values(c, fmu);
+    }
+    let step = c.f("DoStep");
+    for (label, h) in [("0", 0.0), ("-1e-3", -1e-3), ("NaN", f64::NAN), ("+Inf", f64::INFINITY)] {
+        let needles: &[&str] = &[
+            &step,
+            "communicationStepSize",
+            "must be finite and > 0",
+            "instance unchanged",
+        ];
+        c.case(
+            fmu,
+            Prep::Ready,
+            &format!("{step} h = {label}"),
+            ERROR,
+            needles,
+            true,
+            |i| i.step(0.0, h),
+        );
+    }
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{step} currentCommunicationPoint = 0.5 at FMU time 0"),
+        ERROR,
+        &["currentCommunicationPoint = 0.5 does not match the FMU's time 0"],
+        true,
+        |i| i.step(0.5, 1e-3),
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{step} currentCommunicationPoint = NaN"),
+        ERROR,
+        &["currentCommunicationPoint = NaN"],
+        true,
+        |i| i.step(f64::NAN, 1e-3),
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("{step} repeated at the same communication point (after a step from 0)"),
+        ERROR,
+        &["currentCommunicationPoint = 0 does not match the FMU's time 0.001"],
+        false,
+        |i| {
+            assert_eq!(i.step(0.0, 1e-3), OK);
+            i.step(0.0, 1e-3)
+        },
+    );
+    c.case(
+        fmu,
+        Prep::Instantiated,
+        &format!("{step} beyond stopTime (stopTime 0.0105, step 0.01 → 0.02)"),
+        ERROR,
+        &["ends at 0.02 after stopTime = 0.0105"],
+        false,
+        |i| {
+            assert_eq!(i.setup(0.0, Some(0.0105)), OK);
+            assert_eq!(i.enter_init(), OK);
+            assert_eq!(i.exit_init(), OK);
+            assert_eq!(i.step(0.0, 0.01), OK);
+            i.step(0.01, 0.01)
+        },
+    );
+    let (param, bad) = subject(fmu).refused_at_init;
+    c.case(
+        fmu,
+        Prep::Init,
+        &format!("'{param}' = {bad} at {}", c.f("ExitInitializationMode")),
+        ERROR,
+        &[&c.f("ExitInitializationMode"), param, "-> Error"],
+        false,
+        |i| {
+            assert_eq!(i.set_real(param, bad), OK);
+            i.exit_init()
+        },
+    );
+}
+
+/// FMI 2.0's fmi2SetupExperiment arguments.
+fn experiment_values(c: &mut Catalogue, fmu: &'static str) {
+    c.case(
+        fmu,
+        Prep::Instantiated,
+        "fmi2SetupExperiment startTime = NaN",
+        ERROR,
+        &["startTime = NaN is not finite"],
+        true,
+        |i| i.setup(f64::NAN, None),
+    );
+    c.case(
+        fmu,
+        Prep::Instantiated,
+        "fmi2SetupExperiment stopTime = Inf (defined)",
+        ERROR,
+        &["stopTime = inf must be finite"],
+        true,
+        |i| i.setup(0.0, Some(f64::INFINITY)),
+    );
+    c.case(
+        fmu,
+        Prep::Instantiated,
+        "fmi2SetupExperiment stopTime 0.5 < startTime 1",
+        ERROR,
+        &["stopTime = 0.5 must be finite and >= startTime = 1"],
+        true,
+        |i| i.setup(1.0, Some(0.5)),
+    );
 }
 
 fn plant_values(c: &mut Catalogue) {
@@ -1017,7 +1153,7 @@ fn plant_values(c: &mut Catalogue) {
         &[
             "fmi2ExitInitializationMode",
             "invalid parameter",
-            "inertia I is not symmetric positive definite",
+            "the inertia tensor of I_xx = 0, I_yy = 0.178, I_zz = 0.486, I_xy = 0, I_xz = 0, I_yz = 0 is not positive definite",
             "-> Error",
         ],
         false,
@@ -1031,7 +1167,7 @@ fn plant_values(c: &mut Catalogue) {
         Prep::Init,
         "I_xy = 1 (indefinite inertia) at fmi2ExitInitializationMode",
         ERROR,
-        &["inertia I is not symmetric positive definite"],
+        &["I_xy = 1, I_xz = 0, I_yz = 0 is not positive definite"],
         false,
         |i| {
             assert_eq!(i.set_real("I_xy", 1.0), OK);
@@ -1084,9 +1220,9 @@ fn plant_values(c: &mut Catalogue) {
 fn controller_values(c: &mut Catalogue) {
     let fmu = CONTROLLER;
     for (p, v, needle) in [
-        ("k", 0.0, "parameter k = 0 must be > 0"),
-        ("mu_2", 0.0, "parameter mu_2 = 0 must be > 0"),
-        ("a", 0.0, "parameter a = 0 must be > 0"),
+        ("k", 0.0, "'k' = 0 rejected: must be > 0"),
+        ("mu_2", 0.0, "'mu_2' = 0 rejected: must be > 0"),
+        ("a", 0.0, "'a' = 0 rejected: must be > 0"),
         ("I_yy_nom", 0.0, "inertia I_nom is not symmetric positive definite"),
     ] {
         c.case(
@@ -1205,20 +1341,29 @@ fn controller_values(c: &mut Catalogue) {
 
 #[test]
 fn bad_input_catalogue() {
-    let mut c = Catalogue { rows: Vec::new() };
-    arguments(&mut c);
-    values(&mut c);
-    c.write();
+    let mut catalogues = Vec::new();
+    for face in FACES {
+        let mut c = Catalogue { face, rows: Vec::new() };
+        for fmu in ALL_FMUS {
+            arguments(&mut c, fmu);
+            values(&mut c, fmu);
+        }
+        plant_values(&mut c);
+        controller_values(&mut c);
+        catalogues.push(c);
+    }
+    write(&catalogues);
 }
 
 #[test]
 fn restoring_a_state_after_an_error_lets_the_simulation_continue() {
-    for fmu in FMUS {
+    for fmu in ALL_FMUS {
+        let Some((input, bad)) = subject(fmu).failing_input else {
+            continue;
+        };
         let i = Fmu::new(fmu);
         i.init();
         let good = i.state();
-        let input = if fmu == PLANT { "M_x" } else { "theta" };
-        let bad = if fmu == PLANT { 1e308 } else { 90f64.to_radians() };
         assert_eq!(i.set_real(input, bad), OK);
         assert_eq!(i.step(0.0, 0.01), ERROR);
         i.assert_error(&["-> Error"]);
@@ -1236,10 +1381,19 @@ fn restoring_a_state_after_an_error_lets_the_simulation_continue() {
 
 #[test]
 fn a_failed_set_changes_nothing_even_partially() {
-    for fmu in FMUS {
+    for fmu in ALL_FMUS {
         let i = Fmu::new(fmu);
-        i.init();
-        let ins = i.api.vars_where(|v| v.is_input());
+        // Every Real input once ready, or every Real parameter during initialisation.
+        let ready = i.api.real_input().is_some();
+        if ready {
+            i.init();
+        } else {
+            assert_eq!(i.setup(0.0, None), OK);
+            assert_eq!(i.enter_init(), OK);
+        }
+        let ins = i
+            .api
+            .vars_where(|v| v.ty == Ty::Real && if ready { v.is_input() } else { v.is_parameter() });
         let vrs: Vec<u32> = ins.iter().map(|v| v.vr).collect();
         let (_, before) = i.get_reals(&vrs);
         let mut vals: Vec<f64> = vrs.iter().map(|_| 0.123).collect();

@@ -1,25 +1,19 @@
 //! FMU state conformance (issue #7, item 4) against the REAL built shared libraries: get/set/free,
 //! serialize/deserialize with the versioned, checksummed format; restoring a state and rerunning
 //! reproduces the original run bit for bit (in the same instance, in another instance, through a
-//! serialized blob); after an fmi2Error restoring an earlier state lets the simulation continue.
+//! serialized blob); after an Error restoring an earlier state lets the simulation continue. Every
+//! test runs over every FMU ([`ALL_FMUS`], stimulated through its first input if it has one) and
+//! every face ([`FACES`]).
 
 mod common;
 
-use std::ptr::null_mut;
-
+use common::face::StatePtr;
 use common::*;
-use fmi_sys::fmi2::*;
-
-/// n steps of h from the instance's current time, with a time-varying input; the outputs' bits.
-fn run_from(i: &Fmu, n: usize, h: f64) -> Vec<u64> {
-    let input = if i.api.name == PLANT { "M_y" } else { "theta_ref" };
-    output_bits(i, i.time().1, n, h, input, |t| 0.05 * (3.0 * t).sin())
-}
 
 #[test]
 fn restore_and_rerun_is_bit_identical() {
-    for fmu in FMUS {
-        let i = Fmu::new(fmu);
+    for (face, fmu) in every_fmu() {
+        let i = Fmu::on(face, fmu);
         i.init();
         run_from(&i, 100, 1e-3);
         let s = i.state();
@@ -31,12 +25,12 @@ fn restore_and_rerun_is_bit_identical() {
         assert_eq!(i.set_state(s), OK);
         assert_eq!(run_from(&i, 300, 1e-3), first, "{fmu}: second rerun");
         // Another instance, even one in another state (here: just instantiated).
-        let j = Fmu::new(fmu);
+        let j = Fmu::on(face, fmu);
         assert_eq!(j.set_state(s), OK);
         assert_eq!(run_from(&j, 300, 1e-3), first, "{fmu}: rerun in another instance");
         // Through a serialized blob, deserialized in a third instance.
         let blob = i.serialize(s);
-        let k = Fmu::new(fmu);
+        let k = Fmu::on(face, fmu);
         let (st, back) = k.deserialize(&blob);
         assert_eq!(st, OK, "{:?}", k.errors());
         assert_eq!(k.serialize(back), blob, "{fmu}: deserialize/serialize round trip");
@@ -49,14 +43,14 @@ fn restore_and_rerun_is_bit_identical() {
 
 #[test]
 fn get_fmu_state_reuses_the_given_state() {
-    for fmu in FMUS {
-        let i = Fmu::new(fmu);
+    for (face, fmu) in every_fmu() {
+        let i = Fmu::on(face, fmu);
         i.init();
         let mut s = i.state();
         run_from(&i, 10, 1e-3);
         let p = s;
-        // SAFETY: live instance, a slot holding a live state: it is overwritten in place.
-        assert_eq!(unsafe { (i.api.get_fmu_state)(i.c, &mut s) }, OK);
+        // A slot holding a live state: it is overwritten in place.
+        assert_eq!(i.get_state_into(&mut s), OK);
         assert_eq!(s, p, "{fmu}: the state was not reused");
         let later = run_from(&i, 10, 1e-3);
         assert_eq!(i.set_state(s), OK);
@@ -67,48 +61,48 @@ fn get_fmu_state_reuses_the_given_state() {
 
 #[test]
 fn state_restores_the_state_machine_state_and_time() {
-    let i = Fmu::new(PLANT);
-    i.init();
-    run_from(&i, 5, 1e-3);
-    let s = i.state();
-    assert_eq!(i.terminate(), OK);
-    assert_eq!(i.step(0.005, 1e-3), ERROR);
-    assert_eq!(i.set_state(s), OK);
-    assert_eq!(i.time(), (OK, 0.005));
-    assert_eq!(i.step(0.005, 1e-3), OK);
-    // A state saved in Instantiated brings the instance back to Instantiated.
-    let j = Fmu::new(PLANT);
-    let s0 = j.state();
-    assert_eq!(i.set_state(s0), OK);
-    assert_eq!(i.try_real("phi").0, ERROR);
-    i.assert_error(&["not allowed in state Instantiated"]);
-    i.init();
-    j.free_state(s0);
-    i.free_state(s);
+    for (face, fmu) in every_fmu() {
+        let i = Fmu::on(face, fmu);
+        i.init();
+        run_from(&i, 5, 1e-3);
+        let s = i.state();
+        assert_eq!(i.terminate(), OK);
+        assert_eq!(i.step(0.005, 1e-3), ERROR);
+        assert_eq!(i.set_state(s), OK);
+        assert_eq!(i.time(), (OK, 0.005));
+        assert_eq!(i.step(0.005, 1e-3), OK);
+        // A state saved in Instantiated brings the instance back to Instantiated.
+        let j = Fmu::on(face, fmu);
+        let s0 = j.state();
+        assert_eq!(i.set_state(s0), OK);
+        assert_eq!(i.try_real(&i.api.real_output().name).0, ERROR);
+        i.assert_error(&["not allowed in state Instantiated"]);
+        i.init();
+        j.free_state(s0);
+        i.free_state(s);
+    }
 }
 
 #[test]
 fn after_an_error_restoring_an_earlier_state_continues_the_simulation() {
-    for fmu in FMUS {
+    for (face, fmu) in every_fmu() {
         let reference = {
-            let r = Fmu::new(fmu);
+            let r = Fmu::on(face, fmu);
             r.init();
             run_from(&r, 50, 1e-3);
             run_from(&r, 50, 1e-3)
         };
-        let i = Fmu::new(fmu);
+        let i = Fmu::on(face, fmu);
         i.init();
         run_from(&i, 50, 1e-3);
         let s = i.state();
-        let (input, bad) = if fmu == PLANT {
-            ("M_x", 1e308)
-        } else {
-            ("theta", 90f64.to_radians())
+        let Some((input, bad)) = subject(fmu).failing_input else {
+            continue;
         };
         assert_eq!(i.set_real(input, bad), OK);
         let (_, t) = i.time();
         assert_eq!(i.step(t, 1e-2), ERROR);
-        i.assert_error(&["fmi2DoStep", "-> Error"]);
+        i.assert_error(&[&face.func("DoStep"), "-> Error"]);
         assert_eq!(i.step(t, 1e-3), ERROR); // in Error now
                                             // Serialized states work too: serialize the good state while in Error, restore from bytes.
         let blob = i.serialize(s);
@@ -124,36 +118,41 @@ fn after_an_error_restoring_an_earlier_state_continues_the_simulation() {
 
 #[test]
 fn discarded_step_then_restore_and_smaller_steps() {
-    let i = Fmu::new(PLANT);
-    assert_eq!(i.set_real("phi_0", 0.0), OK);
-    assert_eq!(i.set_real("theta_0", 88.0f64.to_radians()), OK);
-    assert_eq!(i.set_real("q_0", 1.0), OK);
-    i.init();
-    let s = i.state();
-    assert_eq!(i.step(0.0, 0.05), DISCARD);
-    assert_eq!(i.set_state(s), OK);
-    // Smaller steps get closer to the limit, then are discarded too: the master learns where.
-    let mut t = 0.0;
-    let mut discarded = false;
-    for _ in 0..100 {
-        match i.step(t, 1e-3) {
-            OK => t += 1e-3,
-            DISCARD => {
-                discarded = true;
-                break;
-            }
-            other => panic!("{}: {:?}", status_name(other), i.errors()),
+    for (face, fmu) in every_fmu() {
+        let Some(start) = subject(fmu).discarding_start else {
+            continue;
+        };
+        let i = Fmu::on(face, fmu);
+        for (name, x) in start {
+            assert_eq!(i.set_real(name, *x), OK);
         }
+        i.init();
+        let s = i.state();
+        assert_eq!(i.step(0.0, 0.01), DISCARD);
+        assert_eq!(i.set_state(s), OK);
+        // Smaller steps get closer to the limit, then are discarded too: the master learns where.
+        let mut t = 0.0;
+        let mut discarded = false;
+        for _ in 0..100 {
+            match i.step(t, 1e-3) {
+                OK => t += 1e-3,
+                DISCARD => {
+                    discarded = true;
+                    break;
+                }
+                other => panic!("{}: {:?}", status_name(other), i.errors()),
+            }
+        }
+        assert!(discarded && t > 0.0 && t < 0.01, "{fmu}: t = {t}");
+        assert!(i.outputs().iter().all(|x| x.is_finite()));
+        i.free_state(s);
     }
-    assert!(discarded && t > 0.0, "t = {t}");
-    assert!(i.outputs().iter().all(|x| x.is_finite()));
-    i.free_state(s);
 }
 
 #[test]
 fn blobs_truncated_corrupted_or_foreign_are_rejected() {
-    for fmu in FMUS {
-        let i = Fmu::new(fmu);
+    for (face, fmu) in every_fmu() {
+        let i = Fmu::on(face, fmu);
         i.init();
         run_from(&i, 10, 1e-3);
         let s = i.state();
@@ -186,7 +185,7 @@ fn blobs_truncated_corrupted_or_foreign_are_rejected() {
         b[8] = 2;
         let n = b.len();
         let crc = crc32(&b[..n - 4]);
-        b[n - 4..].copy_from_slice(&crc.to_le_bytes().map(|x| x as fmi2Byte));
+        b[n - 4..].copy_from_slice(&crc.to_le_bytes());
         assert_eq!(i.deserialize(&b).0, ERROR);
         i.assert_error(&["format version 2 is not supported"]);
         // The instance is still fine.
@@ -195,10 +194,10 @@ fn blobs_truncated_corrupted_or_foreign_are_rejected() {
 }
 
 /// CRC-32 (IEEE), to forge a blob with a valid checksum.
-fn crc32(bytes: &[fmi2Byte]) -> u32 {
+fn crc32(bytes: &[u8]) -> u32 {
     let mut crc = !0u32;
     for &b in bytes {
-        crc ^= b as u8 as u32;
+        crc ^= b as u32;
         for _ in 0..8 {
             crc = if crc & 1 != 0 {
                 (crc >> 1) ^ 0xEDB8_8320
@@ -214,19 +213,24 @@ fn crc32(bytes: &[fmi2Byte]) -> u32 {
 fn free_instance_frees_states_the_master_forgot() {
     // A master that frees the instance but not its FMU states: no leak (checked by valgrind in
     // scripts/valgrind.sh), and the stale state pointer is then rejected by its retired cell.
-    for fmu in FMUS {
-        let i = Fmu::new(fmu);
+    for (face, fmu) in every_fmu() {
+        let i = Fmu::on(face, fmu);
         i.init();
         let forgotten = i.state();
         drop(i);
-        let j = Fmu::new(fmu);
+        let j = Fmu::on(face, fmu);
         assert_eq!(j.set_state(forgotten), ERROR);
         j.assert_error(&["already freed"]);
         let mut p = forgotten;
-        // SAFETY: the stale pointer must be rejected by its retired cell (memory the FMU keeps).
-        assert_eq!(unsafe { (j.api.free_fmu_state)(j.c, &mut p) }, ERROR);
-        let mut null_state: fmi2FMUstate = null_mut();
-        // SAFETY: NULL state: a no-op.
-        assert_eq!(unsafe { (j.api.free_fmu_state)(j.c, &mut null_state) }, OK);
+        // The stale pointer must be rejected by its retired cell (memory the FMU keeps).
+        assert_eq!(j.try_free_state(&mut p), ERROR);
+        let mut null_state: StatePtr = std::ptr::null_mut();
+        // A NULL state: a no-op.
+        assert_eq!(j.try_free_state(&mut null_state), OK);
     }
+}
+
+/// Every (face, FMU) pair the suites run over.
+fn every_fmu() -> impl Iterator<Item = (&'static Face, &'static str)> {
+    FACES.into_iter().flat_map(|f| ALL_FMUS.map(|m| (f, m)))
 }

@@ -60,13 +60,16 @@ fn pair(seed: usize) -> (Fmu, Fmu) {
 fn sixty_four_instances_of_each_fmu_are_independent() {
     const N: usize = 64;
     const STEPS: usize = 200;
-    // Reference: each pair alone in the process (one at a time).
-    let reference: Vec<Vec<u64>> = (0..N)
+    const MORE: usize = 20;
+    // Reference: each pair alone in the process (one at a time), run for STEPS + MORE steps.
+    let full: Vec<Vec<u64>> = (0..N)
         .map(|k| {
             let (p, c) = pair(k);
-            closed_loop(&p, &c, STEPS, false)
+            closed_loop(&p, &c, STEPS + MORE, false)
         })
         .collect();
+    let per_step = full[0].len() / (STEPS + MORE);
+    let reference: Vec<Vec<u64>> = full.iter().map(|t| t[..STEPS * per_step].to_vec()).collect();
     // All 64 pairs alive at once, stepped interleaved: step j of every pair before step j + 1.
     let pairs: Vec<(Fmu, Fmu)> = (0..N).map(pair).collect();
     let mut traces = vec![Vec::new(); N];
@@ -91,10 +94,14 @@ fn sixty_four_instances_of_each_fmu_are_independent() {
         .filter(|(k, _)| k % 2 == 0)
         .map(|(_, p)| p)
         .collect();
-    for (p, c) in &survivors {
-        let (t, _) = p.time();
-        assert_eq!(t, OK);
-        assert!(c.outputs().iter().all(|x| x.is_finite()));
+    for (k, (p, c)) in survivors.iter().enumerate() {
+        let continued = closed_loop_resume(p, c, MORE);
+        assert_eq!(
+            continued,
+            full[2 * k][STEPS * per_step..],
+            "pair {} continued differently after the others were freed",
+            2 * k
+        );
     }
 }
 
@@ -189,4 +196,50 @@ fn instances_migrate_between_threads_every_step() {
         h.join().expect("churn thread");
     }
     assert_eq!(trace, reference);
+}
+
+/// Sixteen instances of every FMU, each with another value of its first fixed parameter, stepped
+/// interleaved: each equals the same instance run alone, bit for bit; freeing every other one
+/// leaves the rest continuing as they would have alone.
+#[test]
+fn instances_of_every_fmu_are_independent() {
+    const N: usize = 16;
+    const STEPS: usize = 60;
+    for fmu in ALL_FMUS {
+        let make = |k: usize| {
+            let i = Fmu::new(fmu);
+            let v = i.api.fixed_real_parameter();
+            let x0 = v.start.unwrap_or(0.0);
+            let x = (x0 * (1.0 - 0.01 * k as f64) + 1e-3 * k as f64)
+                .clamp(v.min.unwrap_or(f64::MIN), v.max.unwrap_or(f64::MAX));
+            assert_eq!(i.set_real(&v.name, x), OK, "{fmu}: {:?}", i.errors());
+            i.init();
+            i
+        };
+        let alone: Vec<Vec<u64>> = (0..N).map(|k| run_from(&make(k), 2 * STEPS, 1e-3)).collect();
+        let per_step = alone[0].len() / (2 * STEPS + 1);
+        let many: Vec<Fmu> = (0..N).map(make).collect();
+        let mut traces = vec![Vec::new(); N];
+        for _ in 0..STEPS / 10 {
+            for (k, i) in many.iter().enumerate() {
+                let part = run_from(i, 10, 1e-3);
+                traces[k].extend_from_slice(&part[..part.len() - per_step]);
+            }
+        }
+        for k in 0..N {
+            assert_eq!(
+                traces[k],
+                alone[k][..STEPS * per_step],
+                "{fmu}: instance {k} interleaved"
+            );
+        }
+        let survivors: Vec<(usize, Fmu)> = many.into_iter().enumerate().filter(|(k, _)| k % 2 == 0).collect();
+        for (k, i) in &survivors {
+            assert_eq!(
+                run_from(i, STEPS, 1e-3),
+                alone[*k][STEPS * per_step..],
+                "{fmu}: instance {k} after the frees"
+            );
+        }
+    }
 }

@@ -9,16 +9,14 @@ mod common;
 use std::ptr::{null, null_mut};
 
 use ciborium::Value;
+use common::face::StatePtr;
 use common::state_tree::{at, from_tree, to_tree};
 use common::*;
 use fmi_sys::fmi2::*;
 
 /// The serialized FMU state of `i` now.
-fn blob(i: &Fmu) -> Vec<fmi2Byte> {
-    let s = i.state();
-    let b = i.serialize(s);
-    i.free_state(s);
-    b
+fn blob(i: &Fmu) -> Vec<u8> {
+    i.blob()
 }
 
 /// An initialised controller running controller mode `mode`, after 20 steps of 1 ms.
@@ -356,17 +354,7 @@ fn a_white_space_instance_name_is_refused() {
         for name in [" ", "\t \n"] {
             let (n, g) = (cstr(name), cstr(&api.guid));
             // SAFETY: valid strings and callbacks.
-            let c = unsafe {
-                (api.instantiate)(
-                    n.as_ptr(),
-                    fmi2Type_fmi2CoSimulation,
-                    g.as_ptr(),
-                    null(),
-                    static_callbacks(),
-                    0,
-                    0,
-                )
-            };
+            let c = unsafe { api.driver.instantiate(n.as_ptr(), g.as_ptr(), null(), false, false) };
             assert!(c.is_null(), "{fmu}: instanceName {name:?} accepted");
             let e = last_error(name);
             assert!(e.contains("has no non-white-space character"), "{e}");
@@ -398,16 +386,18 @@ fn unsupported_status_kinds_are_discarded() {
         let before = blob(&i);
         let (mut st, mut r, mut n, mut b) = (0, 0.0, 0, 0);
         let mut text: fmi2String = null();
+        let f = i.api.fmi2;
         // SAFETY: live instance, valid out pointers.
         let calls = unsafe {
             [
-                (api(fmu).get_status)(i.c, fmi2StatusKind_fmi2PendingStatus, &mut st),
-                (api(fmu).get_real_status)(i.c, fmi2StatusKind_fmi2DoStepStatus, &mut r),
-                (api(fmu).get_integer_status)(i.c, fmi2StatusKind_fmi2DoStepStatus, &mut n),
-                (api(fmu).get_boolean_status)(i.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut b),
-                (api(fmu).get_string_status)(i.c, fmi2StatusKind_fmi2PendingStatus, &mut text),
+                (f.get_status)(i.c, fmi2StatusKind_fmi2PendingStatus, &mut st),
+                (f.get_real_status)(i.c, fmi2StatusKind_fmi2DoStepStatus, &mut r),
+                (f.get_integer_status)(i.c, fmi2StatusKind_fmi2DoStepStatus, &mut n),
+                (f.get_boolean_status)(i.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut b),
+                (f.get_string_status)(i.c, fmi2StatusKind_fmi2PendingStatus, &mut text),
             ]
-        };
+        }
+        .map(|code| FMI2.status(code));
         for (k, s) in calls.into_iter().enumerate() {
             assert_eq!(s, DISCARD, "{fmu}: call {k} returned {}", status_name(s));
         }
@@ -435,10 +425,7 @@ fn a_category_list_selects_exactly_what_is_logged() {
         let i = Fmu::with(fmu, true, None);
         let traced = |i: &Fmu| i.logs().iter().filter(|(l, _)| *l == log::Level::Info).count();
         assert!(traced(&i) > 0, "loggingOn = true traces calls");
-        let warning = cstr("logStatusWarning");
-        let p = warning.as_ptr();
-        // SAFETY: one valid category string.
-        assert_eq!(unsafe { (i.api.set_debug_logging)(i.c, 1, 1, &p) }, OK);
+        assert_eq!(i.debug_logging(true, &["logStatusWarning"]), OK);
         let n = traced(&i);
         i.init();
         let _ = i.outputs();
@@ -447,8 +434,7 @@ fn a_category_list_selects_exactly_what_is_logged() {
         assert_eq!(i.step(5.0, 1e-3), ERROR);
         assert!(i.last_error().contains("does not match the FMU's time"));
         // nCategories = 0 switches everything on again.
-        // SAFETY: nCategories = 0.
-        assert_eq!(unsafe { (i.api.set_debug_logging)(i.c, 1, 0, null()) }, OK);
+        assert_eq!(i.debug_logging(true, &[]), OK);
         let _ = i.outputs();
         assert!(traced(&i) > n);
     }
@@ -468,9 +454,11 @@ fn call_traces_read_like_c() {
         .map(|(_, m)| m)
         .collect();
     let all = traces.join("\n");
+    // The name's `#` is escaped as `##` in the message (a literal `#`, FMI 2.0 section 2.1.5).
+    let escaped = name.replace('#', "##");
     assert!(
         all.contains(&format!(
-            "fmi2Instantiate(instanceName=\"{name}\", fmuType=fmi2CoSimulation, fmuGUID=\"{{"
+            "fmi2Instantiate(instanceName=\"{escaped}\", fmuType=fmi2CoSimulation, fmuGUID=\"{{"
         )),
         "{all}"
     );
@@ -489,11 +477,11 @@ fn absurd_sizes_are_refused_without_a_panic() {
         let i = Fmu::new(fmu);
         i.init();
         let before = blob(&i);
-        let buf = [0 as fmi2Byte; 16];
+        let buf = [0u8; 16];
         for size in [usize::MAX, 1 << 63, (1 << 20) + 1] {
-            let mut s: fmi2FMUstate = null_mut();
+            let mut s: StatePtr = null_mut();
             // SAFETY: the FMU must refuse the size before reading past the 16 bytes.
-            let st = unsafe { (i.api.de_serialize_fmu_state)(i.c, buf.as_ptr(), size, &mut s) };
+            let st = unsafe { i.driver().deserialize_state(i.c, buf.as_ptr(), size, &mut s) };
             assert_eq!(st, ERROR, "{fmu}: size {size}");
             i.assert_error(&[
                 &format!("size = {size} bytes exceeds the largest FMU state this FMU accepts (1048576 bytes)"),
@@ -506,11 +494,14 @@ fn absurd_sizes_are_refused_without_a_panic() {
         let vr = [0u32; 4];
         let mut out = [0.0; 4];
         // SAFETY: the FMU must refuse the length before building a slice.
-        let st = unsafe { (i.api.get_real)(i.c, vr.as_ptr(), usize::MAX, out.as_mut_ptr()) };
+        let st = unsafe {
+            i.driver()
+                .get_f64(i.c, vr.as_ptr(), usize::MAX, out.as_mut_ptr(), usize::MAX)
+        };
         assert_eq!(st, ERROR);
         i.assert_error(&["more than any address space holds"]);
         // SAFETY: as above.
-        let st = unsafe { (i.api.set_real)(i.c, vr.as_ptr(), 1 << 62, out.as_ptr()) };
+        let st = unsafe { i.driver().set_f64(i.c, vr.as_ptr(), 1 << 62, out.as_ptr(), 1 << 62) };
         assert_eq!(st, ERROR);
         assert_eq!(blob(&i), before);
         assert_eq!(i.step(0.0, 1e-3), OK, "still usable");

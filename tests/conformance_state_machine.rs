@@ -1,28 +1,22 @@
-//! FMI 2.0 Co-Simulation state machine conformance (spec section 4.2.4; issue #7, items 1 and 5) of
-//! the REAL built shared libraries, driven through their C ABI.
+//! Co-Simulation state machine conformance (FMI 2.0 spec section 4.2.4; issue #7, items 1 and 5;
+//! issue #22, item 5) of the REAL built shared libraries, driven through their C ABI, for every FMU
+//! and every face.
 //!
-//! Every entry point is called in every reachable state of both FMUs; the expected table below is
-//! written from the spec, independently of the runtime's own table. An illegal call must return
-//! fmi2Error, log the function, the current state and the states it is allowed in, and leave the
-//! instance unchanged (byte-identical serialized FMU state).
+//! Every entry point is called in every reachable state of every FMU; the expected table below is
+//! written from the spec, independently of the runtime's own table, and the setters' targets and
+//! rules come from each FMU's variable table. An illegal call must return Error, log the function,
+//! the current state and the states it is allowed in, and leave the instance unchanged
+//! (byte-identical serialized FMU state).
 
 mod common;
 
-use std::ptr::{null, null_mut};
+use std::ptr::null_mut;
 
+use common::face::StatePtr;
 use common::*;
-use fmi_sys::fmi2::*;
 
 /// The states a test can bring an instance into.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum S {
-    Instantiated,
-    Init,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
+type S = Phase;
 
 const ALL: [S; 6] = [
     S::Instantiated,
@@ -32,18 +26,6 @@ const ALL: [S; 6] = [
     S::Terminated,
     S::Error,
 ];
-
-/// The name the runtime uses for a state in its messages.
-fn runtime_name(s: S) -> &'static str {
-    match s {
-        S::Instantiated => "Instantiated",
-        S::Init => "InitializationMode",
-        S::StepComplete => "StepComplete",
-        S::StepFailed => "StepFailed",
-        S::Terminated => "Terminated",
-        S::Error => "Error",
-    }
-}
 
 /// The entry points exercised, with arguments that are valid apart from the state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -58,7 +40,7 @@ enum F {
     GetInteger,
     GetBoolean,
     GetString,
-    SetRealInput,
+    SetReal,
     SetInteger,
     SetBoolean,
     SetString,
@@ -72,89 +54,71 @@ enum F {
     GetBooleanStatus,
 }
 
-const FUNCS: [F; 22] = [
-    F::SetDebugLogging,
-    F::SetupExperiment,
-    F::EnterInitializationMode,
-    F::ExitInitializationMode,
-    F::Terminate,
-    F::Reset,
-    F::GetReal,
-    F::GetInteger,
-    F::GetBoolean,
-    F::GetString,
-    F::SetRealInput,
-    F::SetInteger,
-    F::SetBoolean,
-    F::SetString,
-    F::GetFMUstate,
-    F::SetFMUstate,
-    F::FreeFMUstate,
-    F::SerializedFMUstateSize,
-    F::DoStep,
-    F::GetStatus,
-    F::GetRealStatus,
-    F::GetBooleanStatus,
+/// FMI 2.0's entry points, as its spec names them (the face's prefix is added).
+const FMI2_FUNCS: [(F, &str); 22] = [
+    (F::SetDebugLogging, "SetDebugLogging"),
+    (F::SetupExperiment, "SetupExperiment"),
+    (F::EnterInitializationMode, "EnterInitializationMode"),
+    (F::ExitInitializationMode, "ExitInitializationMode"),
+    (F::Terminate, "Terminate"),
+    (F::Reset, "Reset"),
+    (F::GetReal, "GetReal"),
+    (F::GetInteger, "GetInteger"),
+    (F::GetBoolean, "GetBoolean"),
+    (F::GetString, "GetString"),
+    (F::SetReal, "SetReal"),
+    (F::SetInteger, "SetInteger"),
+    (F::SetBoolean, "SetBoolean"),
+    (F::SetString, "SetString"),
+    (F::GetFMUstate, "GetFMUstate"),
+    (F::SetFMUstate, "SetFMUstate"),
+    (F::FreeFMUstate, "FreeFMUstate"),
+    (F::SerializedFMUstateSize, "SerializedFMUstateSize"),
+    (F::DoStep, "DoStep"),
+    (F::GetStatus, "GetStatus"),
+    (F::GetRealStatus, "GetRealStatus"),
+    (F::GetBooleanStatus, "GetBooleanStatus"),
 ];
 
-impl F {
-    fn c_name(self) -> &'static str {
-        match self {
-            F::SetDebugLogging => "fmi2SetDebugLogging",
-            F::SetupExperiment => "fmi2SetupExperiment",
-            F::EnterInitializationMode => "fmi2EnterInitializationMode",
-            F::ExitInitializationMode => "fmi2ExitInitializationMode",
-            F::Terminate => "fmi2Terminate",
-            F::Reset => "fmi2Reset",
-            F::GetReal => "fmi2GetReal",
-            F::GetInteger => "fmi2GetInteger",
-            F::GetBoolean => "fmi2GetBoolean",
-            F::GetString => "fmi2GetString",
-            F::SetRealInput => "fmi2SetReal",
-            F::SetInteger => "fmi2SetInteger",
-            F::SetBoolean => "fmi2SetBoolean",
-            F::SetString => "fmi2SetString",
-            F::GetFMUstate => "fmi2GetFMUstate",
-            F::SetFMUstate => "fmi2SetFMUstate",
-            F::FreeFMUstate => "fmi2FreeFMUstate",
-            F::SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
-            F::DoStep => "fmi2DoStep",
-            F::GetStatus => "fmi2GetStatus",
-            F::GetRealStatus => "fmi2GetRealStatus",
-            F::GetBooleanStatus => "fmi2GetBooleanStatus",
-        }
-    }
+/// The variable a setter of `ty` is called on: the first of that type (preferring one a master may
+/// set between steps), or `None` to call it with nvr = 0.
+fn setter_target(api: &Api, ty: Ty) -> Option<&Var> {
+    let of_type = api.vars_where(|v| v.ty == ty && v.settable_in(Phase::Instantiated));
+    of_type
+        .iter()
+        .find(|v| v.settable_in(Phase::StepComplete))
+        .or(of_type.first())
+        .copied()
+}
 
-    /// The FMI 2.0 CS state table (spec 4.2.4), as written in the standard.
-    fn allowed_by_spec(self, fmu: &str, s: S) -> bool {
-        use S::*;
-        match self {
-            // The controller's only Integer is the fixed parameter gain_units: settable before
-            // fmi2ExitInitializationMode only.
-            F::SetInteger if fmu == CONTROLLER => matches!(s, Instantiated | Init),
-            F::SetDebugLogging | F::Reset => true,
-            F::GetFMUstate | F::SetFMUstate | F::FreeFMUstate | F::SerializedFMUstateSize => true,
-            F::SetupExperiment | F::EnterInitializationMode => s == Instantiated,
-            F::ExitInitializationMode => s == Init,
-            F::Terminate => matches!(s, StepComplete | StepFailed),
-            F::GetReal | F::GetInteger | F::GetBoolean | F::GetString => s != Instantiated,
-            // Inputs: before initialization (the lenient case every master relies on), during it, and
-            // between steps.
-            F::SetRealInput | F::SetBoolean | F::SetString => matches!(s, Instantiated | Init | StepComplete),
-            // Called with nvr = 0 on the plant (it has no Integer), like the other setters.
-            F::SetInteger => matches!(s, Instantiated | Init | StepComplete),
-            F::DoStep => s == StepComplete,
-            F::GetStatus | F::GetRealStatus | F::GetBooleanStatus => {
-                matches!(s, StepComplete | StepFailed | Terminated)
-            }
+/// The FMI 2.0 CS state table (spec 4.2.4), as written in the standard; a setter called on a
+/// variable also obeys that variable's causality and variability (spec 2.2.7).
+fn allowed_by_fmi2(f: F, api: &Api, s: S) -> bool {
+    use Phase::*;
+    let setter_states = matches!(s, Instantiated | Init | StepComplete);
+    let setter = |ty: Ty| setter_states && setter_target(api, ty).is_none_or(|v| v.settable_in(s));
+    match f {
+        F::SetDebugLogging | F::Reset => true,
+        F::GetFMUstate | F::SetFMUstate | F::FreeFMUstate | F::SerializedFMUstateSize => true,
+        F::SetupExperiment | F::EnterInitializationMode => s == Instantiated,
+        F::ExitInitializationMode => s == Init,
+        F::Terminate => matches!(s, StepComplete | StepFailed),
+        F::GetReal | F::GetInteger | F::GetBoolean | F::GetString => s != Instantiated,
+        F::SetReal => setter(Ty::Real),
+        F::SetInteger => setter(Ty::Integer),
+        F::SetBoolean => setter(Ty::Boolean),
+        F::SetString => setter(Ty::String),
+        F::DoStep => s == StepComplete,
+        F::GetStatus | F::GetRealStatus | F::GetBooleanStatus => {
+            matches!(s, StepComplete | StepFailed | Terminated)
         }
     }
 }
 
-/// A new instance of `fmu` brought into state `s`, or `None` if this FMU cannot reach it
-/// (the controller never discards a step).
-fn in_state(fmu: &str, s: S) -> Option<Fmu> {
-    let i = Fmu::new(fmu);
+/// A new instance of `fmu` brought into state `s`, or `None` if this FMU cannot reach it (only an
+/// FMU with a [`Subject::discarding_start`] reaches StepFailed).
+fn in_state(face: &'static Face, fmu: &str, s: S) -> Option<Fmu> {
+    let i = Fmu::on(face, fmu);
     match s {
         S::Instantiated => {}
         S::Init => {
@@ -168,13 +132,14 @@ fn in_state(fmu: &str, s: S) -> Option<Fmu> {
             assert_eq!(i.terminate(), OK);
         }
         S::StepFailed => {
-            if fmu != PLANT {
-                return None;
+            for (name, x) in subject(fmu).discarding_start? {
+                assert_eq!(i.set_real(name, *x), OK);
             }
-            drive_into_gimbal_lock(&i);
+            i.init();
+            assert_eq!(i.step(0.0, 0.01), DISCARD, "{:?}", i.logs());
         }
         S::Error => {
-            let (var, bad) = if fmu == PLANT { ("I_xx", 0.0) } else { ("k", 0.0) };
+            let (var, bad) = subject(fmu).refused_at_init;
             assert_eq!(i.set_real(var, bad), OK);
             assert_eq!(i.setup(0.0, None), OK);
             assert_eq!(i.enter_init(), OK);
@@ -184,110 +149,92 @@ fn in_state(fmu: &str, s: S) -> Option<Fmu> {
     Some(i)
 }
 
-/// Initialises the plant just below the gimbal-lock limit, pitching up, and steps into it.
-fn drive_into_gimbal_lock(i: &Fmu) {
-    assert_eq!(i.set_real("phi_0", 0.0), OK);
-    assert_eq!(i.set_real("theta_0", 88.5f64.to_radians()), OK);
-    assert_eq!(i.set_real("q_0", 2.0), OK);
-    i.init();
-    assert_eq!(i.step(0.0, 0.01), DISCARD, "{:?}", i.logs());
-}
-
-/// The input every test sets: the plant's M_x, the controller's phi.
-fn an_input(fmu: &str) -> &'static str {
-    if fmu == PLANT {
-        "M_x"
-    } else {
-        "phi"
-    }
-}
-
-/// Calls `f` on `i` (in state `s`) with otherwise valid arguments.
-fn call(i: &Fmu, f: F, s: S, donor_state: fmi2FMUstate) -> fmi2Status {
+/// Calls `f` on `i` with otherwise valid arguments: setters write their target's start value back.
+fn call(i: &Fmu, f: F, donor_state: StatePtr) -> Status {
     let api = i.api;
-    let c = i.c;
-    let out0 = api.real_outputs()[0];
+    let out0 = api.real_output().vr;
     let (_, t) = i.time();
     let t = if t.is_finite() { t } else { 0.0 };
-    let mut r = 0.0;
-    let mut n = 0;
-    let mut b: fmi2Boolean = 0;
-    let mut st: fmi2Status = 0;
-    let mut sz = 0usize;
-    let mut sp: fmi2String = null();
-    let all = cstr("logAll");
-    let all_p = all.as_ptr();
-    let _ = s;
-    // SAFETY: every pointer is valid for the element counts passed.
-    unsafe {
-        match f {
-            F::SetDebugLogging => (api.set_debug_logging)(c, 1, 1, &all_p),
-            F::SetupExperiment => (api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0),
-            F::EnterInitializationMode => (api.enter_initialization_mode)(c),
-            F::ExitInitializationMode => (api.exit_initialization_mode)(c),
-            F::Terminate => (api.terminate)(c),
-            F::Reset => (api.reset)(c),
-            F::GetReal => (api.get_real)(c, &out0, 1, &mut r),
-            F::GetInteger => (api.get_integer)(c, &out0, 0, &mut n),
-            F::GetBoolean => (api.get_boolean)(c, &out0, 0, &mut b),
-            F::GetString => (api.get_string)(c, &out0, 0, &mut sp),
-            F::SetRealInput => {
-                let vr = i.vr(an_input(api.name));
-                (api.set_real)(c, &vr, 1, &0.0)
+    let target = |ty| setter_target(api, ty);
+    let start = |v: &Var| v.start.unwrap_or(0.0);
+    match f {
+        F::SetDebugLogging => i.debug_logging(true, &["logAll"]),
+        F::SetupExperiment => i.setup(0.0, None),
+        F::EnterInitializationMode => i.enter_init(),
+        F::ExitInitializationMode => i.exit_init(),
+        F::Terminate => i.terminate(),
+        F::Reset => i.reset(),
+        F::GetReal => i.get_reals(&[out0]).0,
+        F::GetInteger => i.get_ints(&[]).0,
+        F::GetBoolean => i.get_bools(&[]).0,
+        F::GetString => i.get_strings(&[]).0,
+        F::SetReal => match target(Ty::Real) {
+            Some(v) => i.set_reals(&[v.vr], &[start(v)]),
+            None => i.set_reals(&[], &[]),
+        },
+        F::SetInteger => match target(Ty::Integer) {
+            Some(v) => i.set_ints(&[v.vr], &[start(v) as i32]),
+            None => i.set_ints(&[], &[]),
+        },
+        F::SetBoolean => match target(Ty::Boolean) {
+            Some(v) => i.set_bools(&[v.vr], &[start(v) as i32]),
+            None => i.set_bools(&[], &[]),
+        },
+        F::SetString => match target(Ty::String) {
+            Some(v) => i.set_strings(&[v.vr], &[b"\0"]),
+            None => i.set_strings(&[], &[]),
+        },
+        F::GetFMUstate => {
+            let (s, p) = i.get_state();
+            if !p.is_null() {
+                i.free_state(p);
             }
-            F::SetInteger => {
-                if api.name == CONTROLLER {
-                    let vr = i.vr("gain_units");
-                    (api.set_integer)(c, &vr, 1, &0)
-                } else {
-                    (api.set_integer)(c, &out0, 0, &0)
-                }
-            }
-            F::SetBoolean => (api.set_boolean)(c, &out0, 0, &0),
-            F::SetString => (api.set_string)(c, &out0, 0, &sp),
-            F::GetFMUstate => {
-                let mut p: fmi2FMUstate = null_mut();
-                let s = (api.get_fmu_state)(c, &mut p);
-                if !p.is_null() {
-                    (api.free_fmu_state)(c, &mut p);
-                }
-                s
-            }
-            F::SetFMUstate => (api.set_fmu_state)(c, donor_state),
-            F::FreeFMUstate => {
-                let mut p: fmi2FMUstate = null_mut();
-                (api.free_fmu_state)(c, &mut p)
-            }
-            F::SerializedFMUstateSize => (api.serialized_fmu_state_size)(c, donor_state, &mut sz),
-            F::DoStep => (api.do_step)(c, t, 1e-3, 0),
-            F::GetStatus => (api.get_status)(c, fmi2StatusKind_fmi2DoStepStatus, &mut st),
-            F::GetRealStatus => (api.get_real_status)(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut r),
-            F::GetBooleanStatus => (api.get_boolean_status)(c, fmi2StatusKind_fmi2Terminated, &mut b),
+            s
         }
+        F::SetFMUstate => i.set_state(donor_state),
+        F::FreeFMUstate => i.try_free_state(&mut null_mut()),
+        F::SerializedFMUstateSize => {
+            let mut sz = 0usize;
+            // SAFETY: live instance, a live state of the same FMU, valid out pointer.
+            unsafe { i.driver().serialized_state_size(i.c, donor_state, &mut sz) }
+        }
+        F::DoStep => i.step(t, 1e-3),
+        F::GetStatus | F::GetRealStatus | F::GetBooleanStatus => fmi2_status(i, f),
     }
 }
 
-fn blob(i: &Fmu) -> Vec<fmi2Byte> {
-    let s = i.state();
-    let b = i.serialize(s);
-    i.free_state(s);
-    b
+/// FMI 2.0's status queries, each with a kind it provides.
+fn fmi2_status(i: &Fmu, f: F) -> Status {
+    use fmi_sys::fmi2::*;
+    let fns = i.api.fmi2;
+    let (mut st, mut r, mut b) = (0, 0.0, 0);
+    // SAFETY: live instance, valid out pointers.
+    let code = unsafe {
+        match f {
+            F::GetStatus => (fns.get_status)(i.c, fmi2StatusKind_fmi2DoStepStatus, &mut st),
+            F::GetRealStatus => (fns.get_real_status)(i.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut r),
+            _ => (fns.get_boolean_status)(i.c, fmi2StatusKind_fmi2Terminated, &mut b),
+        }
+    };
+    FMI2.status(code)
 }
 
-fn check_table(fmu: &str) {
-    let donor = Fmu::new(fmu);
+/// Checks every (function, state) pair of `fmu` on `face`; returns how many.
+fn check_table(face: &'static Face, fmu: &str) -> usize {
+    let donor = Fmu::on(face, fmu);
     donor.init();
     let donor_state = donor.state();
     let mut checked = 0;
     for s in ALL {
-        for f in FUNCS {
-            let Some(i) = in_state(fmu, s) else { continue };
-            let before = blob(&i);
-            let status = call(&i, f, s, donor_state);
-            let what = format!("{fmu}: {} in state {s:?}", f.c_name());
-            if f.allowed_by_spec(fmu, s) {
+        for (f, short) in FMI2_FUNCS {
+            let Some(i) = in_state(face, fmu, s) else { continue };
+            let before = i.blob();
+            let status = call(&i, f, donor_state);
+            let name = face.func(short);
+            let what = format!("{} {fmu}: {name} in state {s:?}", face.version);
+            if allowed_by_fmi2(f, i.api, s) {
                 // Allowed calls must not be refused for the state (they may still fail for another
-                // reason, e.g. fmi2ExitInitializationMode of invalid parameters: never here).
+                // reason, e.g. ExitInitializationMode of invalid parameters: never here).
                 assert!(
                     status == OK || status == WARNING,
                     "{what}: allowed by the spec, got {}: {:?}",
@@ -302,152 +249,202 @@ fn check_table(fmu: &str) {
                     status_name(status)
                 );
                 let e = i.last_error();
-                let state_msg = format!("not allowed in state {}", runtime_name(s));
-                let needles: Vec<&str> = if f == F::SetInteger && s == S::StepComplete {
-                    // The state allows setters, the variable does not: the controller's only Integer
-                    // is the fixed parameter gain_units.
-                    vec![
-                        f.c_name(),
-                        "gain_units",
-                        "cannot be set in state StepComplete",
-                        "instance unchanged",
-                    ]
+                let phase = face.phase_name(s);
+                let state_msg = format!("not allowed in state {phase}");
+                let cannot = format!("cannot be set in state {phase}");
+                let setter = matches!(f, F::SetReal | F::SetInteger | F::SetBoolean | F::SetString);
+                let setter_states = matches!(s, S::Instantiated | S::Init | S::StepComplete);
+                let needles: Vec<&str> = if setter && setter_states {
+                    // The state allows setters, the variable does not (a fixed parameter).
+                    let ty = match f {
+                        F::SetReal => Ty::Real,
+                        F::SetInteger => Ty::Integer,
+                        F::SetBoolean => Ty::Boolean,
+                        _ => Ty::String,
+                    };
+                    let v = setter_target(i.api, ty).expect("a target variable");
+                    vec![&name, &v.name, &cannot, "instance unchanged"]
                 } else {
-                    vec![f.c_name(), &state_msg, "allowed in:", "instance unchanged"]
+                    vec![&name, &state_msg, "allowed in:", "instance unchanged"]
                 };
                 for needle in needles {
                     assert!(e.contains(needle), "{what}: message {e:?} lacks {needle:?}");
                 }
-                assert_eq!(blob(&i), before, "{what}: the refused call changed the instance");
+                assert_eq!(i.blob(), before, "{what}: the refused call changed the instance");
             }
             checked += 1;
         }
     }
     donor.free_state(donor_state);
-    eprintln!("{fmu}: {checked} (function, state) pairs checked against the spec table");
+    checked
 }
 
 #[test]
-fn every_entry_point_in_every_state_plant() {
-    check_table(PLANT);
-}
-
-#[test]
-fn every_entry_point_in_every_state_controller() {
-    check_table(CONTROLLER);
+fn every_entry_point_in_every_state_of_every_fmu() {
+    for face in FACES {
+        for fmu in ALL_FMUS {
+            let n = check_table(face, fmu);
+            eprintln!(
+                "{} {fmu}: {n} (function, state) pairs checked against the spec table",
+                face.version
+            );
+            let reachable = if subject(fmu).discarding_start.is_some() { 6 } else { 5 };
+            assert_eq!(n, reachable * FMI2_FUNCS.len(), "{fmu}");
+        }
+    }
 }
 
 #[test]
 fn illegal_call_message_names_function_state_and_reason() {
-    let i = Fmu::new(PLANT);
-    assert_eq!(i.step(0.0, 1e-3), ERROR);
-    assert_eq!(
-        i.last_error(),
-        "fmi2DoStep: not allowed in state Instantiated (allowed in: StepComplete) [state Instantiated, instance unchanged]"
-    );
-    let (s, _) = i.try_real("phi");
-    assert_eq!(s, ERROR);
-    i.assert_error(&["fmi2GetReal", "not allowed in state Instantiated", "InitializationMode"]);
-}
-
-#[test]
-fn free_instance_is_accepted_in_every_state_and_ignores_null() {
-    for fmu in FMUS {
-        for s in ALL {
-            if let Some(i) = in_state(fmu, s) {
-                drop(i); // fmi2FreeInstance
-            }
+    for face in FACES {
+        for fmu in ALL_FMUS {
+            let i = Fmu::on(face, fmu);
+            assert_eq!(i.step(0.0, 1e-3), ERROR);
+            assert_eq!(
+                i.last_error(),
+                format!(
+                    "{}: not allowed in state Instantiated (allowed in: StepComplete) [state Instantiated, instance unchanged]",
+                    face.func("DoStep")
+                )
+            );
+            let (s, _) = i.try_real(&i.api.real_output().name);
+            assert_eq!(s, ERROR);
+            i.assert_error(&[
+                &face.func("GetReal"),
+                "not allowed in state Instantiated",
+                "InitializationMode",
+            ]);
         }
-        // SAFETY: NULL is ignored per the spec.
-        unsafe { (api(fmu).free_instance)(null_mut()) };
     }
 }
 
-/// Runs the canonical experiment on a fresh instance: n steps of h with a constant input.
-fn run(i: &Fmu, n: usize, h: f64) -> Vec<u64> {
-    output_bits(i, 0.0, n, h, an_input(i.api.name), |_| 0.01)
+/// FreeInstance in every state releases the instance: a new instance created right after it in
+/// the same state behaves as a fresh one (bit-identical run), and the freed handle is refused.
+#[test]
+fn free_instance_is_accepted_in_every_state_and_ignores_null() {
+    for face in FACES {
+        for fmu in ALL_FMUS {
+            let fresh = Fmu::on(face, fmu);
+            fresh.init();
+            let reference = run_from(&fresh, 20, 1e-3);
+            for s in ALL {
+                let Some(i) = in_state(face, fmu, s) else { continue };
+                let stale = i.c;
+                drop(i); // FreeInstance
+                         // SAFETY: a freed instance must be refused by its tag, never used.
+                let status = unsafe { api_on(face, fmu).driver.do_step(stale, 0.0, 1e-3, false) };
+                assert_eq!(status, ERROR, "{fmu}: a handle freed in {s:?} was accepted");
+                let j = Fmu::on(face, fmu);
+                j.init();
+                assert_eq!(run_from(&j, 20, 1e-3), reference, "{fmu}: after freeing one in {s:?}");
+            }
+            // SAFETY: NULL is ignored per the spec.
+            unsafe { api_on(face, fmu).driver.free_instance(null_mut()) };
+        }
+    }
 }
 
 #[test]
 fn reset_returns_to_instantiated_with_start_values() {
-    for fmu in FMUS {
-        let fresh = Fmu::new(fmu);
-        fresh.init();
-        let reference = run(&fresh, 50, 1e-3);
+    for face in FACES {
+        for fmu in ALL_FMUS {
+            let fresh = Fmu::on(face, fmu);
+            fresh.init();
+            let reference = run_from(&fresh, 50, 1e-3);
 
-        let i = Fmu::new(fmu);
-        // Change parameters, run, then reset.
-        let param = if fmu == PLANT { "I_yy" } else { "k1_1" };
-        assert_eq!(i.set_real(param, 0.5), OK);
-        i.init();
-        run(&i, 20, 1e-3);
-        assert_eq!(i.reset(), OK);
-        // Instantiated again: reading is not allowed, setting up is.
-        assert_eq!(i.try_real(param).0, ERROR);
-        i.assert_error(&["not allowed in state Instantiated"]);
-        i.init();
-        assert_eq!(i.real(param).to_bits(), i.api.var(param).start.unwrap().to_bits());
-        assert_eq!(i.time(), (OK, 0.0));
-        assert_eq!(
-            run(&i, 50, 1e-3),
-            reference,
-            "{fmu}: a reset instance differs from a fresh one"
-        );
-        // Reset works from Error and from Terminated too.
-        for s in [S::Error, S::Terminated, S::StepFailed] {
-            if let Some(j) = in_state(fmu, s) {
-                assert_eq!(j.reset(), OK);
-                j.init();
-                assert_eq!(run(&j, 50, 1e-3), reference, "{fmu}: reset from {s:?}");
+            let i = Fmu::on(face, fmu);
+            // Change a parameter (inside its bounds, not its start), run, then reset.
+            let param = i.api.fixed_real_parameter();
+            let changed = changed_value(param);
+            assert_eq!(i.set_real(&param.name, changed), OK, "{fmu}: {:?}", i.errors());
+            i.init();
+            run_from(&i, 20, 1e-3);
+            assert_eq!(i.reset(), OK);
+            // Instantiated again: reading is not allowed, setting up is.
+            assert_eq!(i.try_real(&param.name).0, ERROR);
+            i.assert_error(&["not allowed in state Instantiated"]);
+            i.init();
+            assert_eq!(i.real(&param.name).to_bits(), param.start.unwrap().to_bits());
+            assert_eq!(i.time(), (OK, 0.0));
+            assert_eq!(
+                run_from(&i, 50, 1e-3),
+                reference,
+                "{fmu}: a reset instance differs from a fresh one"
+            );
+            // Reset works from Error and from Terminated too.
+            for s in [S::Error, S::Terminated, S::StepFailed] {
+                if let Some(j) = in_state(face, fmu, s) {
+                    assert_eq!(j.reset(), OK);
+                    j.init();
+                    assert_eq!(run_from(&j, 50, 1e-3), reference, "{fmu}: reset from {s:?}");
+                }
             }
         }
     }
 }
 
+/// A value other than the start, within the declared bounds, that every model accepts: 90 % of
+/// the start (or 0.1 for a zero start, clipped to the bounds).
+fn changed_value(v: &Var) -> f64 {
+    let x0 = v.start.unwrap_or(0.0);
+    let x = if x0 == 0.0 { 0.1 } else { 0.9 * x0 };
+    x.clamp(v.min.unwrap_or(f64::MIN), v.max.unwrap_or(f64::MAX))
+}
+
 #[test]
 fn parameters_and_inputs_may_be_set_before_and_during_initialization() {
-    for fmu in FMUS {
-        let (param, input) = if fmu == PLANT {
-            ("psi_0", "D_z")
-        } else {
-            ("I_zz_nom", "psi_ref")
-        };
-        // Before fmi2EnterInitializationMode (what fmpy, OMSimulator and Simulink do).
-        let a = Fmu::new(fmu);
-        assert_eq!(a.set_real(param, 0.3), OK);
-        assert_eq!(a.set_real(input, 0.2), OK);
-        a.init();
-        // During initialization mode (what libcosim does).
-        let b = Fmu::new(fmu);
-        assert_eq!(b.setup(0.0, None), OK);
-        assert_eq!(b.enter_init(), OK);
-        assert_eq!(b.set_real(param, 0.3), OK);
-        assert_eq!(b.set_real(input, 0.2), OK);
-        assert_eq!(b.exit_init(), OK);
-        assert_eq!(a.real(param), 0.3);
-        assert_eq!(b.real(input), 0.2);
-        assert_eq!(run(&a, 30, 1e-3), run(&b, 30, 1e-3), "{fmu}");
-        // Fixed parameters are frozen after initialization; inputs are not.
-        assert_eq!(a.set_real(param, 0.4), ERROR);
-        a.assert_error(&[param, "fixed", "cannot be set in state StepComplete"]);
-        assert_eq!(a.real(param), 0.3);
-        assert_eq!(a.set_real(input, 0.1), OK);
+    for face in FACES {
+        for fmu in ALL_FMUS {
+            let api = api_on(face, fmu);
+            let param = api.fixed_real_parameter();
+            let x = changed_value(param);
+            let input = api.real_input();
+            // Before EnterInitializationMode (what fmpy, OMSimulator and Simulink do).
+            let a = Fmu::on(face, fmu);
+            assert_eq!(a.set_real(&param.name, x), OK);
+            if let Some(u) = input {
+                assert_eq!(a.set_real(&u.name, 0.2), OK);
+            }
+            a.init();
+            // During initialization mode (what libcosim does).
+            let b = Fmu::on(face, fmu);
+            assert_eq!(b.setup(0.0, None), OK);
+            assert_eq!(b.enter_init(), OK);
+            assert_eq!(b.set_real(&param.name, x), OK);
+            if let Some(u) = input {
+                assert_eq!(b.set_real(&u.name, 0.2), OK);
+                assert_eq!(b.real(&u.name), 0.2);
+            }
+            assert_eq!(b.exit_init(), OK);
+            assert_eq!(a.real(&param.name), x);
+            assert_eq!(run_from(&a, 30, 1e-3), run_from(&b, 30, 1e-3), "{fmu}");
+            // Fixed parameters are frozen after initialization; inputs are not.
+            assert_eq!(a.set_real(&param.name, param.start.unwrap()), ERROR);
+            a.assert_error(&[&param.name, "fixed", "cannot be set in state StepComplete"]);
+            assert_eq!(a.real(&param.name), x);
+            if let Some(u) = input {
+                assert_eq!(a.set_real(&u.name, 0.1), OK);
+            }
+        }
     }
 }
 
 #[test]
 fn fmusim_style_null_resource_location_and_no_set_prior_flag() {
-    for fmu in FMUS {
+    for fmu in ALL_FMUS {
         let a = Fmu::with(fmu, false, None);
         let b = Fmu::with(fmu, true, Some(""));
         let c = Fmu::new(fmu);
         for i in [&a, &b, &c] {
             i.init();
         }
+        let input = a.api.real_input().map(|v| v.name.clone());
         let mut t = 0.0;
         for k in 0..100 {
             for i in [&a, &b, &c] {
-                assert_eq!(i.set_real(an_input(fmu), 0.02), OK);
+                if let Some(u) = &input {
+                    assert_eq!(i.set_real(u, 0.02), OK);
+                }
             }
             assert_eq!(a.step_with(t, 1e-3, false), OK);
             assert_eq!(b.step_with(t, 1e-3, true), OK);
@@ -463,47 +460,63 @@ fn fmusim_style_null_resource_location_and_no_set_prior_flag() {
 
 #[test]
 fn stop_time_and_start_time_are_honoured() {
-    for fmu in FMUS {
-        // stopTimeDefined: steps up to the stop time are fine, one beyond is an error.
-        let i = Fmu::new(fmu);
-        assert_eq!(i.setup(0.0, Some(0.01)), OK);
-        assert_eq!(i.enter_init(), OK);
-        assert_eq!(i.exit_init(), OK);
-        let mut t = 0.0;
-        for _ in 0..10 {
-            assert_eq!(i.step(t, 1e-3), OK, "{fmu} at {t}: {:?}", i.errors());
-            t += 1e-3;
-        }
-        let before = blob(&i);
-        assert_eq!(i.step(t, 1e-3), ERROR);
-        i.assert_error(&["fmi2DoStep", "after stopTime = 0.01", "instance unchanged"]);
-        assert_eq!(blob(&i), before);
-        // The instance is still usable: it is in StepComplete.
-        assert_eq!(i.terminate(), OK);
+    for face in FACES {
+        for fmu in ALL_FMUS {
+            let step = face.func("DoStep");
+            // A defined stop time: steps up to it are fine, one beyond is an error.
+            let i = Fmu::on(face, fmu);
+            assert_eq!(i.setup(0.0, Some(0.01)), OK);
+            assert_eq!(i.enter_init(), OK);
+            assert_eq!(i.exit_init(), OK);
+            let mut t = 0.0;
+            for _ in 0..10 {
+                assert_eq!(i.step(t, 1e-3), OK, "{fmu} at {t}: {:?}", i.errors());
+                t += 1e-3;
+            }
+            let before = i.blob();
+            assert_eq!(i.step(t, 1e-3), ERROR);
+            i.assert_error(&[&step, "after stopTime = 0.01", "instance unchanged"]);
+            assert_eq!(i.blob(), before);
+            // The instance is still usable: it is in StepComplete.
+            assert_eq!(i.terminate(), OK);
 
-        // Without stopTimeDefined the stop time value is ignored.
+            // A tolerance is accepted (and has no effect on these fixed-step models).
+            let j = Fmu::on(face, fmu);
+            assert_eq!(j.setup_with(Some(1e-6), 0.0, None), OK);
+            assert_eq!(j.enter_init(), OK);
+            assert_eq!(j.exit_init(), OK);
+            assert_eq!(j.step(0.0, 0.01), OK);
+
+            // A start time other than 0: the first communication point must be it.
+            let k = Fmu::on(face, fmu);
+            assert_eq!(k.setup(5.0, Some(6.0)), OK);
+            assert_eq!(k.enter_init(), OK);
+            assert_eq!(k.exit_init(), OK);
+            assert_eq!(k.time(), (OK, 5.0));
+            assert_eq!(k.step(0.0, 1e-3), ERROR);
+            k.assert_error(&["currentCommunicationPoint = 0", "does not match the FMU's time 5"]);
+            assert_eq!(k.step(5.0, 1e-3), OK);
+            assert_eq!(k.time(), (OK, 5.001));
+
+            // stopTime before startTime.
+            let l = Fmu::on(face, fmu);
+            assert_eq!(l.setup(1.0, Some(0.5)), ERROR);
+            l.assert_error(&["stopTime = 0.5", "startTime = 1"]);
+        }
+    }
+}
+
+/// FMI 2.0 only: without stopTimeDefined the stop time value is ignored.
+#[test]
+fn fmi2_an_undefined_stop_time_is_ignored() {
+    for fmu in ALL_FMUS {
         let j = Fmu::new(fmu);
         // SAFETY: live instance.
-        assert_eq!(unsafe { (j.api.setup_experiment)(j.c, 1, 1e-6, 0.0, 0, 0.001) }, OK);
+        let code = unsafe { (j.api.fmi2.setup_experiment)(j.c, 1, 1e-6, 0.0, 0, 0.001) };
+        assert_eq!(FMI2.status(code), OK);
         assert_eq!(j.enter_init(), OK);
         assert_eq!(j.exit_init(), OK);
-        assert_eq!(j.step(0.0, 0.01), OK);
-
-        // A start time other than 0: the first communication point must be it.
-        let k = Fmu::new(fmu);
-        assert_eq!(k.setup(5.0, Some(6.0)), OK);
-        assert_eq!(k.enter_init(), OK);
-        assert_eq!(k.exit_init(), OK);
-        assert_eq!(k.time(), (OK, 5.0));
-        assert_eq!(k.step(0.0, 1e-3), ERROR);
-        k.assert_error(&["currentCommunicationPoint = 0", "does not match the FMU's time 5"]);
-        assert_eq!(k.step(5.0, 1e-3), OK);
-        assert_eq!(k.time(), (OK, 5.001));
-
-        // stopTime before startTime.
-        let l = Fmu::new(fmu);
-        assert_eq!(l.setup(1.0, Some(0.5)), ERROR);
-        l.assert_error(&["stopTime = 0.5", "startTime = 1"]);
+        assert_eq!(j.step(0.0, 0.01), OK, "{fmu}");
     }
 }
 
@@ -511,69 +524,88 @@ fn stop_time_and_start_time_are_honoured() {
 fn master_clock_accumulated_as_n_times_h_is_accepted() {
     // Masters compute t as t0 + n·h (fmpy) or by summing h (fmusim): both must be accepted for
     // long runs, and a stop time reached either way.
-    for fmu in FMUS {
-        let i = Fmu::new(fmu);
-        assert_eq!(i.setup(0.0, Some(1.0)), OK);
-        assert_eq!(i.enter_init(), OK);
-        assert_eq!(i.exit_init(), OK);
-        let h = 1e-3;
-        for n in 0..1000 {
-            assert_eq!(i.step(n as f64 * h, h), OK, "{fmu} step {n}: {:?}", i.errors());
+    for face in FACES {
+        for fmu in ALL_FMUS {
+            let i = Fmu::on(face, fmu);
+            assert_eq!(i.setup(0.0, Some(1.0)), OK);
+            assert_eq!(i.enter_init(), OK);
+            assert_eq!(i.exit_init(), OK);
+            let h = 1e-3;
+            for n in 0..1000 {
+                assert_eq!(i.step(n as f64 * h, h), OK, "{fmu} step {n}: {:?}", i.errors());
+            }
         }
     }
 }
 
 #[test]
 fn error_state_recovers_by_reset_and_by_restoring_a_state() {
-    for fmu in FMUS {
-        let i = in_state(fmu, S::Error).unwrap();
-        i.assert_error(&["fmi2ExitInitializationMode", "-> Error"]);
-        // Only getters, FMU-state functions, reset and free remain allowed.
-        assert_eq!(i.step(0.0, 1e-3), ERROR);
-        assert_eq!(i.terminate(), ERROR);
-        assert_eq!(i.set_real(an_input(fmu), 1.0), ERROR);
-        // Restoring a state of a healthy instance brings it back to StepComplete.
-        let donor = Fmu::new(fmu);
-        donor.init();
-        let s = donor.state();
-        assert_eq!(i.set_state(s), OK);
-        assert_eq!(i.step(0.0, 1e-3), OK);
-        donor.free_state(s);
-        // Reset brings it back to Instantiated.
-        let j = in_state(fmu, S::Error).unwrap();
-        assert_eq!(j.reset(), OK);
-        j.init();
-        assert_eq!(j.step(0.0, 1e-3), OK);
+    for face in FACES {
+        for fmu in ALL_FMUS {
+            let i = in_state(face, fmu, S::Error).unwrap();
+            i.assert_error(&[&face.func("ExitInitializationMode"), "-> Error"]);
+            // Only getters, FMU-state functions, reset and free remain allowed.
+            assert_eq!(i.step(0.0, 1e-3), ERROR);
+            assert_eq!(i.terminate(), ERROR);
+            let param = i.api.fixed_real_parameter();
+            assert_eq!(i.set_real(&param.name, param.start.unwrap()), ERROR);
+            // Restoring a state of a healthy instance brings it back to StepComplete, running as
+            // the healthy one does.
+            let donor = Fmu::on(face, fmu);
+            donor.init();
+            let s = donor.state();
+            assert_eq!(i.set_state(s), OK);
+            assert_eq!(run_from(&i, 20, 1e-3), run_from(&donor, 20, 1e-3), "{fmu}");
+            donor.free_state(s);
+            // Reset brings it back to Instantiated.
+            let j = in_state(face, fmu, S::Error).unwrap();
+            assert_eq!(j.reset(), OK);
+            j.init();
+            assert_eq!(j.step(0.0, 1e-3), OK);
+        }
     }
 }
 
 #[test]
 fn step_failed_allows_reading_and_restoring() {
-    let i = Fmu::new(PLANT);
-    assert_eq!(i.set_real("phi_0", 0.0), OK);
-    assert_eq!(i.set_real("theta_0", 88.5f64.to_radians()), OK);
-    assert_eq!(i.set_real("q_0", 2.0), OK);
-    i.init();
-    let s0 = i.state();
-    assert_eq!(i.step(0.0, 0.01), DISCARD);
-    let discard = last_at(&i.name, log::Level::Trace).expect("a discard message");
-    assert!(
-        discard.contains("gimbal lock") && discard.contains("StepFailed"),
-        "{discard}"
-    );
-    // Outputs are still the last valid ones (finite), the time did not advance.
-    let out = i.outputs();
-    assert!(out.iter().all(|x| x.is_finite()));
-    assert_eq!(i.time(), (OK, 0.0));
-    let mut st = 0;
-    assert_eq!(
+    for face in FACES {
+        for fmu in ALL_FMUS {
+            let Some(start) = subject(fmu).discarding_start else {
+                continue;
+            };
+            let i = Fmu::on(face, fmu);
+            for (name, x) in start {
+                assert_eq!(i.set_real(name, *x), OK);
+            }
+            i.init();
+            let last_valid = i.outputs();
+            let s0 = i.state();
+            assert_eq!(i.step(0.0, 0.01), DISCARD);
+            let discard = last_at(&i.name, log::Level::Trace).expect("a discard message");
+            assert!(discard.contains("StepFailed"), "{discard}");
+            // Outputs are still the last valid ones, bit for bit; the time did not advance.
+            assert_eq!(bits(&i.outputs()), bits(&last_valid), "{fmu}");
+            assert_eq!(i.time(), (OK, 0.0));
+            // Restore and retry with a smaller step: succeeds.
+            assert_eq!(i.set_state(s0), OK);
+            assert_eq!(i.step(0.0, 1e-3), OK);
+            i.free_state(s0);
+        }
+    }
+}
+
+/// FMI 2.0 only: after a discarded step, fmi2GetStatus(fmi2DoStepStatus) says fmi2Discard.
+#[test]
+fn fmi2_step_status_after_a_discard() {
+    use fmi_sys::fmi2::fmi2StatusKind_fmi2DoStepStatus;
+    for fmu in ALL_FMUS {
+        let Some(i) = in_state(&FMI2, fmu, S::StepFailed) else {
+            continue;
+        };
+        let mut st = 0;
         // SAFETY: valid out pointer.
-        unsafe { (i.api.get_status)(i.c, fmi2StatusKind_fmi2DoStepStatus, &mut st) },
-        OK
-    );
-    assert_eq!(st, DISCARD);
-    // Restore and retry with a smaller step: succeeds.
-    assert_eq!(i.set_state(s0), OK);
-    assert_eq!(i.step(0.0, 1e-3), OK);
-    i.free_state(s0);
+        let code = unsafe { (i.api.fmi2.get_status)(i.c, fmi2StatusKind_fmi2DoStepStatus, &mut st) };
+        assert_eq!(FMI2.status(code), OK);
+        assert_eq!(FMI2.status(st), DISCARD, "{fmu}");
+    }
 }

@@ -13,7 +13,7 @@ fuzz_target!(|data: &[u8]| {
     let Some((first, rest)) = data.split_first() else {
         return;
     };
-    let fmu = common::FMUS[*first as usize % common::FMUS.len()];
+    let fmu = common::ALL_FMUS[*first as usize % common::ALL_FMUS.len()];
     let ops = common::decode_ops(rest);
     if let Err(e) = common::run_ops(fmu, &ops) {
         panic!("{fmu}: {e}");

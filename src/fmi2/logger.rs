@@ -9,8 +9,12 @@
 //! - `logCalls` (a trace of every FMI call with its arguments) is on only when `loggingOn` is true.
 //!
 //! The message is handed to the logger as its *format* string with no further arguments (masters such
-//! as fmpy pass it to `vsnprintf`), so every `%` in it is escaped as `%%`. The instance name and the
-//! category are plain strings, passed as they are. Interior NUL bytes are replaced in all three.
+//! as fmpy pass it to `vsnprintf`), so every `%` in it is escaped as `%%`. A message may also reference
+//! variables as `#<type><vr>#` (FMI 2.0 section 2.1.5, e.g. `#r100#`; FMI 3.0's `logMessage` the same
+//! with `#<vr>#`), which a master may replace by the variable's name, so a literal `#` is written `##`;
+//! none of our messages references a variable that way (they name variables in full), so every `#` is
+//! escaped. The instance name and the category are plain strings, passed as they are. Interior NUL bytes
+//! are replaced in all three.
 
 use std::ffi::{CStr, CString};
 
@@ -128,9 +132,10 @@ pub fn c_text(text: &str) -> CString {
     CString::new(text.replace('\0', "\\0")).unwrap_or_default()
 }
 
-/// Makes `message` safe to pass as a printf format string with no arguments.
+/// Makes `message` safe to pass as a printf format string with no arguments (`%` → `%%`) and keeps
+/// its `#` literal (`#` → `##`, FMI 2.0 section 2.1.5: `#…#` references a variable).
 pub fn escape_message(message: &str) -> CString {
-    c_text(&message.replace('%', "%%"))
+    c_text(&message.replace('%', "%%").replace('#', "##"))
 }
 
 /// The master's logger callback plus this instance's identity and category switches.
@@ -227,8 +232,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn percent_is_escaped_and_nul_replaced() {
+    fn percent_and_hash_are_escaped_and_nul_replaced() {
         assert_eq!(escape_message("100% %s\0x").to_str().ok(), Some("100%% %%s\\0x"));
+        // `#r100#` would be a variable reference, `##` a literal `#`.
+        assert_eq!(
+            escape_message("csv_file /tmp/#r100#.csv: ## %#").to_str().ok(),
+            Some("csv_file /tmp/##r100##.csv: #### %%##")
+        );
         // The instance name is not a format string: passed as it is.
         let l = Logger::new(None, std::ptr::null_mut(), "%s%s%n", false);
         assert_eq!(l.instance_name.to_str().ok(), Some("%s%s%n"));

@@ -3,10 +3,18 @@
 //! prefiltered step. No inputs; its outputs are exactly the controller's command inputs, so a master
 //! wires them by name. Defaults: the paper's Section IV-A command. The outputs at a communication
 //! point t are the command at t (the runtime hands the model its time); a step has nothing to do.
+//!
+//! Domain: every parameter has a physical range, declared as min/max (inclusive; ωn > 0 is said in
+//! its description): |offset|, |amplitude|, |step height|, |phase| ≤ 1e3 rad, |ω| ≤ 1e4 rad/s,
+//! 0 < ωn ≤ 1e4 rad/s, |step time| ≤ 1e9 s. Inside them, and with the model's derived checks at
+//! initialisation ([`CommandAxis::validate`]: ω·t, ωn·τ, H·ωn², the sums of the parts), the
+//! outputs stay finite over the time domain |t| ≤ 1e9 s ([`crate::model::external::TIME_DOMAIN`]).
 
 use serde::{Deserialize, Serialize};
 
-use super::table::{identity, variables, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
+use super::table::{
+    identity, variables, ANGLE_RANGE, FREQUENCY_RANGE, POSITIVE_FREQUENCY_RANGE, RAD, RAD_S, RAD_S2, S, TIME_RANGE,
+};
 use crate::fmi2::contract::{CoSimModel, Environment, ModelError, Restored, Warnings};
 use crate::model::command_generator::{CommandAxis, PrefilteredStep};
 use crate::model::defaults;
@@ -65,37 +73,41 @@ static VARIABLES: [Variable<AttitudeReference>; 30] = [
     output(["phi_ref_ddot", "theta_ref_ddot", "psi_ref_ddot"], 6, RAD_S2,
         ["d2(phi_ref)/dt2, closed form", "d2(theta_ref)/dt2, closed form", "d2(psi_ref)/dt2, closed form"], x_ddot),
     parameter(["phi_ref_offset", "theta_ref_offset", "psi_ref_offset"], 100, defaults::COMMAND_OFFSET, RAD,
-        [UNBOUNDED; 3],
-        ["Constant part of phi_ref (paper: 0)", "Constant part of theta_ref (paper: 0)",
-         "Constant part of psi_ref (paper: 40 deg)"],
+        [ANGLE_RANGE; 3],
+        ["Constant part of phi_ref (paper: 0; |.| <= 1e3 rad)", "Constant part of theta_ref (paper: 0; |.| <= 1e3 rad)",
+         "Constant part of psi_ref (paper: 40 deg; |.| <= 1e3 rad)"],
         sinusoid.offset),
     parameter(["phi_ref_amplitude", "theta_ref_amplitude", "psi_ref_amplitude"], 103, defaults::COMMAND_AMPLITUDE, RAD,
-        [UNBOUNDED; 3],
-        ["Amplitude of the sinusoid amplitude*sin(omega*t + phase) in phi_ref (paper: 10 deg)",
-         "Amplitude of the sinusoid in theta_ref (paper: 10 deg)", "Amplitude of the sinusoid in psi_ref (paper: 0)"],
+        [ANGLE_RANGE; 3],
+        ["Amplitude of the sinusoid amplitude*sin(omega*t + phase) in phi_ref (paper: 10 deg; |.| <= 1e3 rad)",
+         "Amplitude of the sinusoid in theta_ref (paper: 10 deg; |.| <= 1e3 rad)",
+         "Amplitude of the sinusoid in psi_ref (paper: 0; |.| <= 1e3 rad)"],
         sinusoid.amplitude),
     parameter(["phi_ref_omega", "theta_ref_omega", "psi_ref_omega"], 106, defaults::COMMAND_OMEGA, RAD_S,
-        [UNBOUNDED; 3],
-        ["Angular frequency of the sinusoid in phi_ref (paper: 0.3)", "Angular frequency of the sinusoid in theta_ref (paper: 0.3)",
-         "Angular frequency of the sinusoid in psi_ref"],
+        [FREQUENCY_RANGE; 3],
+        ["Angular frequency of the sinusoid in phi_ref (paper: 0.3; |.| <= 1e4 rad/s: omega*t resolved over |t| <= 1e9 s)",
+         "Angular frequency of the sinusoid in theta_ref (paper: 0.3; |.| <= 1e4 rad/s)",
+         "Angular frequency of the sinusoid in psi_ref (|.| <= 1e4 rad/s)"],
         sinusoid.omega),
     parameter(["phi_ref_phase", "theta_ref_phase", "psi_ref_phase"], 109, defaults::COMMAND_PHASE, RAD,
-        [UNBOUNDED; 3],
-        ["Phase of the sinusoid in phi_ref", "Phase of the sinusoid in theta_ref (paper: pi/2, a cosine)",
-         "Phase of the sinusoid in psi_ref"],
+        [ANGLE_RANGE; 3],
+        ["Phase of the sinusoid in phi_ref (|.| <= 1e3 rad)", "Phase of the sinusoid in theta_ref (paper: pi/2, a cosine; |.| <= 1e3 rad)",
+         "Phase of the sinusoid in psi_ref (|.| <= 1e3 rad)"],
         sinusoid.phase),
-    parameter(["phi_ref_step_time", "theta_ref_step_time", "psi_ref_step_time"], 112, NO_STEP, S, [UNBOUNDED; 3],
-        ["Time of the step in phi_ref", "Time of the step in theta_ref", "Time of the step in psi_ref"],
+    parameter(["phi_ref_step_time", "theta_ref_step_time", "psi_ref_step_time"], 112, NO_STEP, S, [TIME_RANGE; 3],
+        ["Time of the step in phi_ref (|.| <= 1e9 s, the time domain)", "Time of the step in theta_ref (|.| <= 1e9 s)",
+         "Time of the step in psi_ref (|.| <= 1e9 s)"],
         step_time),
-    parameter(["phi_ref_step_height", "theta_ref_step_height", "psi_ref_step_height"], 115, NO_STEP, RAD, [UNBOUNDED; 3],
-        ["Height H of the step in phi_ref (0: none), shaped H*(1 - (1 + wn*tau)*exp(-wn*tau)), tau = t - step_time >= 0",
-         "Height H of the step in theta_ref (0: none), shaped like phi_ref's",
-         "Height H of the step in psi_ref (0: none), shaped like phi_ref's"],
+    parameter(["phi_ref_step_height", "theta_ref_step_height", "psi_ref_step_height"], 115, NO_STEP, RAD, [ANGLE_RANGE; 3],
+        ["Height H of the step in phi_ref (0: none; |.| <= 1e3 rad), shaped H*(1 - (1 + wn*tau)*exp(-wn*tau)), tau = t - step_time >= 0",
+         "Height H of the step in theta_ref (0: none; |.| <= 1e3 rad), shaped like phi_ref's",
+         "Height H of the step in psi_ref (0: none; |.| <= 1e3 rad), shaped like phi_ref's"],
         step_height),
     parameter(["phi_ref_step_omega_n", "theta_ref_step_omega_n", "psi_ref_step_omega_n"], 118, [STEP_OMEGA_N; 3], RAD_S,
-        [POSITIVE; 3],
-        ["Natural frequency wn > 0 of the critically damped prefilter of the step in phi_ref",
-         "Natural frequency wn > 0 of the step prefilter in theta_ref", "Natural frequency wn > 0 of the step prefilter in psi_ref"],
+        [POSITIVE_FREQUENCY_RANGE; 3],
+        ["Natural frequency wn (> 0, <= 1e4 rad/s) of the critically damped prefilter of the step in phi_ref",
+         "Natural frequency wn (> 0, <= 1e4 rad/s) of the step prefilter in theta_ref",
+         "Natural frequency wn (> 0, <= 1e4 rad/s) of the step prefilter in psi_ref"],
         step_omega_n),
 ];
 }
@@ -104,7 +116,7 @@ impl CoSimModel for AttitudeReference {
     identity!(
         "AttitudeReference",
         "{6f1d3a2e-9c4b-4e7a-8d15-2b7c0e9a4f31}",
-        "Attitude command phi_ref, theta_ref, psi_ref (a sinusoid plus a prefiltered step per axis) with closed-form first and second derivatives",
+        "Attitude command phi_ref, theta_ref, psi_ref (a sinusoid plus a prefiltered step per axis) with closed-form first and second derivatives; finite outputs over the time domain |t| <= 1e9 s",
         direct_feedthrough: false,
         table: VARIABLES
     );

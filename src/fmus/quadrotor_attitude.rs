@@ -13,6 +13,7 @@ use super::table::{identity, variables, KGM2, NM, POSITIVE, RAD, RAD_S, S, UNBOU
 use crate::fmi2::contract::{CoSimModel, Environment, ModelError, Restored, Warnings};
 use crate::model::defaults;
 use crate::model::kinematics::THETA_LIMIT;
+use crate::model::params::ParamError;
 use crate::model::plant::{AttitudePlant, AttitudeState, PlantError, MIN_SUBSTEP};
 
 /// Parameters, inputs and the plant state of the `QuadrotorAttitude` FMU.
@@ -120,6 +121,13 @@ impl CoSimModel for QuadrotorAttitude {
     fn exit_initialization(&mut self, _env: &Environment) -> Result<Warnings, ModelError> {
         let plant =
             AttitudePlant::new(self.inertia_matrix(), self.initial_state(), self.h_max).map_err(|e| match e {
+                PlantError::Param(ParamError::InertiaNotPositiveDefinite { .. }) => {
+                    let ([xx, yy, zz], [xy, xz, yz]) = (self.inertia, self.products);
+                    ModelError::Error(format!(
+                        "invalid parameter: the inertia tensor of I_xx = {xx}, I_yy = {yy}, I_zz = {zz}, I_xy = {xy}, \
+                         I_xz = {xz}, I_yz = {yz} is not positive definite"
+                    ))
+                }
                 PlantError::Param(p) => ModelError::Error(format!("invalid parameter: {p}")),
                 other => ModelError::Error(format!("invalid initial state: {other}")),
             })?;

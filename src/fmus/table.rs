@@ -6,6 +6,7 @@
 use nalgebra::Vector3;
 
 use crate::fmi2::contract::{Access, Causality, Elements, Initial, Place, Start, Unit, Variability, Variable};
+use crate::model::external;
 
 // SAFETY: `Vector3<f64>` is a `#[repr(C)]` `Matrix` whose first field, `data`, is a
 // `#[repr(transparent)]` `ArrayStorage([[f64; 3]; 1])` (the other field is a zero-sized marker):
@@ -94,6 +95,30 @@ pub const S: Option<Unit> = unit("s", &[("s", 1)], None);
 pub const UNBOUNDED: (Option<f64>, Option<f64>) = (None, None);
 /// Positive: min = 0 (a declared and enforced range).
 pub const POSITIVE: (Option<f64>, Option<f64>) = (Some(0.0), None);
+
+// The physical ranges of the external models' parameters: generous, but no value outside them
+// describes a quadrotor's command or wind, and inside them the outputs stay finite over the time
+// domain |t| ≤ 1e9 s ([`crate::model::external::TIME_DOMAIN`]). FMI's min/max are inclusive: a
+// bound that excludes 0 is said in the variable's description and checked by the model.
+
+/// A torque part (offset, amplitude, gust peak) [N·m]: |·| ≤ 1e3 N·m, far beyond any quadrotor's
+/// (the paper's torques are a few N·m).
+pub const TORQUE_RANGE: (Option<f64>, Option<f64>) = (Some(-1e3), Some(1e3));
+/// A standard deviation of torque [N·m]: 0 to 1e3 N·m.
+pub const TORQUE_STD_RANGE: (Option<f64>, Option<f64>) = (Some(0.0), Some(1e3));
+/// An attitude command part (offset, amplitude, step height) or a phase [rad]: |·| ≤ 1e3 rad (159
+/// turns).
+pub const ANGLE_RANGE: (Option<f64>, Option<f64>) = (Some(-1e3), Some(1e3));
+/// An angular frequency [rad/s]: |ω| ≤ 1e4 rad/s, so that ω·t stays within the 1e13 rad at which
+/// sin resolves its argument over |t| ≤ 1e9 s ([`crate::model::external::MAX_SINE_ARGUMENT`]).
+pub const FREQUENCY_RANGE: (Option<f64>, Option<f64>) = (Some(-MAX_FREQUENCY), Some(MAX_FREQUENCY));
+const MAX_FREQUENCY: f64 = external::MAX_SINE_ARGUMENT / external::TIME_DOMAIN;
+/// A natural frequency ωn > 0 [rad/s]: 0 (excluded) to 1e4 rad/s.
+pub const POSITIVE_FREQUENCY_RANGE: (Option<f64>, Option<f64>) = (Some(0.0), Some(MAX_FREQUENCY));
+/// An instant [s]: the time domain |t| ≤ 1e9 s.
+pub const TIME_RANGE: (Option<f64>, Option<f64>) = (Some(-external::TIME_DOMAIN), Some(external::TIME_DOMAIN));
+/// A duration or time constant > 0 [s]: 0 (excluded) to 1e9 s.
+pub const DURATION_RANGE: (Option<f64>, Option<f64>) = (Some(0.0), Some(external::TIME_DOMAIN));
 
 /// An adapter's variable table, written once per variable group.
 ///

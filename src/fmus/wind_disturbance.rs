@@ -6,7 +6,15 @@
 //!   ([`crate::model::turbulence`]; exact for any communication step),
 //! - a CSV table `time,D_x,D_y,D_z` played with linear interpolation and held beyond its ends
 //!   ([`crate::model::time_table`]), read at initialisation from `csv_file` (absolute, or relative
-//!   to the FMU's resources folder; at most [`MAX_CSV_BYTES`] and 20 000 rows).
+//!   to the FMU's resources folder; a regular file of at most [`MAX_CSV_BYTES`] and 20 000 rows,
+//!   read as [`read_regular_file`] describes: never a FIFO or a device, never more than the cap).
+//!
+//! Domain: every parameter has a physical range, declared as min/max (inclusive; a bound that
+//! excludes 0 is said in the description): |torque parts| ≤ 1e3 N·m, σ ≤ 1e3 N·m, |ω| ≤ 1e4 rad/s,
+//! |phase| ≤ 1e3 rad, |gust_start| ≤ 1e9 s, 0 < gust_duration, turbulence_tau ≤ 1e9 s. Inside them,
+//! and with the model's derived checks at initialisation ([`Wind::validate`], [`GaussMarkov::new`],
+//! the sum of the parts with the table), the outputs stay finite over the time domain |t| ≤ 1e9 s
+//! ([`crate::model::external::TIME_DOMAIN`]).
 //!
 //! No inputs; the outputs `D_x`, `D_y`, `D_z` are exactly the plant's disturbance inputs. The outputs
 //! at a communication point t are D(t) (the runtime hands the model its time); `fmi2DoStep(t, h)`
@@ -15,13 +23,16 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::table::{identity, row, variables, NM, PARAMETER, POSITIVE, RAD, RAD_S, S, UNBOUNDED};
+use super::table::{
+    identity, row, variables, ANGLE_RANGE, DURATION_RANGE, FREQUENCY_RANGE, NM, PARAMETER, RAD, RAD_S, S, TIME_RANGE,
+    TORQUE_RANGE, TORQUE_STD_RANGE,
+};
 use crate::fmi2::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Text, Warnings};
 use crate::model::defaults;
 use crate::model::reference::Sinusoids;
 use crate::model::time_table::TimeTable;
 use crate::model::turbulence::GaussMarkov;
-use crate::model::wind::{Gust, Wind, WindAxis};
+use crate::model::wind::{check_sum_of_parts, Gust, Part, Wind, WindAxis};
 
 /// The largest CSV file `csv_file` may name [bytes] (bounds the work of initialisation).
 pub const MAX_CSV_BYTES: u64 = 4 << 20;
@@ -80,58 +91,117 @@ impl WindDisturbance {
             return Ok(None);
         }
         let path = env.resolve(&self.csv_file);
-        let shown = path.display();
-        let size = std::fs::metadata(&path)
-            .map_err(|e| format!("csv_file {:?}: cannot read {shown}: {e}", self.csv_file))?
-            .len();
-        if size > MAX_CSV_BYTES {
-            return Err(format!(
-                "csv_file {shown}: {size} bytes, more than the {MAX_CSV_BYTES} allowed"
-            ));
-        }
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("csv_file {shown}: {e}"))?;
+        let rejected = |why: String| format!("'csv_file' = {:?} rejected: {}: {why}", self.csv_file, path.display());
+        let bytes = read_regular_file(&path, MAX_CSV_BYTES).map_err(rejected)?;
+        let text = String::from_utf8(bytes).map_err(|e| rejected(format!("not UTF-8 text ({e})")))?;
         TimeTable::parse(&text, ["D_x", "D_y", "D_z"])
             .map(Some)
-            .map_err(|e| format!("csv_file {shown}: {e}"))
+            .map_err(|e| rejected(e.to_string()))
     }
+
+    /// The sum of the parts of D with the played table `table`: finite on every axis.
+    fn check_sum_of_parts(&self, table: Option<&TimeTable>) -> Result<(), String> {
+        let axis_names = |what: &str| ["D_x", "D_y", "D_z"].map(|a| format!("{a}_{what}"));
+        let wind = self.wind();
+        let mut parts = vec![
+            Part {
+                names: axis_names("offset"),
+                values: self.sinusoid.offset,
+                bound: wind.bound(),
+            },
+            Part {
+                names: axis_names("turbulence_std"),
+                values: self.turbulence_std,
+                bound: GaussMarkov::bound(self.turbulence_std),
+            },
+        ];
+        if let Some(table) = table {
+            let max = table.max_abs();
+            parts.push(Part {
+                names: std::array::from_fn(|_| "csv_file".to_owned()),
+                values: max,
+                bound: max,
+            });
+        }
+        check_sum_of_parts(&parts).map_err(|e| e.to_string())
+    }
+}
+
+/// The contents of the regular file at `path`, at most `cap` bytes, read so that no path can block
+/// or exhaust the caller: the file is opened once, without blocking (on Unix `O_NONBLOCK`: opening a
+/// FIFO with no writer would block otherwise); what was opened must be a regular file by the opened
+/// handle's own metadata (so a symlink swapped after a check cannot slip through: there is no
+/// check before the open; FIFOs, sockets, `/dev/zero`, `/dev/stdin` and Windows devices such as `CON`
+/// are refused), and at most `cap` + 1 bytes are read (a file that grows past the cap while it is
+/// read is refused, not read to its end).
+pub fn read_regular_file(path: &std::path::Path, cap: u64) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = options.open(path).map_err(|e| format!("cannot open it ({e})"))?;
+    let meta = file.metadata().map_err(|e| format!("cannot read its metadata ({e})"))?;
+    if !meta.is_file() {
+        return Err("not a regular file (a FIFO, socket, device or directory is never read)".into());
+    }
+    if meta.len() > cap {
+        return Err(format!("{} bytes, more than the {cap} allowed", meta.len()));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(cap + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read it ({e})"))?;
+    if bytes.len() as u64 > cap {
+        return Err(format!("more than the {cap} bytes allowed"));
+    }
+    Ok(bytes)
 }
 
 variables! {
 static VARIABLES: [Variable<WindDisturbance>; 26] = [
     output(["D_x", "D_y", "D_z"], 0, NM,
         ["Disturbance torque about body x", "Disturbance torque about body y", "Disturbance torque about body z"], d),
-    parameter(["D_x_offset", "D_y_offset", "D_z_offset"], 100, defaults::DISTURBANCE_OFFSET, NM, [UNBOUNDED; 3],
-        ["Constant part of D_x (paper: 1)", "Constant part of D_y (paper: 1)", "Constant part of D_z (paper: 1)"],
+    parameter(["D_x_offset", "D_y_offset", "D_z_offset"], 100, defaults::DISTURBANCE_OFFSET, NM, [TORQUE_RANGE; 3],
+        ["Constant part of D_x (paper: 1; |.| <= 1e3 N.m)", "Constant part of D_y (paper: 1; |.| <= 1e3 N.m)",
+         "Constant part of D_z (paper: 1; |.| <= 1e3 N.m)"],
         sinusoid.offset),
     parameter(["D_x_amplitude", "D_y_amplitude", "D_z_amplitude"], 103, defaults::DISTURBANCE_AMPLITUDE, NM,
-        [UNBOUNDED; 3],
-        ["Amplitude of the sinusoid amplitude*sin(omega*t + phase) in D_x (paper: 0.5)",
-         "Amplitude of the sinusoid in D_y (paper: 0.4)", "Amplitude of the sinusoid in D_z (paper: 1)"],
+        [TORQUE_RANGE; 3],
+        ["Amplitude of the sinusoid amplitude*sin(omega*t + phase) in D_x (paper: 0.5; |.| <= 1e3 N.m)",
+         "Amplitude of the sinusoid in D_y (paper: 0.4; |.| <= 1e3 N.m)",
+         "Amplitude of the sinusoid in D_z (paper: 1; |.| <= 1e3 N.m)"],
         sinusoid.amplitude),
-    parameter(["D_x_omega", "D_y_omega", "D_z_omega"], 106, defaults::DISTURBANCE_OMEGA, RAD_S, [UNBOUNDED; 3],
-        ["Angular frequency of the sinusoid in D_x (paper: 2)", "Angular frequency of the sinusoid in D_y (paper: 1)",
-         "Angular frequency of the sinusoid in D_z (paper: 1.6)"],
+    parameter(["D_x_omega", "D_y_omega", "D_z_omega"], 106, defaults::DISTURBANCE_OMEGA, RAD_S, [FREQUENCY_RANGE; 3],
+        ["Angular frequency of the sinusoid in D_x (paper: 2; |.| <= 1e4 rad/s: omega*t resolved over |t| <= 1e9 s)",
+         "Angular frequency of the sinusoid in D_y (paper: 1; |.| <= 1e4 rad/s)",
+         "Angular frequency of the sinusoid in D_z (paper: 1.6; |.| <= 1e4 rad/s)"],
         sinusoid.omega),
-    parameter(["D_x_phase", "D_y_phase", "D_z_phase"], 109, defaults::DISTURBANCE_PHASE, RAD, [UNBOUNDED; 3],
-        ["Phase of the sinusoid in D_x (paper: pi/2, a cosine)", "Phase of the sinusoid in D_y (paper: 0)",
-         "Phase of the sinusoid in D_z (paper: pi/2, a cosine)"],
+    parameter(["D_x_phase", "D_y_phase", "D_z_phase"], 109, defaults::DISTURBANCE_PHASE, RAD, [ANGLE_RANGE; 3],
+        ["Phase of the sinusoid in D_x (paper: pi/2, a cosine; |.| <= 1e3 rad)",
+         "Phase of the sinusoid in D_y (paper: 0; |.| <= 1e3 rad)",
+         "Phase of the sinusoid in D_z (paper: pi/2, a cosine; |.| <= 1e3 rad)"],
         sinusoid.phase),
-    parameter(["D_x_gust", "D_y_gust", "D_z_gust"], 112, [0.0; 3], NM, [UNBOUNDED; 3],
-        ["Peak of the (1 - cos) gust in D_x: peak*(1 - cos(2*pi*(t - gust_start)/gust_duration))/2 during the gust",
-         "Peak of the (1 - cos) gust in D_y", "Peak of the (1 - cos) gust in D_z"],
+    parameter(["D_x_gust", "D_y_gust", "D_z_gust"], 112, [0.0; 3], NM, [TORQUE_RANGE; 3],
+        ["Peak of the (1 - cos) gust in D_x: peak*(1 - cos(2*pi*(t - gust_start)/gust_duration))/2 during the gust (|.| <= 1e3 N.m)",
+         "Peak of the (1 - cos) gust in D_y (|.| <= 1e3 N.m)", "Peak of the (1 - cos) gust in D_z (|.| <= 1e3 N.m)"],
         gust),
-    parameter("gust_start", 115, 0.0, S, UNBOUNDED, "Start time of the gust", gust_start),
-    parameter("gust_duration", 116, 1.0, S, POSITIVE, "Duration of the gust (> 0)", gust_duration),
-    parameter(["D_x_turbulence_std", "D_y_turbulence_std", "D_z_turbulence_std"], 117, [0.0; 3], NM, [POSITIVE; 3],
-        ["Standard deviation of the Gauss-Markov turbulence in D_x (0: none)",
-         "Standard deviation of the Gauss-Markov turbulence in D_y (0: none)",
-         "Standard deviation of the Gauss-Markov turbulence in D_z (0: none)"],
+    parameter("gust_start", 115, 0.0, S, TIME_RANGE, "Start time of the gust (|.| <= 1e9 s, the time domain)", gust_start),
+    parameter("gust_duration", 116, 1.0, S, DURATION_RANGE, "Duration of the gust (> 0, <= 1e9 s)", gust_duration),
+    parameter(["D_x_turbulence_std", "D_y_turbulence_std", "D_z_turbulence_std"], 117, [0.0; 3], NM,
+        [TORQUE_STD_RANGE; 3],
+        ["Standard deviation of the Gauss-Markov turbulence in D_x (0: none; <= 1e3 N.m)",
+         "Standard deviation of the Gauss-Markov turbulence in D_y (0: none; <= 1e3 N.m)",
+         "Standard deviation of the Gauss-Markov turbulence in D_z (0: none; <= 1e3 N.m)"],
         turbulence_std),
-    parameter("turbulence_tau", 120, TURBULENCE_TAU, S, POSITIVE,
-        "Correlation time of the turbulence (> 0): autocorrelation std^2*exp(-|lag|/turbulence_tau)", turbulence_tau),
+    parameter("turbulence_tau", 120, TURBULENCE_TAU, S, DURATION_RANGE,
+        "Correlation time of the turbulence (> 0, <= 1e9 s): autocorrelation std^2*exp(-|lag|/turbulence_tau)", turbulence_tau),
     integer("seed", 121, 1, "Seed of the turbulence generator (xorshift64* + Box-Muller): the same seed gives the same torques", seed),
     row("csv_file", 122,
-        "CSV file time,D_x,D_y,D_z added to D (linear interpolation, held beyond the ends), absolute or relative to the FMU's resources folder; empty = none",
+        "CSV file time,D_x,D_y,D_z added to D (linear interpolation, held beyond the ends), absolute or relative to the FMU's resources folder; a regular file of at most 4 MiB and 20000 rows, every slope finite; empty = none",
         PARAMETER, Some(Start::String("")), None,
         Access::String(Text { get: |m| &m.csv_file, set: Some(|m, v| m.csv_file = v.to_owned()) })),
 ];
@@ -141,7 +211,7 @@ impl CoSimModel for WindDisturbance {
     identity!(
         "WindDisturbance",
         "{b3c1e8f0-4d2a-4a6b-9e37-5f0c2d8a1b94}",
-        "Disturbance torque on the body axes: sinusoids, a (1 - cos) gust, Gauss-Markov turbulence and CSV playback",
+        "Disturbance torque on the body axes: sinusoids, a (1 - cos) gust, Gauss-Markov turbulence and CSV playback; finite outputs over the time domain |t| <= 1e9 s",
         direct_feedthrough: false,
         table: VARIABLES
     );
@@ -149,8 +219,10 @@ impl CoSimModel for WindDisturbance {
     fn exit_initialization(&mut self, env: &Environment) -> Result<Warnings, ModelError> {
         let invalid = |e: String| ModelError::Error(format!("invalid parameter: {e}"));
         self.wind().validate().map_err(|e| invalid(e.to_string()))?;
-        self.turbulence = self.fresh_turbulence().map_err(invalid)?;
-        self.table = self.load_table(env).map_err(invalid)?;
+        let turbulence = self.fresh_turbulence().map_err(invalid)?;
+        let table = self.load_table(env).map_err(invalid)?;
+        self.check_sum_of_parts(table.as_ref()).map_err(invalid)?;
+        (self.turbulence, self.table) = (turbulence, table);
         Ok(Vec::new())
     }
 
@@ -188,8 +260,9 @@ impl CoSimModel for WindDisturbance {
     }
 
     /// Past initialisation the parameters are valid (they were checked then and are fixed), the
-    /// turbulence exists exactly when a σ is non-zero and the table when `csv_file` is set; restored
-    /// turbulence and tables must be what their parameters and the table format allow.
+    /// turbulence exists exactly when a σ is non-zero and the table exactly when `csv_file` is set;
+    /// restored turbulence and tables must be what their parameters and the table format allow, and
+    /// the parts must sum to a finite D.
     fn validate_state(&self, restored: Restored) -> Result<(), String> {
         if restored.initialized {
             self.wind().validate().map_err(|e| e.to_string())?;
@@ -204,11 +277,111 @@ impl CoSimModel for WindDisturbance {
             None => {}
         }
         match &self.table {
-            Some(table) => table.check().map_err(|e| format!("CSV table: {e}")),
-            None if restored.initialized && !self.csv_file.is_empty() => {
-                Err("CSV table: missing although csv_file is set".into())
+            Some(_) if restored.initialized && self.csv_file.is_empty() => {
+                return Err("CSV table: present although csv_file is empty".into())
             }
-            None => Ok(()),
+            Some(table) => table.check().map_err(|e| format!("CSV table: {e}"))?,
+            None if restored.initialized && !self.csv_file.is_empty() => {
+                return Err("CSV table: missing although csv_file is set".into())
+            }
+            None => {}
         }
+        if restored.initialized {
+            self.check_sum_of_parts(self.table.as_ref())?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp_csv(name: &str, text: &str) -> std::path::PathBuf {
+        let path = std::env::temp_dir().join(format!("wind-{}-{name}.csv", std::process::id()));
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    fn initialised_with_table(name: &str) -> WindDisturbance {
+        let path = temp_csv(name, "time,D_x,D_y,D_z\n0,1,2,3\n1,2,3,4\n");
+        let mut wind = WindDisturbance {
+            gust_duration: 1.0,
+            turbulence_tau: TURBULENCE_TAU,
+            csv_file: path.to_string_lossy().into_owned(),
+            ..Default::default()
+        };
+        wind.exit_initialization(&Environment::default()).unwrap();
+        std::fs::remove_file(path).unwrap();
+        wind
+    }
+
+    const INITIALISED: Restored = Restored {
+        initialized: true,
+        outputs_current: true,
+    };
+
+    #[test]
+    fn a_restored_table_without_its_csv_file_is_refused() {
+        let mut wind = initialised_with_table("crafted");
+        assert!(wind.table.is_some());
+        assert_eq!(wind.validate_state(INITIALISED), Ok(()));
+        wind.csv_file.clear();
+        assert_eq!(
+            wind.validate_state(INITIALISED),
+            Err("CSV table: present although csv_file is empty".into())
+        );
+        wind.table = None;
+        assert_eq!(wind.validate_state(INITIALISED), Ok(()));
+        // The opposite case, refused before too.
+        wind.csv_file = "later.csv".into();
+        assert_eq!(
+            wind.validate_state(INITIALISED),
+            Err("CSV table: missing although csv_file is set".into())
+        );
+    }
+
+    #[test]
+    fn only_regular_files_up_to_the_cap_are_read() {
+        let path = temp_csv("cap", "0123456789");
+        assert_eq!(read_regular_file(&path, 10), Ok(b"0123456789".to_vec()));
+        assert_eq!(
+            read_regular_file(&path, 9),
+            Err("10 bytes, more than the 9 allowed".into())
+        );
+        std::fs::remove_file(&path).unwrap();
+        assert!(read_regular_file(&path, 10)
+            .unwrap_err()
+            .starts_with("cannot open it ("));
+        assert_eq!(
+            read_regular_file(&std::env::temp_dir(), 10),
+            Err("not a regular file (a FIFO, socket, device or directory is never read)".into())
+        );
+    }
+
+    #[test]
+    fn a_table_with_an_overflowing_slope_is_refused_at_initialisation() {
+        let path = temp_csv("slope", "time,D_x,D_y,D_z\n0.5,1e308,0,0\n1.5,-1e308,0,0\n");
+        let mut wind = WindDisturbance {
+            gust_duration: 1.0,
+            turbulence_tau: TURBULENCE_TAU,
+            csv_file: path.to_string_lossy().into_owned(),
+            ..Default::default()
+        };
+        let e = wind
+            .exit_initialization(&Environment::default())
+            .unwrap_err()
+            .to_string();
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(
+            e,
+            format!(
+                "invalid parameter: 'csv_file' = {:?} rejected: {}: line 3: the slope of `D_x` from the previous row \
+                 overflows (not a finite number)",
+                wind.csv_file,
+                path.display()
+            )
+        );
+        assert!(wind.table.is_none(), "nothing of a failed initialisation is kept");
     }
 }

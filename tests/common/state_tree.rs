@@ -5,21 +5,27 @@
 //! grid sizes, substep lengths, phases) instead of stopping at the CRC, which random bit flips
 //! never get past.
 
+use super::subject;
 use ciborium::Value;
-use fmi_sys::fmi2::fmi2Byte;
 use quadrotor_fmu::fmi2::contract::CoSimModel;
 use quadrotor_fmu::fmi2::fmu_state::Snapshot;
 use quadrotor_fmu::fmi2::instance::RuntimeState;
-use quadrotor_fmu::fmus::{AttitudeReference, QuadrotorAttitude, UsdeSmcController, WindDisturbance};
 
-use super::{CONTROLLER, PLANT, REFERENCE, WIND};
-
-fn bytes(blob: &[fmi2Byte]) -> Vec<u8> {
-    blob.iter().map(|b| *b as u8).collect()
+/// How one FMU's serialized state is turned into a tree and back: the model type's own decoder
+/// and encoder (one [`Codec::of`] per FMU, in its [`super::Subject`] line).
+#[derive(Debug, Clone, Copy)]
+pub struct Codec {
+    pub to_tree: fn(&[u8]) -> Result<Value, String>,
+    pub from_tree: fn(&Value) -> Option<Vec<u8>>,
 }
 
-fn c_bytes(blob: Vec<u8>) -> Vec<fmi2Byte> {
-    blob.into_iter().map(|b| b as fmi2Byte).collect()
+impl Codec {
+    pub const fn of<M: CoSimModel>() -> Codec {
+        Codec {
+            to_tree: to_tree_of::<M>,
+            from_tree: from_tree_of::<M>,
+        }
+    }
 }
 
 fn to_tree_of<M: CoSimModel>(blob: &[u8]) -> Result<Value, String> {
@@ -33,29 +39,14 @@ fn from_tree_of<M: CoSimModel>(tree: &Value) -> Option<Vec<u8>> {
 }
 
 /// The tree `[runtime state, model]` of a blob serialized by FMU `fmu`.
-pub fn to_tree(fmu: &str, blob: &[fmi2Byte]) -> Value {
-    let b = bytes(blob);
-    match fmu {
-        PLANT => to_tree_of::<QuadrotorAttitude>(&b),
-        CONTROLLER => to_tree_of::<UsdeSmcController>(&b),
-        REFERENCE => to_tree_of::<AttitudeReference>(&b),
-        WIND => to_tree_of::<WindDisturbance>(&b),
-        other => Err(format!("unknown FMU {other}")),
-    }
-    .unwrap_or_else(|e| panic!("{fmu}: cannot decode its own FMU state: {e}"))
+pub fn to_tree(fmu: &str, blob: &[u8]) -> Value {
+    (subject(fmu).codec.to_tree)(blob).unwrap_or_else(|e| panic!("{fmu}: cannot decode its own FMU state: {e}"))
 }
 
 /// A blob with a valid header and checksum for `tree`, or `None` if the tree no longer fits the
 /// model's types (a mutation that changed a type, not a value).
-pub fn from_tree(fmu: &str, tree: &Value) -> Option<Vec<fmi2Byte>> {
-    match fmu {
-        PLANT => from_tree_of::<QuadrotorAttitude>(tree),
-        CONTROLLER => from_tree_of::<UsdeSmcController>(tree),
-        REFERENCE => from_tree_of::<AttitudeReference>(tree),
-        WIND => from_tree_of::<WindDisturbance>(tree),
-        _ => None,
-    }
-    .map(c_bytes)
+pub fn from_tree(fmu: &str, tree: &Value) -> Option<Vec<u8>> {
+    (subject(fmu).codec.from_tree)(tree)
 }
 
 /// The value at `path` (map keys or array indices as text), e.g. `["1", "plant", "max_substep"]`.

@@ -42,7 +42,10 @@ EXAMPLE = ROOT / "examples" / "closed_loop_fmpy.py"
 
 PLANT = "QuadrotorAttitude"
 CONTROLLER = "UsdeSmcController"
-FMU_NAMES = (PLANT, CONTROLLER)
+ATTITUDE_REFERENCE = "AttitudeReference"  # external model: the command x_d(t), feeds the controller
+WIND = "WindDisturbance"  # external model: the wind torque D(t), feeds the plant
+# Every FMU the build ships (dist/<name>.fmu); the per-FMU tests (test_binaries.py, test_validate.py) run on each.
+FMU_NAMES = (PLANT, CONTROLLER, ATTITUDE_REFERENCE, WIND)
 
 HOW_TO_BUILD = (
     "run the README test command `bash scripts/test.sh` (or at least `cargo build-fmu` and "

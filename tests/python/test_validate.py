@@ -1,4 +1,4 @@
-"""The two FMUs as an FMI tool sees them: fmpy's validator and the interface contract (design.md section 3)."""
+"""The four FMUs as an FMI tool sees them: fmpy's validator and the interface contract (design.md section 3)."""
 
 import math
 import re
@@ -9,7 +9,7 @@ from fmpy import read_model_description
 from fmpy.util import fmu_info
 from fmpy.validation import validate_fmu
 
-from conftest import CONTROLLER, FMU_NAMES, PLANT, ROOT
+from conftest import ATTITUDE_REFERENCE, CONTROLLER, FMU_NAMES, PLANT, ROOT, WIND
 
 DEG = math.pi / 180.0
 
@@ -60,7 +60,63 @@ CONTROLLER_VARS = {
     "gain_units": ("parameter", "Integer", None, None, 0),
 }
 
-EXPECTED = {PLANT: PLANT_VARS, CONTROLLER: CONTROLLER_VARS}
+AXES = ("phi", "theta", "psi")
+
+
+def _feeds(source, sink):
+    """The outputs of an external model: each has the causality, type, unit and display unit of the input
+    of the same name it feeds (read from the sink's XML); no start check (outputs are calculated)."""
+    inputs = {v.name: v for v in sink.modelVariables if v.causality == "input"}
+    outs = [v.name for v in source.modelVariables if v.causality == "output"]
+    assert outs and set(outs) <= set(inputs), f"outputs {sorted(set(outs) - set(inputs))} feed no input"
+    return {n: ("output", inputs[n].type, inputs[n].unit, inputs[n].displayUnit, None) for n in outs}
+
+
+def _reference_vars(source, ctrl):
+    """AttitudeReference (design.md section 3): per axis X, X_ref = offset + amplitude sin(omega t + phase) +
+    a step of height and omega_n at step_time. Angles have X_ref's unit and display unit, frequencies
+    X_ref_dot's, step_time is in s. Start values: whatever the XML says (reproducing the paper's command
+    is tested in test_external_models.py)."""
+    out = _feeds(source, ctrl)
+    for a in AXES:
+        angle, rate = out[f"{a}_ref"][2:4], out[f"{a}_ref_dot"][2:4]
+        for suffix, (unit, display) in [("offset", angle), ("amplitude", angle), ("phase", angle),
+                                        ("step_height", angle), ("omega", rate), ("step_omega_n", rate),
+                                        ("step_time", ("s", None))]:
+            out[f"{a}_ref_{suffix}"] = ("parameter", "Real", unit, display, None)
+    return out
+
+
+def _wind_vars(source, plant):
+    """WindDisturbance (design.md section 3): per axis A, D_A = offset + amplitude sin(omega t + phase) + a
+    (1 - cos) gust of peak gust + Gauss-Markov turbulence of std turbulence_std, all torques in D_A's unit;
+    shared gust_start, gust_duration, turbulence_tau [s], Integer seed and String csv_file (no unit)."""
+    out = _feeds(source, plant)
+    for a in "xyz":
+        torque = out[f"D_{a}"][2:4]
+        for suffix, (unit, display) in [("offset", torque), ("amplitude", torque), ("gust", torque),
+                                        ("turbulence_std", torque), ("omega", ("rad/s", "deg/s")),
+                                        ("phase", ("rad", "deg"))]:
+            out[f"D_{a}_{suffix}"] = ("parameter", "Real", unit, display, None)
+    for n in ("gust_start", "gust_duration", "turbulence_tau"):
+        out[n] = ("parameter", "Real", "s", None, None)
+    out["seed"] = ("parameter", "Integer", None, None, None)
+    out["csv_file"] = ("parameter", "String", None, None, None)
+    return out
+
+
+def expected_variables(fmu_paths, name):
+    """The contract variables of one FMU: name -> (causality, type, unit, displayUnit, start or None)."""
+    if name == PLANT:
+        return PLANT_VARS
+    if name == CONTROLLER:
+        return CONTROLLER_VARS
+    md = read_model_description(str(fmu_paths[name]))
+    if name == ATTITUDE_REFERENCE:
+        return _reference_vars(md, read_model_description(str(fmu_paths[CONTROLLER])))
+    if name == WIND:
+        return _wind_vars(md, read_model_description(str(fmu_paths[PLANT])))
+    raise AssertionError(f"no contract for {name}: add it to expected_variables")
 
 # SI base-unit exponents of the declared units.
 BASE_UNITS = {
@@ -104,7 +160,12 @@ def test_contract_variables(fmu_paths, name):
     md = read_model_description(str(fmu_paths[name]))
     vars_ = {v.name: v for v in md.modelVariables}
     problems = []
-    for vname, (causality, vtype, unit, display, start) in EXPECTED[name].items():
+    expected = expected_variables(fmu_paths, name)
+    if name in (ATTITUDE_REFERENCE, WIND):  # derived tables: the contract names every variable
+        extra = sorted(set(vars_) - set(expected))
+        if extra:
+            problems.append(f"variables outside the contract table: {extra}")
+    for vname, (causality, vtype, unit, display, start) in expected.items():
         v = vars_.get(vname)
         if v is None:
             problems.append(f"{vname}: missing")
@@ -158,6 +219,13 @@ def test_direct_feedthrough_declared_only_by_the_controller(fmu_paths):
     assert set(p_out) == {"phi", "theta", "psi", "p", "q", "r"}
     for n, u in p_out.items():
         assert u.dependencies == [], f"plant output {n} depends on {[d.name for d in u.dependencies]}"
+    for name in (ATTITUDE_REFERENCE, WIND):  # no inputs at all, so no output can depend on one
+        md = read_model_description(str(fmu_paths[name]), validate_model_structure=True)
+        assert not [v for v in md.modelVariables if v.causality == "input"], f"{name} has inputs"
+        outs = {u.variable.name: u for u in md.outputs}
+        assert outs and set(outs) == {v.name for v in md.modelVariables if v.causality == "output"}, name
+        for n, u in outs.items():
+            assert u.dependencies == [], f"{name} output {n} depends on {[d.name for d in u.dependencies]}"
     c_out = {u.variable.name: u for u in ctrl.outputs}
     assert {"M_x", "M_y", "M_z"} <= set(c_out)
     measured = {"phi", "theta", "psi", "p", "q", "r", "phi_ref", "psi_ref_ddot"}

@@ -7,10 +7,20 @@
 //! the step part being the response of ωn²/(s + ωn)² to a step of height H at t_step: it starts with
 //! zero value and rate, so the command stays twice differentiable except for a finite jump of ẍ at
 //! t_step.
+//!
+//! [`CommandAxis::validate`] accepts exactly the coefficients for which x, ẋ and ẍ stay finite over
+//! the time domain |t| ≤ [`super::TIME_DOMAIN`] as [`CommandAxis::eval`] computes them: every
+//! coefficient finite, ωn > 0, the sine's argument resolved ([`super::check_sinusoid`]), and with
+//! τ_max = 1e9 s + |t_step| the longest time since the step: ωn·τ_max finite (else
+//! (1 + ωn·τ)·e^(−ωn·τ) is ∞·0), |H|·ωn²·max(τ_max, 1 + ωn·τ_max) finite (the products H·ωn²·τ and
+//! H·ωn²·(1 − ωn·τ) are formed before the decay multiplies them),
+//! and the bounds of the sums of the parts finite: |offset| + |A| + |H| of x, |A|·|ω| + |H|·ωn of ẋ,
+//! |A|·ω² + |H|·ωn² of ẍ.
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::params::{self, ParamError};
+use super::{check_sinusoid, TIME_DOMAIN};
+use crate::model::params::{self, number, rejected, ParamError};
 use crate::model::reference::{paper_simulation_command, Signal};
 
 /// A step of height `height` at `time`, through the prefilter ωn²/(s + ωn)².
@@ -100,7 +110,8 @@ impl CommandAxis {
         (x + s, dx + ds, ddx + dds)
     }
 
-    /// Every coefficient finite, ωn > 0 (`axis` names the parameters, e.g. "phi_ref").
+    /// The coefficients for which the command stays finite over the time domain (see the module
+    /// documentation); `axis` names the parameters, e.g. "phi_ref".
     pub fn validate(&self, axis: &str) -> Result<(), ParamError> {
         for (what, x) in [
             ("offset", self.offset),
@@ -112,7 +123,61 @@ impl CommandAxis {
         ] {
             params::finite(&format!("{axis}_{what}"), x)?;
         }
-        params::positive(&format!("{axis}_step_omega_n"), self.step.omega_n)?;
+        let (wn_name, h_name) = (format!("{axis}_step_omega_n"), format!("{axis}_step_height"));
+        let wn = params::positive(&wn_name, self.step.omega_n)?;
+        check_sinusoid(axis, self.omega, self.phase)?;
+        let (a, w, h) = (self.amplitude.abs(), self.omega.abs(), self.step.height.abs());
+        // Per bound: its name, its parts as (parameter named if the part is the largest, value, part).
+        let (offset, amp, omega, height) = (
+            format!("{axis}_offset"),
+            format!("{axis}_amplitude"),
+            format!("{axis}_omega"),
+            h_name,
+        );
+        let tau_max = TIME_DOMAIN + self.step.time.abs();
+        let step = |part: f64| if h == 0.0 { 0.0 } else { part };
+        let bounds = [
+            ("omega_n*(t - step_time)", vec![(&wn_name, wn, step(wn * tau_max))]),
+            (
+                "|height|*omega_n^2*max(t - step_time, 1 + omega_n*(t - step_time))",
+                vec![(
+                    &height,
+                    self.step.height,
+                    step(h * wn * wn * tau_max.max(1.0 + wn * tau_max)),
+                )],
+            ),
+            (
+                "|offset| + |amplitude| + |height| (the value)",
+                vec![
+                    (&offset, self.offset, self.offset.abs()),
+                    (&amp, self.amplitude, a),
+                    (&height, self.step.height, h),
+                ],
+            ),
+            (
+                "|amplitude*omega| + |height|*omega_n (the rate)",
+                vec![(&omega, self.omega, a * w), (&wn_name, wn, step(h * wn))],
+            ),
+            (
+                "|amplitude|*omega^2 + |height|*omega_n^2 (the acceleration)",
+                vec![(&omega, self.omega, a * w * w), (&wn_name, wn, step(h * wn * wn))],
+            ),
+        ];
+        for (what, parts) in bounds {
+            let bound: f64 = parts.iter().map(|p| p.2).sum();
+            if !bound.is_finite() {
+                let (name, value, _) = parts.iter().max_by(|x, y| x.2.total_cmp(&y.2)).expect("parts");
+                return Err(rejected(
+                    name,
+                    *value,
+                    format!(
+                        "{what} reaches {} over |t| <= {} s, which overflows",
+                        number(bound),
+                        number(TIME_DOMAIN)
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 }
@@ -207,7 +272,7 @@ mod tests {
         assert!(axis.validate("phi_ref").is_ok());
         axis.step.omega_n = 0.0;
         let e = axis.validate("theta_ref").unwrap_err().to_string();
-        assert!(e.contains("theta_ref_step_omega_n = 0 must be > 0"), "{e}");
+        assert_eq!(e, "'theta_ref_step_omega_n' = 0 rejected: must be > 0");
         axis.step.omega_n = 1.0;
         axis.phase = f64::NAN;
         assert!(axis
@@ -215,5 +280,71 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("psi_ref_phase"));
+    }
+
+    /// The issue's values, accepted before and failing later: now refused, by name.
+    #[test]
+    fn commands_that_are_not_finite_over_the_time_domain_are_refused() {
+        let refused = |f: &dyn Fn(&mut CommandAxis)| {
+            let mut axis = paper_simulation()[0];
+            f(&mut axis);
+            axis.validate("phi_ref")
+                .map(|_| format!("accepted {axis:?}"))
+                .unwrap_or_else(|e| e.to_string())
+        };
+        // NaN on the first step: (1 + wn*tau)*exp(-wn*tau) is inf*0.
+        assert_eq!(
+            refused(&|a| {
+                a.step.height = 0.1;
+                a.step.omega_n = 1e308;
+            }),
+            "'phi_ref_step_omega_n' = 1e308 rejected: omega_n*(t - step_time) reaches inf over |t| <= 1000000000 s, \
+             which overflows"
+        );
+        // inf at t = 0.5 s: height*omega_n^2.
+        assert_eq!(
+            refused(&|a| {
+                a.step.height = 1e308;
+                a.step.time = 0.5;
+            }),
+            "'phi_ref_step_height' = 1e308 rejected: |height|*omega_n^2*max(t - step_time, 1 + omega_n*(t - step_time)) \
+             reaches inf over |t| <= 1000000000 s, which overflows"
+        );
+        // The sine's argument and the sine's acceleration.
+        assert!(refused(&|a| a.omega = 2e4).starts_with("'phi_ref_omega' = 20000 rejected: omega*t reaches"));
+        assert_eq!(
+            refused(&|a| {
+                a.amplitude = 1e301;
+                a.omega = 1e4;
+            }),
+            "'phi_ref_omega' = 10000 rejected: |amplitude|*omega^2 + |height|*omega_n^2 (the acceleration) reaches \
+             inf over |t| <= 1000000000 s, which overflows"
+        );
+        assert!(refused(&|a| {
+            a.offset = 1.5e308;
+            a.amplitude = -1e308;
+        })
+        .starts_with("'phi_ref_offset' = 1.5e308 rejected: |offset| + |amplitude| + |height| (the value) reaches inf"));
+        // Without a step, omega_n is never used: a huge one is harmless.
+        let mut axis = paper_simulation()[1];
+        axis.step.omega_n = 1e308;
+        assert!(axis.validate("theta_ref").is_ok());
+        // The FMU's extremes pass.
+        let axis = CommandAxis {
+            offset: -1e3,
+            amplitude: 1e3,
+            omega: -1e4,
+            phase: 1e3,
+            step: PrefilteredStep {
+                time: -1e9,
+                height: -1e3,
+                omega_n: 1e4,
+            },
+        };
+        assert!(axis.validate("psi_ref").is_ok());
+        for t in [-1e9, -1e9 + 1e-4, 0.0, 1.0, 1e9] {
+            let (x, dx, ddx) = axis.eval(t);
+            assert!(x.is_finite() && dx.is_finite() && ddx.is_finite(), "t = {t}");
+        }
     }
 }

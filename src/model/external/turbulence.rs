@@ -9,6 +9,11 @@
 //!
 //! Draws come from the seeded [`Gaussian`] (version-stable), one per axis with σ > 0 in the order
 //! x, y, z: at the start, then at every step. Same seed → the same torque sequence.
+//!
+//! Bound: |n| ≤ [`Gaussian::MAX_ABS_SAMPLE`] = R and a, √(1 − a²) ≤ 1, so each step adds at most σ·R
+//! to |x|: after k steps |x| ≤ (k + 1)·σ·R. [`GaussMarkov::new`] accepts σ only if that bound is
+//! finite for k = 2⁶⁴ steps (more than any run takes), σ ≤ about 1.1e288 N·m: the torque never
+//! overflows, whatever the step sizes.
 
 use serde::{Deserialize, Serialize};
 
@@ -31,13 +36,31 @@ impl GaussMarkov {
     /// A process with standard deviations `std` ≥ 0 and correlation time `tau` > 0, started from a
     /// stationary draw of the generator seeded with `seed`.
     pub fn new(std: [f64; 3], tau: f64, seed: u64) -> Result<Self, ParamError> {
-        for (name, s) in ["D_x", "D_y", "D_z"].iter().zip(std) {
-            params::non_negative(&format!("{name}_turbulence_std"), s)?;
+        for ((name, s), bound) in ["D_x", "D_y", "D_z"].iter().zip(std).zip(Self::bound(std)) {
+            let name = format!("{name}_turbulence_std");
+            params::non_negative(&name, s)?;
+            if !bound.is_finite() {
+                return Err(params::rejected(
+                    &name,
+                    s,
+                    format!(
+                        "the torque can reach std*{}*(2^64 + 1) (2^64 steps of at most std*{} each) = {} N.m, which overflows",
+                        Gaussian::MAX_ABS_SAMPLE,
+                        Gaussian::MAX_ABS_SAMPLE,
+                        params::number(bound)
+                    ),
+                ));
+            }
         }
         params::positive("turbulence_tau", tau)?;
         let mut gaussian = Gaussian::new(seed);
         let x = std.map(|s| if s > 0.0 { s * gaussian.sample() } else { 0.0 });
         Ok(Self { std, tau, x, gaussian })
+    }
+
+    /// Per axis the bound (2⁶⁴ + 1)·σ·R of |x| over 2⁶⁴ steps [N·m] (see the module documentation).
+    pub fn bound(std: [f64; 3]) -> [f64; 3] {
+        std.map(|s| s * Gaussian::MAX_ABS_SAMPLE * 18_446_744_073_709_551_617.0)
     }
 
     /// The torque now [N·m].
@@ -131,7 +154,16 @@ mod tests {
         assert_ne!(run(3), run(4));
         assert!(run(3).iter().all(|x| x[1] == 0.0), "sigma = 0: off, no draws");
         let e = GaussMarkov::new([0.1, -1.0, 0.0], 0.3, 1).unwrap_err().to_string();
-        assert!(e.contains("D_y_turbulence_std = -1 must be >= 0"), "{e}");
+        assert_eq!(e, "'D_y_turbulence_std' = -1 rejected: must be >= 0");
+        // The sigma: -inf at t = 0.6 s. The largest accepted one stays finite at its bound.
+        let e = GaussMarkov::new([1e308, 0.0, 0.0], 0.5, 1).unwrap_err().to_string();
+        assert!(
+            e.starts_with("'D_x_turbulence_std' = 1e308 rejected: the torque can reach std*8.66*(2^64 + 1)"),
+            "{e}"
+        );
+        assert!(e.ends_with("= inf N.m, which overflows"), "{e}");
+        assert!(GaussMarkov::new([0.0, 0.0, 1e288], 0.5, 1).is_ok());
+        assert!(GaussMarkov::new([0.0, 0.0, 2e288], 0.5, 1).is_err());
         assert!(GaussMarkov::new([0.1; 3], 0.0, 1).is_err());
         let g = GaussMarkov::new([0.1; 3], 0.3, 1).unwrap();
         assert!(g.check_restored([0.1; 3], 0.3).is_ok());

@@ -5,11 +5,18 @@
 //!
 //! the gust (start t_g, duration T_g) being shared by the axes, each with its own peak. The default
 //! is the paper's Section IV-A disturbance D = [1 + 0.5·cos 2t, 1 + 0.4·sin t, 1 + cos 1.6t] N·m.
+//!
+//! [`Wind::validate`] accepts exactly the coefficients for which D stays finite and meaningful over
+//! the time domain |t| ≤ [`super::TIME_DOMAIN`]: every coefficient finite, T_g > 0, |ω|·1e9 s and
+//! |phase| within [`super::MAX_SINE_ARGUMENT`] (the sine's argument stays resolved), 2π·T_g finite
+//! (the gust's argument), and per axis
+//! the bound |offset| + |amplitude| + |peak| of |D| finite (the sum of the parts cannot overflow).
 
 use serde::{Deserialize, Serialize};
 
+use super::check_sinusoid;
 use crate::model::disturbance;
-use crate::model::params::{self, ParamError};
+use crate::model::params::{self, number, rejected, ParamError};
 use crate::model::reference::Signal;
 
 /// One body axis of the disturbance torque [N·m].
@@ -105,7 +112,13 @@ impl Wind {
         })
     }
 
-    /// Every coefficient finite, the gust duration > 0 (names as the FMU's parameters).
+    /// Per axis the largest |D| the deterministic part reaches: |offset| + |amplitude| + |peak| [N·m].
+    pub fn bound(&self) -> [f64; 3] {
+        self.axes.map(|a| a.offset.abs() + a.amplitude.abs() + a.gust.abs())
+    }
+
+    /// The coefficients for which D(t) stays finite over the time domain (see the module
+    /// documentation), names as the FMU's parameters.
     pub fn validate(&self) -> Result<(), ParamError> {
         for (axis, a) in ["D_x", "D_y", "D_z"].iter().zip(&self.axes) {
             for (what, x) in [
@@ -117,11 +130,66 @@ impl Wind {
             ] {
                 params::finite(&format!("{axis}_{what}"), x)?;
             }
+            check_sinusoid(axis, a.omega, a.phase)?;
         }
         params::finite("gust_start", self.gust.start)?;
         params::positive("gust_duration", self.gust.duration)?;
+        if !(std::f64::consts::TAU * self.gust.duration).is_finite() {
+            return Err(rejected(
+                "gust_duration",
+                self.gust.duration,
+                "2*pi*(t - gust_start) overflows during the gust",
+            ));
+        }
+        for ((axis, a), bound) in ["D_x", "D_y", "D_z"].iter().zip(&self.axes).zip(self.bound()) {
+            if !bound.is_finite() {
+                // Named after the largest part.
+                let (what, x) = [("offset", a.offset), ("amplitude", a.amplitude), ("gust", a.gust)]
+                    .into_iter()
+                    .fold(("offset", 0.0_f64), |m, p| if p.1.abs() > m.1.abs() { p } else { m });
+                return Err(rejected(
+                    &format!("{axis}_{what}"),
+                    x,
+                    format!(
+                        "|{axis}| would reach |offset| + |amplitude| + |gust| = {} N.m, which overflows",
+                        number(bound)
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
+}
+
+/// One part of D on the three axes, for [`check_sum_of_parts`]: per axis the bound |·| ≤ `bound`
+/// [N·m] and the parameter (name, value) a message names when this part is the largest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    pub names: [String; 3],
+    pub values: [f64; 3],
+    pub bound: [f64; 3],
+}
+
+/// Refuses parts of D (the deterministic part's [`Wind::bound`], a turbulence's, a played table's)
+/// whose bounds do not sum to a finite number on some axis: D, their sum, could overflow. The message
+/// names the largest part's parameter.
+pub fn check_sum_of_parts(parts: &[Part]) -> Result<(), ParamError> {
+    for (i, axis) in ["D_x", "D_y", "D_z"].iter().enumerate() {
+        let sum: f64 = parts.iter().map(|p| p.bound[i]).sum();
+        if let Some(largest) = parts.iter().max_by(|a, b| a.bound[i].total_cmp(&b.bound[i])) {
+            if !sum.is_finite() {
+                return Err(rejected(
+                    &largest.names[i],
+                    largest.values[i],
+                    format!(
+                        "the bounds of the parts of {axis} (sinusoid and gust, turbulence, table) sum to {} N.m, which overflows",
+                        number(sum)
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -172,13 +240,77 @@ mod tests {
         let mut wind = Wind::paper_simulation();
         assert!(wind.validate().is_ok());
         wind.axes[2].omega = f64::INFINITY;
-        assert!(wind.validate().unwrap_err().to_string().contains("D_z_omega"));
+        assert_eq!(
+            wind.validate().unwrap_err().to_string(),
+            "'D_z_omega' = inf rejected: not a finite number"
+        );
         wind = Wind::paper_simulation();
         wind.gust.duration = 0.0;
-        assert!(wind
-            .validate()
-            .unwrap_err()
-            .to_string()
-            .contains("gust_duration = 0 must be > 0"));
+        assert_eq!(
+            wind.validate().unwrap_err().to_string(),
+            "'gust_duration' = 0 rejected: must be > 0"
+        );
+    }
+
+    /// The issue's values, each accepted before and failing later: now refused, by name.
+    #[test]
+    fn coefficients_whose_torque_is_not_finite_over_the_time_domain_are_refused() {
+        let refused = |f: &dyn Fn(&mut Wind)| {
+            let mut wind = Wind::paper_simulation();
+            f(&mut wind);
+            wind.validate().unwrap_err().to_string()
+        };
+        // NaN by t = 1e6 s: omega*t overflows.
+        assert_eq!(
+            refused(&|w| w.axes[0].omega = 1e308),
+            "'D_x_omega' = 1e308 rejected: omega*t reaches 1e317 rad over |t| <= 1000000000 s, more than the \
+             10000000000000 rad at which sin still resolves its argument (|omega| <= 10000 rad/s)"
+                .replace("1e317", "inf")
+        );
+        assert!(refused(&|w| w.axes[1].omega = -1e308)
+            .starts_with("'D_y_omega' = -1e308 rejected: omega*t reaches inf rad"));
+        assert!(refused(&|w| w.axes[2].omega = 1.0001e4)
+            .starts_with("'D_z_omega' = 10001 rejected: omega*t reaches 10001000000000 rad"));
+        assert!(refused(&|w| w.axes[0].phase = 2e13).starts_with("'D_x_phase' = 20000000000000 rejected: more than"));
+        // inf at t = 0.45 s: offset + gust overflows.
+        assert_eq!(
+            refused(&|w| {
+                w.axes[0].gust = 1e308;
+                w.axes[0].offset = 1e308;
+            }),
+            "'D_x_offset' = 1e308 rejected: |D_x| would reach |offset| + |amplitude| + |gust| = inf N.m, which overflows"
+        );
+        assert!(refused(&|w| {
+            w.axes[1].gust = 1.5e308;
+            w.axes[1].amplitude = -1e308;
+        })
+        .starts_with("'D_y_gust' = 1.5e308 rejected: |D_y| would reach"));
+        assert_eq!(
+            refused(&|w| w.gust.duration = 1e308),
+            "'gust_duration' = 1e308 rejected: 2*pi*(t - gust_start) overflows during the gust"
+        );
+        // The largest accepted frequency, and large but summable parts, pass.
+        let mut wind = Wind::paper_simulation();
+        wind.axes[0].omega = -1e4;
+        wind.axes[0].gust = 8e307;
+        wind.axes[0].offset = -8e307;
+        assert!(wind.validate().is_ok());
+    }
+
+    #[test]
+    fn the_sum_of_the_parts_must_be_finite() {
+        let part = |name: &str, x: f64| Part {
+            names: std::array::from_fn(|_| name.to_owned()),
+            values: [x; 3],
+            bound: [0.0, x, 0.0],
+        };
+        assert!(check_sum_of_parts(&[part("a", 1e308), part("b", 7e307)]).is_ok());
+        assert_eq!(
+            check_sum_of_parts(&[part("a", 1e308), part("b", 9e307)])
+                .unwrap_err()
+                .to_string(),
+            "'a' = 1e308 rejected: the bounds of the parts of D_y (sinusoid and gust, turbulence, table) sum to \
+             inf N.m, which overflows"
+        );
     }
 }

@@ -25,6 +25,9 @@ pub struct Gaussian {
 }
 
 impl Gaussian {
+    /// A bound of |z| for every sample: u₁ ≥ ½/2⁵³, so r = √(−2 ln u₁) ≤ √(108 ln 2) = 8.652…
+    pub const MAX_ABS_SAMPLE: f64 = 8.66;
+
     pub fn new(seed: u64) -> Self {
         Self {
             state: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
@@ -114,6 +117,15 @@ impl NoisySensor {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn no_sample_exceeds_the_stated_bound() {
+        let smallest_u = 0.5 / (1u64 << 53) as f64;
+        let r_max = (-2.0 * smallest_u.ln()).sqrt();
+        assert!(r_max <= Gaussian::MAX_ABS_SAMPLE && r_max > 8.65, "{r_max}");
+        let mut g = Gaussian::new(11);
+        assert!((0..100_000).all(|_| g.sample().abs() <= Gaussian::MAX_ABS_SAMPLE));
+    }
 
     #[test]
     fn gaussian_samples_have_unit_variance_and_are_seeded() {

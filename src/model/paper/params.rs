@@ -8,15 +8,20 @@
 use nalgebra::{Matrix3, Vector3};
 use thiserror::Error;
 
-/// A parameter outside its valid set. Every variant names the parameter as the FMU does.
+/// A parameter outside its valid set. Every variant names the parameter as the FMU does; a value
+/// refused on its own reads `'<name>' = <value> rejected: <reason>`, the style of the FMU runtime's
+/// messages for values outside their declared bounds (values as [`number`] writes them).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ParamError {
-    #[error("parameter {name} = {value} is not a finite number")]
+    #[error("'{name}' = {} rejected: not a finite number", number(*.value))]
     NotFinite { name: String, value: f64 },
-    #[error("parameter {name} = {value} must be > 0")]
+    #[error("'{name}' = {} rejected: must be > 0", number(*.value))]
     NotPositive { name: String, value: f64 },
-    #[error("parameter {name} = {value} must be >= 0")]
+    #[error("'{name}' = {} rejected: must be >= 0", number(*.value))]
     Negative { name: String, value: f64 },
+    /// A value whose consequences the model cannot represent (e.g. an output that would overflow).
+    #[error("'{name}' = {} rejected: {reason}", number(*.value))]
+    Rejected { name: String, value: f64, reason: String },
     #[error("inertia {name} is not symmetric positive definite")]
     InertiaNotPositiveDefinite { name: String },
     #[error("sample time Ts = {ts} s must be > 0 and finite")]
@@ -30,6 +35,25 @@ pub enum ParamWarning {
     K3NotAboveHalf { axis: usize, value: f64 },
     #[error("k = {value} violates Theorem 3's sufficient condition 0 < k < 1")]
     FilterConstantNotBelowOne { value: f64 },
+}
+
+/// `x` for a message: as Rust writes it (`0.05`, `-2`, `1000`) in [1e-5, 1e16), else in exponent
+/// form (`1e308`, `-2.5e-300`, `inf`, `NaN`), so a message never spells out 300 digits.
+pub fn number(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// The error that `value` of parameter `name` is refused for `reason`.
+pub fn rejected(name: &str, value: f64, reason: impl Into<String>) -> ParamError {
+    ParamError::Rejected {
+        name: name.into(),
+        value,
+        reason: reason.into(),
+    }
 }
 
 /// `value` if `ok`, else the error `err` names.
@@ -149,7 +173,35 @@ mod tests {
         assert_eq!(non_negative("k1_2", 0.0), Ok(0.0));
         assert!(matches!(non_negative("k1_2", -1.0), Err(ParamError::Negative { .. })));
         let msg = non_negative("k2_3", -2.0).unwrap_err().to_string();
-        assert!(msg.contains("k2_3") && msg.contains("-2"), "{msg}");
+        assert_eq!(msg, "'k2_3' = -2 rejected: must be >= 0");
+        assert_eq!(
+            positive("mu_1", 0.0).unwrap_err().to_string(),
+            "'mu_1' = 0 rejected: must be > 0"
+        );
+        assert_eq!(
+            finite("a", f64::INFINITY).unwrap_err().to_string(),
+            "'a' = inf rejected: not a finite number"
+        );
+        assert_eq!(
+            rejected("D_x_omega", 1e308, "too fast").to_string(),
+            "'D_x_omega' = 1e308 rejected: too fast"
+        );
+    }
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        for (x, text) in [
+            (0.0, "0"),
+            (0.05, "0.05"),
+            (-2.0, "-2"),
+            (1e4, "10000"),
+            (1e308, "1e308"),
+            (-2.5e-300, "-2.5e-300"),
+            (f64::NEG_INFINITY, "-inf"),
+            (f64::NAN, "NaN"),
+        ] {
+            assert_eq!(number(x), text);
+        }
     }
 
     #[test]

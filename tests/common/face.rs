@@ -1,0 +1,177 @@
+//! The face a suite drives an FMU through: what differs between FMI versions, as data ([`Face`])
+//! and as one trait of raw entry points ([`Driver`]) with version-neutral arguments.
+//!
+//! The conformance suites speak only this vocabulary: a neutral [`Status`], function names built
+//! from the face's prefix ([`Face::func`]), Boolean values as `i32` (any non-zero is true; a face
+//! with one-byte Booleans narrows them), value arrays with their own length beside the
+//! value-reference count (FMI 3.0 passes both; FMI 2.0 passes one and the driver checks they agree).
+//! A second face is a second [`Driver`] implementation and a second [`Face`] row in [`FACES`]; no
+//! suite names an `fmi2…` symbol.
+
+use std::ffi::c_void;
+use std::os::raw::c_char;
+
+/// An instance handle (`fmi2Component`, `fmi3Instance`).
+pub type Component = *mut c_void;
+/// An FMU state handle (`fmi2FMUstate`, `fmi3FMUState`).
+pub type StatePtr = *mut c_void;
+
+/// A call's status, whatever the version's codes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+    /// FMI 2.0's asynchronous step (never returned by our FMUs).
+    Pending,
+    /// A code the face does not define.
+    Invalid(i64),
+}
+
+pub const OK: Status = Status::Ok;
+pub const WARNING: Status = Status::Warning;
+pub const DISCARD: Status = Status::Discard;
+pub const ERROR: Status = Status::Error;
+pub const FATAL: Status = Status::Fatal;
+pub const PENDING: Status = Status::Pending;
+
+impl Status {
+    /// The version-neutral name (`OK`, `Error`, …).
+    pub fn name(self) -> String {
+        match self {
+            Status::Invalid(code) => format!("invalid status {code}"),
+            other => format!("{other:?}"),
+        }
+    }
+
+    /// One of the statuses a face defines.
+    pub fn is_valid(self) -> bool {
+        !matches!(self, Status::Invalid(_))
+    }
+}
+
+/// What one FMI version fixes that a suite must know.
+#[derive(Debug)]
+pub struct Face {
+    /// "FMI 2.0".
+    pub version: &'static str,
+    /// The symbol prefix of every entry point ("fmi2").
+    pub prefix: &'static str,
+    /// The status codes, in code order.
+    pub statuses: &'static [Status],
+    /// Bytes of one Boolean in the C arrays.
+    pub boolean_width: usize,
+    /// Whether getters and setters take the value count beside the value-reference count.
+    pub separate_value_count: bool,
+    /// The names the runtime gives the phases the suites reach, in the order of [`Phase`].
+    pub phase_names: [&'static str; 6],
+}
+
+impl Face {
+    /// The entry point `name` of this face ("DoStep" → "fmi2DoStep").
+    pub fn func(&self, name: &str) -> String {
+        format!("{}{name}", self.prefix)
+    }
+
+    /// The neutral status of a C status code.
+    pub fn status(&self, code: impl Into<i64>) -> Status {
+        let code = code.into();
+        usize::try_from(code)
+            .ok()
+            .and_then(|k| self.statuses.get(k).copied())
+            .unwrap_or(Status::Invalid(code))
+    }
+
+    /// The runtime's name of a phase.
+    pub fn phase_name(&self, phase: Phase) -> &'static str {
+        self.phase_names[phase as usize]
+    }
+}
+
+/// The phases of the Co-Simulation state machine the suites bring an instance into.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    Instantiated,
+    Init,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+}
+
+/// FMI 2.0 Co-Simulation (spec 2.1.3 statuses, 4.2.4 states).
+pub static FMI2: Face = Face {
+    version: "FMI 2.0",
+    prefix: "fmi2",
+    statuses: &[
+        Status::Ok,
+        Status::Warning,
+        Status::Discard,
+        Status::Error,
+        Status::Fatal,
+        Status::Pending,
+    ],
+    boolean_width: 4,
+    separate_value_count: false,
+    phase_names: [
+        "Instantiated",
+        "InitializationMode",
+        "StepComplete",
+        "StepFailed",
+        "Terminated",
+        "Error",
+    ],
+};
+
+/// Every face the FMUs export; the suites run over each.
+pub static FACES: [&Face; 1] = [&FMI2];
+
+/// The raw entry points of one loaded library, with neutral arguments. Every method is `unsafe`:
+/// the pointers are passed on as given (the suites pass NULL and wrong lengths on purpose), so the
+/// caller vouches that every non-NULL pointer is valid for the lengths passed.
+#[allow(clippy::missing_safety_doc, clippy::too_many_arguments)]
+pub trait Driver: Send + Sync {
+    fn face(&self) -> &'static Face;
+    /// A Co-Simulation instance (NULL on failure).
+    unsafe fn instantiate(
+        &self,
+        name: *const c_char,
+        token: *const c_char,
+        resources: *const c_char,
+        visible: bool,
+        logging_on: bool,
+    ) -> Component;
+    unsafe fn free_instance(&self, c: Component);
+    unsafe fn set_debug_logging(&self, c: Component, on: bool, n: usize, categories: *const *const c_char) -> Status;
+    /// Start and stop time and tolerance of the experiment.
+    unsafe fn setup_experiment(&self, c: Component, tolerance: Option<f64>, t0: f64, stop: Option<f64>) -> Status;
+    unsafe fn enter_initialization_mode(&self, c: Component) -> Status;
+    unsafe fn exit_initialization_mode(&self, c: Component) -> Status;
+    unsafe fn terminate(&self, c: Component) -> Status;
+    unsafe fn reset(&self, c: Component) -> Status;
+    unsafe fn get_f64(&self, c: Component, vr: *const u32, nvr: usize, v: *mut f64, nv: usize) -> Status;
+    unsafe fn set_f64(&self, c: Component, vr: *const u32, nvr: usize, v: *const f64, nv: usize) -> Status;
+    unsafe fn get_i32(&self, c: Component, vr: *const u32, nvr: usize, v: *mut i32, nv: usize) -> Status;
+    unsafe fn set_i32(&self, c: Component, vr: *const u32, nvr: usize, v: *const i32, nv: usize) -> Status;
+    unsafe fn get_bool(&self, c: Component, vr: *const u32, nvr: usize, v: *mut i32, nv: usize) -> Status;
+    unsafe fn set_bool(&self, c: Component, vr: *const u32, nvr: usize, v: *const i32, nv: usize) -> Status;
+    unsafe fn get_str(&self, c: Component, vr: *const u32, nvr: usize, v: *mut *const c_char, nv: usize) -> Status;
+    unsafe fn set_str(&self, c: Component, vr: *const u32, nvr: usize, v: *const *const c_char, nv: usize) -> Status;
+    unsafe fn get_state(&self, c: Component, s: *mut StatePtr) -> Status;
+    unsafe fn set_state(&self, c: Component, s: StatePtr) -> Status;
+    unsafe fn free_state(&self, c: Component, s: *mut StatePtr) -> Status;
+    unsafe fn serialized_state_size(&self, c: Component, s: StatePtr, size: *mut usize) -> Status;
+    unsafe fn serialize_state(&self, c: Component, s: StatePtr, bytes: *mut u8, size: usize) -> Status;
+    unsafe fn deserialize_state(&self, c: Component, bytes: *const u8, size: usize, s: *mut StatePtr) -> Status;
+    /// A step of `h` from `t`.
+    unsafe fn do_step(&self, c: Component, t: f64, h: f64, no_set_prior: bool) -> Status;
+    /// The time of the last successful step.
+    unsafe fn last_successful_time(&self, c: Component, t: *mut f64) -> Status;
+    /// The face's functions our FMUs do not support, called with valid arguments: each must be
+    /// refused with a message containing the needle. `which` picks one (modulo their count).
+    unsafe fn unsupported(&self, c: Component, which: usize) -> (&'static str, &'static str, Status);
+    /// How many functions [`Driver::unsupported`] picks from.
+    fn unsupported_count(&self) -> usize;
+}

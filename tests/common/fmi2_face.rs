@@ -1,0 +1,260 @@
+//! The FMI 2.0 face of the suites' driver: every FMI 2.0 Co-Simulation entry point of a loaded
+//! library (the `fmi2…TYPE` function types of `fmi-sys`), and [`Driver`] mapped onto them.
+//! [`Fmi2Fns`] stays public for the few tests of functions only FMI 2.0 has (`fmi2GetStatus` kinds,
+//! `fmi2Instantiate`'s `fmuType` and callback struct).
+
+use std::ffi::c_void;
+use std::os::raw::c_char;
+use std::path::Path;
+use std::ptr::null_mut;
+
+use fmi_sys::fmi2::*;
+
+use super::face::{Component, Driver, Face, StatePtr, Status, FMI2};
+use super::static_callbacks;
+
+macro_rules! fmi2_fns {
+    ($($field:ident : $ty:ident = $sym:literal;)*) => {
+        /// Every FMI 2.0 CS entry point of one loaded shared library.
+        pub struct Fmi2Fns {
+            _lib: libloading::Library,
+            $(pub $field: <$ty as FnOf>::F,)*
+        }
+
+        impl Fmi2Fns {
+            pub fn open(path: &Path) -> Fmi2Fns {
+                // SAFETY: loading our own FMU library; its initialisers are Rust std only.
+                let lib = unsafe { libloading::Library::new(path) }
+                    .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
+                $(
+                    // SAFETY: the symbol is the FMI 2.0 entry point of that name, whose C type is `$ty`.
+                    let $field = unsafe { lib.get::<$ty>($sym) }
+                        .unwrap_or_else(|e| panic!("{}: missing symbol {}: {e}", path.display(),
+                            String::from_utf8_lossy(&$sym[..$sym.len() - 1])));
+                    let $field = (*$field).unwrap_or_else(|| panic!("NULL symbol"));
+                )*
+                Fmi2Fns { _lib: lib, $($field,)* }
+            }
+        }
+    };
+}
+
+/// Maps `Option<F>` (fmi-sys's typedefs) to `F`.
+pub trait FnOf {
+    type F: Copy;
+}
+impl<F: Copy> FnOf for Option<F> {
+    type F = F;
+}
+
+fmi2_fns! {
+    get_types_platform: fmi2GetTypesPlatformTYPE = b"fmi2GetTypesPlatform\0";
+    get_version: fmi2GetVersionTYPE = b"fmi2GetVersion\0";
+    set_debug_logging: fmi2SetDebugLoggingTYPE = b"fmi2SetDebugLogging\0";
+    instantiate: fmi2InstantiateTYPE = b"fmi2Instantiate\0";
+    free_instance: fmi2FreeInstanceTYPE = b"fmi2FreeInstance\0";
+    setup_experiment: fmi2SetupExperimentTYPE = b"fmi2SetupExperiment\0";
+    enter_initialization_mode: fmi2EnterInitializationModeTYPE = b"fmi2EnterInitializationMode\0";
+    exit_initialization_mode: fmi2ExitInitializationModeTYPE = b"fmi2ExitInitializationMode\0";
+    terminate: fmi2TerminateTYPE = b"fmi2Terminate\0";
+    reset: fmi2ResetTYPE = b"fmi2Reset\0";
+    get_real: fmi2GetRealTYPE = b"fmi2GetReal\0";
+    get_integer: fmi2GetIntegerTYPE = b"fmi2GetInteger\0";
+    get_boolean: fmi2GetBooleanTYPE = b"fmi2GetBoolean\0";
+    get_string: fmi2GetStringTYPE = b"fmi2GetString\0";
+    set_real: fmi2SetRealTYPE = b"fmi2SetReal\0";
+    set_integer: fmi2SetIntegerTYPE = b"fmi2SetInteger\0";
+    set_boolean: fmi2SetBooleanTYPE = b"fmi2SetBoolean\0";
+    set_string: fmi2SetStringTYPE = b"fmi2SetString\0";
+    get_fmu_state: fmi2GetFMUstateTYPE = b"fmi2GetFMUstate\0";
+    set_fmu_state: fmi2SetFMUstateTYPE = b"fmi2SetFMUstate\0";
+    free_fmu_state: fmi2FreeFMUstateTYPE = b"fmi2FreeFMUstate\0";
+    serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE = b"fmi2SerializedFMUstateSize\0";
+    serialize_fmu_state: fmi2SerializeFMUstateTYPE = b"fmi2SerializeFMUstate\0";
+    de_serialize_fmu_state: fmi2DeSerializeFMUstateTYPE = b"fmi2DeSerializeFMUstate\0";
+    get_directional_derivative: fmi2GetDirectionalDerivativeTYPE = b"fmi2GetDirectionalDerivative\0";
+    set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE = b"fmi2SetRealInputDerivatives\0";
+    get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE = b"fmi2GetRealOutputDerivatives\0";
+    do_step: fmi2DoStepTYPE = b"fmi2DoStep\0";
+    cancel_step: fmi2CancelStepTYPE = b"fmi2CancelStep\0";
+    get_status: fmi2GetStatusTYPE = b"fmi2GetStatus\0";
+    get_real_status: fmi2GetRealStatusTYPE = b"fmi2GetRealStatus\0";
+    get_integer_status: fmi2GetIntegerStatusTYPE = b"fmi2GetIntegerStatus\0";
+    get_boolean_status: fmi2GetBooleanStatusTYPE = b"fmi2GetBooleanStatus\0";
+    get_string_status: fmi2GetStringStatusTYPE = b"fmi2GetStringStatus\0";
+}
+
+fn st(code: fmi2Status) -> Status {
+    FMI2.status(code)
+}
+
+/// FMI 2.0 passes one length for both arrays: a suite that passes two must pass equal ones.
+fn one_length(nvr: usize, nv: usize) -> usize {
+    assert_eq!(
+        nvr, nv,
+        "FMI 2.0 has one array length: the suite passed nvr {nvr} and nValues {nv}"
+    );
+    nvr
+}
+
+#[allow(clippy::missing_safety_doc)]
+impl Driver for Fmi2Fns {
+    fn face(&self) -> &'static Face {
+        &FMI2
+    }
+    unsafe fn instantiate(
+        &self,
+        name: *const c_char,
+        token: *const c_char,
+        resources: *const c_char,
+        visible: bool,
+        logging_on: bool,
+    ) -> Component {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe {
+            (self.instantiate)(
+                name,
+                fmi2Type_fmi2CoSimulation,
+                token,
+                resources,
+                static_callbacks(),
+                visible as fmi2Boolean,
+                logging_on as fmi2Boolean,
+            )
+        }
+    }
+    unsafe fn free_instance(&self, c: Component) {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { (self.free_instance)(c) }
+    }
+    unsafe fn set_debug_logging(&self, c: Component, on: bool, n: usize, cats: *const *const c_char) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.set_debug_logging)(c, on as fmi2Boolean, n, cats)) }
+    }
+    unsafe fn setup_experiment(&self, c: Component, tol: Option<f64>, t0: f64, stop: Option<f64>) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe {
+            st((self.setup_experiment)(
+                c,
+                tol.is_some() as fmi2Boolean,
+                tol.unwrap_or(0.0),
+                t0,
+                stop.is_some() as fmi2Boolean,
+                stop.unwrap_or(0.0),
+            ))
+        }
+    }
+    unsafe fn enter_initialization_mode(&self, c: Component) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.enter_initialization_mode)(c)) }
+    }
+    unsafe fn exit_initialization_mode(&self, c: Component) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.exit_initialization_mode)(c)) }
+    }
+    unsafe fn terminate(&self, c: Component) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.terminate)(c)) }
+    }
+    unsafe fn reset(&self, c: Component) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.reset)(c)) }
+    }
+    unsafe fn get_f64(&self, c: Component, vr: *const u32, nvr: usize, v: *mut f64, nv: usize) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.get_real)(c, vr, one_length(nvr, nv), v)) }
+    }
+    unsafe fn set_f64(&self, c: Component, vr: *const u32, nvr: usize, v: *const f64, nv: usize) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.set_real)(c, vr, one_length(nvr, nv), v)) }
+    }
+    unsafe fn get_i32(&self, c: Component, vr: *const u32, nvr: usize, v: *mut i32, nv: usize) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.get_integer)(c, vr, one_length(nvr, nv), v)) }
+    }
+    unsafe fn set_i32(&self, c: Component, vr: *const u32, nvr: usize, v: *const i32, nv: usize) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.set_integer)(c, vr, one_length(nvr, nv), v)) }
+    }
+    unsafe fn get_bool(&self, c: Component, vr: *const u32, nvr: usize, v: *mut i32, nv: usize) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.get_boolean)(c, vr, one_length(nvr, nv), v)) }
+    }
+    unsafe fn set_bool(&self, c: Component, vr: *const u32, nvr: usize, v: *const i32, nv: usize) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.set_boolean)(c, vr, one_length(nvr, nv), v)) }
+    }
+    unsafe fn get_str(&self, c: Component, vr: *const u32, nvr: usize, v: *mut *const c_char, nv: usize) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.get_string)(c, vr, one_length(nvr, nv), v)) }
+    }
+    unsafe fn set_str(&self, c: Component, vr: *const u32, nvr: usize, v: *const *const c_char, nv: usize) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.set_string)(c, vr, one_length(nvr, nv), v)) }
+    }
+    unsafe fn get_state(&self, c: Component, s: *mut StatePtr) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.get_fmu_state)(c, s)) }
+    }
+    unsafe fn set_state(&self, c: Component, s: StatePtr) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.set_fmu_state)(c, s)) }
+    }
+    unsafe fn free_state(&self, c: Component, s: *mut StatePtr) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.free_fmu_state)(c, s)) }
+    }
+    unsafe fn serialized_state_size(&self, c: Component, s: StatePtr, size: *mut usize) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.serialized_fmu_state_size)(c, s, size)) }
+    }
+    unsafe fn serialize_state(&self, c: Component, s: StatePtr, bytes: *mut u8, size: usize) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.serialize_fmu_state)(c, s, bytes.cast::<fmi2Byte>(), size)) }
+    }
+    unsafe fn deserialize_state(&self, c: Component, bytes: *const u8, size: usize, s: *mut StatePtr) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.de_serialize_fmu_state)(c, bytes.cast::<fmi2Byte>(), size, s)) }
+    }
+    unsafe fn do_step(&self, c: Component, t: f64, h: f64, no_set_prior: bool) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.do_step)(c, t, h, no_set_prior as fmi2Boolean)) }
+    }
+    unsafe fn last_successful_time(&self, c: Component, t: *mut f64) -> Status {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe { st((self.get_real_status)(c, fmi2StatusKind_fmi2LastSuccessfulTime, t)) }
+    }
+    unsafe fn unsupported(&self, c: Component, which: usize) -> (&'static str, &'static str, Status) {
+        // SAFETY: the caller vouches for the pointers (see `Driver`); the entry point is this library's.
+        unsafe {
+            let (vr, order) = (0u32, 1);
+            let (mut out, seed) = (0.0, 1.0);
+            match which % self.unsupported_count() {
+                0 => ("fmi2CancelStep", "not allowed", st((self.cancel_step)(c))),
+                1 => (
+                    "fmi2SetRealInputDerivatives",
+                    "canInterpolateInputs",
+                    st((self.set_real_input_derivatives)(c, &vr, 1, &order, &seed)),
+                ),
+                2 => (
+                    "fmi2GetRealOutputDerivatives",
+                    "maxOutputDerivativeOrder",
+                    st((self.get_real_output_derivatives)(c, &vr, 1, &order, &mut out)),
+                ),
+                _ => (
+                    "fmi2GetDirectionalDerivative",
+                    "providesDirectionalDerivative",
+                    st((self.get_directional_derivative)(c, &vr, 1, &vr, 1, &seed, &mut out)),
+                ),
+            }
+        }
+    }
+    fn unsupported_count(&self) -> usize {
+        4
+    }
+}
+
+/// A NULL state slot for `fmi2FreeFMUstate`-style calls.
+pub fn null_state() -> StatePtr {
+    null_mut::<c_void>()
+}
