@@ -9,6 +9,7 @@
 //! - [`cosim`]: the import side, a co-simulation master that loads `.fmu` files and runs scenarios.
 
 pub mod model;
+pub mod text;
 
 #[cfg(feature = "export")]
 pub mod fmi2;

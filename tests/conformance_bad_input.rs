@@ -1179,7 +1179,7 @@ fn plant_values(c: &mut Catalogue) {
         Prep::Init,
         "h_max = 0 (below the 1 us floor of the substep)",
         ERROR,
-        &["'h_max' = 0 rejected: below min 0.000001"],
+        &["'h_max' = 0 rejected: below min 1e-6"],
         true,
         |i| i.set_real("h_max", 0.0),
     );
@@ -1223,7 +1223,7 @@ fn controller_values(c: &mut Catalogue) {
         ("k", 0.0, "'k' = 0 rejected: must be > 0"),
         ("mu_2", 0.0, "'mu_2' = 0 rejected: must be > 0"),
         ("a", 0.0, "'a' = 0 rejected: must be > 0"),
-        ("I_yy_nom", 0.0, "inertia I_nom is not symmetric positive definite"),
+        ("I_yy_nom", 0.0, "'I_yy_nom' = 0 rejected: must be > 0"),
     ] {
         c.case(
             fmu,

@@ -187,7 +187,7 @@ fn crafted_plant_states_are_rejected() {
             *at(t, &["1", "h_max"]) = Value::Float(0.0);
             *at(t, &["1", "plant", "max_substep"]) = Value::Float(0.0);
         },
-        &["'h_max' = 0 rejected: below min 0.000001"],
+        &["'h_max' = 0 rejected: below min 1e-6"],
     );
     // Only inside the plant.
     assert_crafted_rejected(
@@ -315,7 +315,7 @@ fn the_work_of_a_step_is_capped_and_the_error_says_how() {
     let j = Fmu::new(PLANT);
     for h_max in [5e-324, 1e-12, 0.0] {
         assert_eq!(j.set_real("h_max", h_max), ERROR);
-        j.assert_error(&["'h_max'", "below min 0.000001"]);
+        j.assert_error(&["'h_max'", "below min 1e-6"]);
     }
     // At the floor a 1 ms step takes 1000 substeps (fine), a 0.2 s step would take 200 000.
     assert_eq!(j.set_real("h_max", 1e-6), OK);

@@ -109,15 +109,23 @@ fn noisy_fmu_closed_loop_equals_noisy_library_closed_loop() {
     }
 }
 
-/// Section IV-C (noise off): every axis converges and stays within ±1.5° after 2 s.
+/// Section IV-C (noise off): every axis converges and stays within the paper's ±1.5° after 2 s, and
+/// within a regression bound 1.3× our measured worst |e| (rad gains 0.115/0.0057/0.093°, deg gains
+/// 0.165/0.022/0.116°; 9–260× inside the paper's bound), so a loss of accuracy shows long before
+/// the paper's bound would.
 #[test]
-fn experiment_scenario_converges_and_stays_within_1_5_deg() {
+fn experiment_scenario_stays_within_the_papers_bound_and_its_regression_bound() {
+    const PAPER_BOUND_DEG: f64 = 1.5;
+    let regression_deg = |units: GainUnits| match units {
+        GainUnits::Rad => [0.150, 0.0075, 0.121],
+        GainUnits::Deg => [0.215, 0.029, 0.151],
+    };
     let scn = scenario("paper-experiment.toml");
     assert_eq!(scn.scenario.step, 0.004);
     for units in GainUnits::ALL {
         let r = run(&scn, &fmu_dir(), units, |_| {}).expect("experiment runs");
         let t = r.recording.column("time").unwrap();
-        for e_name in ["e_1", "e_2", "e_3"] {
+        for (e_name, bound) in ["e_1", "e_2", "e_3"].into_iter().zip(regression_deg(units)) {
             let e = r.recording.column(e_name).unwrap();
             let worst = t
                 .iter()
@@ -125,7 +133,14 @@ fn experiment_scenario_converges_and_stays_within_1_5_deg() {
                 .filter(|(t, _)| **t >= 2.0)
                 .map(|(_, e)| e.abs().to_degrees())
                 .fold(0.0, f64::max);
-            assert!(worst < 1.5, "{units:?} {e_name}: |e| up to {worst} deg after 2 s");
+            assert!(
+                worst < PAPER_BOUND_DEG,
+                "{units:?} {e_name}: |e| up to {worst} deg after 2 s"
+            );
+            assert!(
+                worst < bound,
+                "{units:?} {e_name}: |e| up to {worst} deg after 2 s, beyond the regression bound {bound} deg"
+            );
         }
     }
 }

@@ -141,6 +141,16 @@ fn reference_section(name: &str, files: Option<&reference::Files>) -> String {
     )
 }
 
+/// The unit column of a variable: its unit, "1" for a dimensionless Real, nothing for the other
+/// types (an Integer mode, a Boolean switch or a file name has no unit).
+fn unit_cell(ty: VarType, unit: Option<String>) -> String {
+    match (ty, unit) {
+        (_, Some(unit)) => unit,
+        (VarType::Real, None) => "1".to_owned(),
+        (_, None) => String::new(),
+    }
+}
+
 /// The HTML page for FMU `M`.
 pub fn index_html<M: CoSimModel>(reference: Option<&reference::Files>) -> String {
     let mut rows = String::new();
@@ -152,7 +162,7 @@ pub fn index_html<M: CoSimModel>(reference: Option<&reference::Files>) -> String
             causality_name(v.causality),
             variability_name(v.variability),
             VarType::of(&v.access).name(),
-            v.unit.map_or_else(|| "1".to_owned(), unit_label),
+            unit_cell(VarType::of(&v.access), v.unit.map(unit_label)),
             escape(&start_text(v.start)),
             escape(v.description)
         ));
@@ -176,4 +186,24 @@ need it to use these FMUs.</p>\n</body></html>\n",
         guide = guide(name),
         reference = reference_section(name, reference),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quadrotor_fmu::fmus::WindDisturbance;
+
+    /// The table row of variable `name` on the page of FMU `M`.
+    fn row<M: CoSimModel>(name: &str) -> String {
+        let page = index_html::<M>(None);
+        let start = page.find(&format!("<tr><td><code>{name}</code>")).expect("a row");
+        page[start..].lines().next().unwrap_or_default().to_owned()
+    }
+
+    #[test]
+    fn only_real_variables_show_a_unit() {
+        assert!(row::<WindDisturbance>("D_x").contains("<td>Real</td><td>N.m</td>"));
+        assert!(row::<WindDisturbance>("seed").contains("<td>Integer</td><td></td>"));
+        assert!(row::<WindDisturbance>("csv_file").contains("<td>String</td><td></td>"));
+    }
 }

@@ -19,6 +19,7 @@ use super::contract::{Access, Causality, CoSimModel, Place, Text, Variable, MAX_
 use super::rules::{causality_name, is_settable, variability_name};
 use super::state::Phase;
 use super::validate::validate_model;
+use crate::text::number;
 
 /// The four FMI scalar types as they appear in the `fmi2Get*`/`fmi2Set*` names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -370,7 +371,7 @@ impl<M: 'static> Table<M> {
             let why = match index.find(vr) {
                 None => self.unresolved(K::TYPE, vr),
                 Some(slot) if slot.settable & phase.bit() == 0 => self.not_settable(slot, phase),
-                Some(slot) => K::check(slot, x).err()?.message(self.var(slot), x),
+                Some(slot) => K::check(slot, x).err()?.message(self.var(slot)),
             };
             Some(format!("vr[{k}] = {vr}, value {x:?}: {why}"))
         }));
@@ -498,36 +499,48 @@ impl Kind for Boolean {
     }
 }
 
-/// Why a value was refused; turned into a message (naming the variable and the value) only when a
-/// call fails, so that accepting values allocates nothing.
+/// Why a value was refused (with the value); turned into a message (naming the variable and the
+/// value) only when a call fails, so that accepting values allocates nothing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Rejection {
-    NotFinite,
-    BelowMin(f64),
-    AboveMax(f64),
+    NotFinite(f64),
+    BelowMin { x: f64, min: f64 },
+    AboveMax { x: f64, max: f64 },
 }
 
 impl Rejection {
     /// Why `x` fails the bounds of `slot`.
     #[cold]
     fn of_real<A>(slot: &Slot<A>, x: f64) -> Rejection {
+        Self::against(x, slot.lo, slot.hi).unwrap_or(Rejection::AboveMax { x, max: slot.hi })
+    }
+
+    /// Why `x` fails the inclusive bounds [`lo`, `hi`], if it does.
+    fn against(x: f64, lo: f64, hi: f64) -> Option<Rejection> {
         if !x.is_finite() {
-            Rejection::NotFinite
-        } else if x < slot.lo {
-            Rejection::BelowMin(slot.lo)
+            Some(Rejection::NotFinite(x))
+        } else if x < lo {
+            Some(Rejection::BelowMin { x, min: lo })
+        } else if x > hi {
+            Some(Rejection::AboveMax { x, max: hi })
         } else {
-            Rejection::AboveMax(slot.hi)
+            None
         }
     }
 
-    /// The message for `var` set to `x`.
+    /// The message for `var`, in the style of every refused value: `'name' = value rejected: why`,
+    /// numbers in their short form (`1e308`, never 300 digits).
     #[cold]
-    pub fn message<M>(self, var: &Variable<M>, x: impl Display) -> String {
+    pub fn message<M>(self, var: &Variable<M>) -> String {
         let name = var.name;
         match self {
-            Rejection::NotFinite => format!("'{name}' = {x} rejected: value is not finite"),
-            Rejection::BelowMin(min) => format!("'{name}' = {x} rejected: below min {min}"),
-            Rejection::AboveMax(max) => format!("'{name}' = {x} rejected: above max {max}"),
+            Rejection::NotFinite(x) => format!("'{name}' = {} rejected: value is not finite", number(x)),
+            Rejection::BelowMin { x, min } => {
+                format!("'{name}' = {} rejected: below min {}", number(x), number(min))
+            }
+            Rejection::AboveMax { x, max } => {
+                format!("'{name}' = {} rejected: above max {}", number(x), number(max))
+            }
         }
     }
 }
@@ -568,16 +581,8 @@ pub fn check_values<M: CoSimModel>(model: &M, outputs: bool) -> Result<(), Strin
                 Access::Real(at) => {
                     let x = at.get(model);
                     let (lo, hi) = (var.min.unwrap_or(f64::MIN), var.max.unwrap_or(f64::MAX));
-                    let rejection = if !x.is_finite() {
-                        Some(Rejection::NotFinite)
-                    } else if x < lo {
-                        Some(Rejection::BelowMin(lo))
-                    } else if x > hi {
-                        Some(Rejection::AboveMax(hi))
-                    } else {
-                        None
-                    };
-                    rejection.map(|r| r.message(var, x))
+                    let rejection = Rejection::against(x, lo, hi);
+                    rejection.map(|r| r.message(var))
                 }
                 Access::String(text) => {
                     let n = (text.get)(model).len();

@@ -61,6 +61,14 @@ impl UsdeSmcController {
                 )))
             }
         };
+        // The nominal inertia is diagonal: positive definite exactly when each moment is > 0, which
+        // names the parameter at fault.
+        for (name, moment) in ["I_xx_nom", "I_yy_nom", "I_zz_nom"]
+            .into_iter()
+            .zip(self.inertia_nominal)
+        {
+            params::positive(name, moment).map_err(|e| ModelError::Error(format!("invalid parameter: {e}")))?;
+        }
         let law = |i: usize| ReachingLaw::Dhrl {
             a: self.a,
             b: self.b,

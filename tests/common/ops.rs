@@ -223,9 +223,10 @@ enum Expect {
     Settled,
     /// Anything but Discard or Warning (a legal call whose outcome depends on the model).
     OkOrError,
-    /// OK or Warning, or Error that leaves the instance unchanged: a tunable parameter set after
-    /// initialisation, which the model checks together with the others.
-    Tuned,
+    /// OK, Warning or Error, never Discard: a legal call that may fail in the model (a tunable
+    /// parameter set after initialisation, which the model checks with the others and refuses with
+    /// the instance unchanged; a step of an FMU that never discards; the end of initialisation).
+    NoDiscard,
     Any,
 }
 
@@ -328,7 +329,14 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
                     }
                     _ => {}
                 }
-                (s, if before.phase == Phase::Init { Any } else { Err_ })
+                (
+                    s,
+                    if before.phase == Phase::Init {
+                        Expect::NoDiscard
+                    } else {
+                        Err_
+                    },
+                )
             }
             Op::SetReal { var, class, x } => {
                 let v = real_value(*class, *x);
@@ -343,7 +351,7 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
                         && before.phase != Phase::Init
                     {
                         // The model validates a retuned set as a whole and may refuse it.
-                        Expect::Tuned
+                        Expect::NoDiscard
                     } else {
                         Expect::Settled
                     }
@@ -433,7 +441,13 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
                     }
                     _ => {}
                 }
-                (s, if legal { Any } else { Err_ })
+                let discards = super::subject(api.name).discarding_start.is_some();
+                let expect = match (legal, discards) {
+                    (false, _) => Err_,
+                    (true, true) => Any,
+                    (true, false) => Expect::NoDiscard,
+                };
+                (s, expect)
             }
             Op::Terminate => {
                 let s = inst.terminate();
@@ -589,7 +603,7 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
                 } else if !crafted.is_null() {
                     return Err(ctx("a rejected blob returned an FMU state"));
                 }
-                (s, Any)
+                (s, Expect::OkOrError)
             }
             Op::Unsupported { which } => {
                 // SAFETY: valid arguments; these functions are unsupported and must say so.
@@ -611,7 +625,7 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
             Expect::OkOrError if status != OK && status != ERROR => {
                 return Err(ctx(&format!("expected OK or Error, got {}", status_name(status))))
             }
-            Expect::Tuned if status == DISCARD => return Err(ctx("a tunable parameter's set returned Discard")),
+            Expect::NoDiscard if status == DISCARD => return Err(ctx("a tunable parameter's set returned Discard")),
             Expect::Ok if status != OK => {
                 return Err(ctx(&format!(
                     "expected OK, got {}: {:?}",

@@ -51,15 +51,17 @@ def test_a_python_wind_replaces_the_wind_fmu(example, reference):
 
 
 def test_a_gust_moves_the_loop_and_is_rejected(example):
-    """A 2 N.m (1 - cos) gust on D_y at 5 s for 0.5 s: the pitch deviates, then returns within 2 deg."""
+    """A 2 N.m (1 - cos) gust on D_y at 5 s for 0.5 s: the pitch deviates by about 1.5 deg (measured
+    1.54), then recovers to within 0.02 deg by 8 s (measured 0.0072 deg, under 1.5 % of the peak)."""
     calm = example.run(duration=10.0)
     gust = example.run(duration=10.0, wind_parameters={"D_y_gust": 2.0, "gust_start": 5.0, "gust_duration": 0.5})
     t = np.asarray(gust["time"])
     d = np.asarray(gust["D_y"]) - np.asarray(calm["D_y"])
     assert abs(d.max() - 2.0) < 1e-3 and np.all(d[(t < 5.0) | (t > 5.5)] == 0.0)
     dev = np.degrees(np.abs(np.asarray(gust["theta"]) - np.asarray(calm["theta"])))
-    assert dev.max() > 0.05, "the gust had no effect"
-    assert dev[t > 8.0].max() < 2.0
+    assert 1.3 < dev.max() < 1.8, f"the gust moved the pitch by {dev.max():.3f} deg"
+    assert np.all(dev[t < 5.0] == 0.0), "the runs differ before the gust"
+    assert dev[t > 8.0].max() < 0.02, f"not recovered: {dev[t > 8.0].max():.4f} deg after 8 s"
 
 
 def test_wind_csv_playback_interpolates_and_bad_files_are_named(tmp_path):
@@ -74,7 +76,7 @@ def test_wind_csv_playback_interpolates_and_bad_files_are_named(tmp_path):
     assert np.max(np.abs(r["D_z"] - np.interp(t, [0, 1, 2], [0, 2, 0]))) < 1e-12
     # A malformed and a missing file fail initialisation with a message naming the file and the line.
     for text, needle in [("time,D_x,D_y,D_z\n0,0,0,0\n1,0.5,oops,2\n", "line 3: `D_y` = \"oops\" is not a finite number"),
-                         (None, "cannot read")]:
+                         (None, "cannot open it")]:
         path = tmp_path / "bad.csv"
         if text is None:
             path.unlink(missing_ok=True)

@@ -37,15 +37,7 @@ pub enum ParamWarning {
     FilterConstantNotBelowOne { value: f64 },
 }
 
-/// `x` for a message: as Rust writes it (`0.05`, `-2`, `1000`) in [1e-5, 1e16), else in exponent
-/// form (`1e308`, `-2.5e-300`, `inf`, `NaN`), so a message never spells out 300 digits.
-pub fn number(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
-}
+pub use crate::text::number;
 
 /// The error that `value` of parameter `name` is refused for `reason`.
 pub fn rejected(name: &str, value: f64, reason: impl Into<String>) -> ParamError {
@@ -186,22 +178,6 @@ mod tests {
             rejected("D_x_omega", 1e308, "too fast").to_string(),
             "'D_x_omega' = 1e308 rejected: too fast"
         );
-    }
-
-    #[test]
-    fn numbers_in_messages_are_short() {
-        for (x, text) in [
-            (0.0, "0"),
-            (0.05, "0.05"),
-            (-2.0, "-2"),
-            (1e4, "10000"),
-            (1e308, "1e308"),
-            (-2.5e-300, "-2.5e-300"),
-            (f64::NEG_INFINITY, "-inf"),
-            (f64::NAN, "NaN"),
-        ] {
-            assert_eq!(number(x), text);
-        }
     }
 
     #[test]
