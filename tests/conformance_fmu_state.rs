@@ -119,14 +119,9 @@ fn after_an_error_restoring_an_earlier_state_continues_the_simulation() {
 #[test]
 fn discarded_step_then_restore_and_smaller_steps() {
     for (face, fmu) in every_fmu() {
-        let Some(start) = subject(fmu).discarding_start else {
+        let Some(i) = discarding_instance(face, fmu) else {
             continue;
         };
-        let i = Fmu::on(face, fmu);
-        for (name, x) in start {
-            assert_eq!(i.set_real(name, *x), OK);
-        }
-        i.init();
         let s = i.state();
         assert_eq!(i.step(0.0, 0.01), DISCARD);
         assert_eq!(i.set_state(s), OK);

@@ -118,6 +118,11 @@ fn allowed_by_fmi2(f: F, api: &Api, s: S) -> bool {
 /// A new instance of `fmu` brought into state `s`, or `None` if this FMU cannot reach it (only an
 /// FMU with a [`Subject::discarding_start`] reaches StepFailed).
 fn in_state(face: &'static Face, fmu: &str, s: S) -> Option<Fmu> {
+    if s == S::StepFailed {
+        let i = discarding_instance(face, fmu)?;
+        assert_eq!(i.step(0.0, 0.01), DISCARD, "{:?}", i.logs());
+        return Some(i);
+    }
     let i = Fmu::on(face, fmu);
     match s {
         S::Instantiated => {}
@@ -131,13 +136,7 @@ fn in_state(face: &'static Face, fmu: &str, s: S) -> Option<Fmu> {
             assert_eq!(i.step(0.0, 1e-3), OK);
             assert_eq!(i.terminate(), OK);
         }
-        S::StepFailed => {
-            for (name, x) in subject(fmu).discarding_start? {
-                assert_eq!(i.set_real(name, *x), OK);
-            }
-            i.init();
-            assert_eq!(i.step(0.0, 0.01), DISCARD, "{:?}", i.logs());
-        }
+        S::StepFailed => unreachable!("handled above"),
         S::Error => {
             let (var, bad) = subject(fmu).refused_at_init;
             assert_eq!(i.set_real(var, bad), OK);
@@ -570,14 +569,9 @@ fn error_state_recovers_by_reset_and_by_restoring_a_state() {
 fn step_failed_allows_reading_and_restoring() {
     for face in FACES {
         for fmu in ALL_FMUS {
-            let Some(start) = subject(fmu).discarding_start else {
+            let Some(i) = discarding_instance(face, fmu) else {
                 continue;
             };
-            let i = Fmu::on(face, fmu);
-            for (name, x) in start {
-                assert_eq!(i.set_real(name, *x), OK);
-            }
-            i.init();
             let last_valid = i.outputs();
             let s0 = i.state();
             assert_eq!(i.step(0.0, 0.01), DISCARD);

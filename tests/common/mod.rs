@@ -116,6 +116,18 @@ pub fn subject(name: &str) -> &'static Subject {
         .unwrap_or_else(|| panic!("unknown FMU {name}"))
 }
 
+/// An initialised instance of `fmu` through `face` at its [`Subject::discarding_start`], whose next
+/// step of 10 ms is discarded; `None` if the FMU never discards a step.
+pub fn discarding_instance(face: &'static Face, fmu: &str) -> Option<Fmu> {
+    let start = subject(fmu).discarding_start?;
+    let i = Fmu::on(face, fmu);
+    for (name, x) in start {
+        assert_eq!(i.set_real(name, *x), OK, "{fmu}: {name}");
+    }
+    i.init();
+    Some(i)
+}
+
 /// The neutral name of a status, for messages.
 pub fn status_name(s: Status) -> String {
     s.name()
