@@ -127,6 +127,45 @@ impl WindDisturbance {
     }
 }
 
+/// `O_NONBLOCK` of open(2), which std does not name: without it, opening a FIFO blocks until a
+/// writer appears. Written down per OS rather than taken from the `libc` crate, which on Apple
+/// targets links libiconv (the darwin64 cross-link has no stub for it); a unit test compares it with
+/// `libc::O_NONBLOCK` on the host.
+#[cfg(any(
+    target_os = "macos",
+    target_os = "ios",
+    target_os = "freebsd",
+    target_os = "openbsd",
+    target_os = "netbsd"
+))]
+const O_NONBLOCK: i32 = 0x0004;
+#[cfg(all(
+    target_os = "linux",
+    any(
+        target_arch = "x86_64",
+        target_arch = "x86",
+        target_arch = "aarch64",
+        target_arch = "arm",
+        target_arch = "riscv64",
+        target_arch = "powerpc64",
+        target_arch = "s390x",
+        target_arch = "loongarch64"
+    )
+))]
+const O_NONBLOCK: i32 = 0o4000;
+#[cfg(all(
+    unix,
+    not(any(
+        target_os = "macos",
+        target_os = "ios",
+        target_os = "freebsd",
+        target_os = "openbsd",
+        target_os = "netbsd",
+        target_os = "linux"
+    ))
+))]
+compile_error!("O_NONBLOCK: add this target's value of open(2)'s O_NONBLOCK (src/fmus/wind_disturbance.rs)");
+
 /// The contents of the regular file at `path`, at most `cap` bytes, read so that no path can block
 /// or exhaust the caller: the file is opened once, without blocking (on Unix `O_NONBLOCK`: opening a
 /// FIFO with no writer would block otherwise); what was opened must be a regular file by the opened
@@ -141,7 +180,7 @@ pub fn read_regular_file(path: &std::path::Path, cap: u64) -> Result<Vec<u8>, St
     #[cfg(unix)]
     {
         use std::os::unix::fs::OpenOptionsExt;
-        options.custom_flags(libc::O_NONBLOCK);
+        options.custom_flags(O_NONBLOCK);
     }
     let file = options.open(path).map_err(|e| format!("cannot open it ({e})"))?;
     let meta = file.metadata().map_err(|e| format!("cannot read its metadata ({e})"))?;
@@ -339,6 +378,12 @@ mod tests {
             wind.validate_state(INITIALISED),
             Err("CSV table: missing although csv_file is set".into())
         );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn o_nonblock_is_the_hosts() {
+        assert_eq!(O_NONBLOCK, libc::O_NONBLOCK);
     }
 
     #[test]
