@@ -62,7 +62,7 @@ def test_tuning_is_validated_kept_in_fmu_state_and_limited_to_the_gains(fmus):
         with pytest.raises(FMICallException):
             ctrl.setReal(vr("a"), [0.0])
         assert ctrl.getReal(vr("a")) == [3.0]
-        assert any("a = 0" in m for m in log.messages(min_status=3)), str(log)
+        assert any("'a' = 0 rejected: must be > 0" in m for m in log.messages(min_status=3)), str(log)
         # A valid one is taken; the FMU state carries it.
         ctrl.setReal(vr("k"), [0.02])
         state = ctrl.getFMUstate()
