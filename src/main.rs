@@ -248,5 +248,8 @@ fn main_inner(cli: Cli) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    exit_code(main_inner(Cli::parse()))
+    let result = main_inner(Cli::parse());
+    // The FMU libraries and their unpacked files (statics are not dropped at exit).
+    quadrotor_fmu::cosim::library::unload_all();
+    exit_code(result)
 }

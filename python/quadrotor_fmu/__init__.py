@@ -16,6 +16,7 @@ Campaigns (many runs, on Dask): `python -m quadrotor_fmu.campaign campaign.toml`
 
 from __future__ import annotations
 
+import atexit
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +26,10 @@ import numpy as np
 
 from . import _native
 from ._native import FmuError, ScenarioError
+
+# Each FMU archive is unpacked and loaded once per process; at exit, unload them and delete their
+# unpacked files (the native module's statics are never dropped).
+atexit.register(_native.unload_fmus)
 
 __all__ = ["simulate", "Simulation", "FmuError", "ScenarioError", "METRICS", "default_fmu_dir", "scenario_source"]
 

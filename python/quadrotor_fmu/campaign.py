@@ -33,7 +33,7 @@ from typing import Callable
 from . import _native, default_fmu_dir
 from .results import ResultWriter, ResumeError, read
 from .summary import format_summary, summarize
-from .worker import FmuBundle, run_chunk
+from .worker import FmuBundle, cleanup_plugin, run_chunk
 
 __all__ = ["run", "main", "ResumeError", "FmuBundle"]
 
@@ -124,6 +124,7 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
                 own_client = client
             else:
                 own_client = None
+            client.register_plugin(cleanup_plugin())
             [bundle_future] = client.scatter([bundle], broadcast=True)
             # Keys unique per call: a resumed campaign on the same client never meets its cancelled tasks.
             tag = f"{info['name']}-{digest[:8]}-{uuid.uuid4().hex[:8]}"

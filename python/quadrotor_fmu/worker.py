@@ -22,14 +22,40 @@ _UNPACKED: dict[str, str] = {}
 
 
 def fmu_dir(bundle: FmuBundle) -> str:
-    """This worker process's directory with the bundle's FMUs (written once per process)."""
+    """This worker process's directory with the bundle's FMUs, written once per process into the
+    native module's per-process folder, so that `cleanup` (or, for a killed worker, the next process
+    that loads an FMU) deletes it with the unpacked FMUs."""
     d = _UNPACKED.get(bundle.digest)
-    if d is None:
-        d = tempfile.mkdtemp(prefix=f"quadrotor-fmu-{bundle.digest[:12]}-")
+    if d is None or not Path(d).is_dir():
+        d = tempfile.mkdtemp(prefix=f"bundle-{bundle.digest[:12]}-", dir=_native.process_folder())
         for name, data in bundle.files.items():
             Path(d, name).write_bytes(data)
         _UNPACKED[bundle.digest] = d
     return d
+
+
+def cleanup() -> None:
+    """Unloads this process's FMU libraries and deletes its per-process folder: the unpacked FMUs
+    and the bundle folders of `fmu_dir`."""
+    _UNPACKED.clear()
+    _native.unload_fmus()
+
+
+def cleanup_plugin():
+    """A Dask `WorkerPlugin` whose teardown (the worker closing) runs `cleanup`; a killed worker's
+    folders are swept by the next process that loads an FMU."""
+    from distributed.diagnostics.plugin import WorkerPlugin
+
+    class Cleanup(WorkerPlugin):
+        name = "quadrotor-fmu-cleanup"
+
+        def teardown(self, worker):
+            # Also called when the plugin is registered again (a second campaign on warm workers):
+            # clean up only when the worker closes, not under another campaign's running tasks.
+            if getattr(getattr(worker, "status", None), "name", "") in {"closing", "closing_gracefully", "closed", "failed"}:
+                cleanup()
+
+    return Cleanup()
 
 
 def run_chunk(text: str, path: str, scenario_text: str, bundle: FmuBundle, ids: list[int]) -> list[tuple]:

@@ -212,12 +212,29 @@ fn run_campaign<'py>(
     Ok(out)
 }
 
+/// Unloads the FMU libraries this process loaded and deletes their unpacked files (registered with
+/// `atexit` by the package; a Dask worker's plugin calls it at teardown).
+#[pyfunction]
+fn unload_fmus() {
+    quadrotor_fmu::cosim::library::unload_all();
+}
+
+/// This process's folder for unpacked FMUs (made on first use), deleted by `unload_fmus`.
+#[pyfunction]
+fn process_folder() -> PyResult<String> {
+    quadrotor_fmu::cosim::library::process_dir()
+        .map(|p| p.to_string_lossy().into_owned())
+        .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(dict_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(campaign_info, m)?)?;
     m.add_function(wrap_pyfunction!(run_campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(unload_fmus, m)?)?;
+    m.add_function(wrap_pyfunction!(process_folder, m)?)?;
     m.add("FmuError", m.py().get_type::<FmuError>())?;
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add("METRICS", metric_names())?;

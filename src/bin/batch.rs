@@ -104,7 +104,10 @@ fn range(s: &str) -> Result<(f64, f64), String> {
 }
 
 fn main() -> ExitCode {
-    exit_code(run(Cli::parse()))
+    let result = run(Cli::parse());
+    // The FMU libraries and their unpacked files (statics are not dropped at exit).
+    quadrotor_fmu::cosim::library::unload_all();
+    exit_code(result)
 }
 
 /// A progress bar of `n` runs with `message`, hidden if `quiet`.

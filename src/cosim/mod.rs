@@ -1,6 +1,7 @@
 //! The import side: a small FMI 2.0 Co-Simulation master on the `fmi` crate (libloading beneath).
 //!
-//! - [`slave`]: one loaded `.fmu` instance, with its variables looked up by name.
+//! - [`library`]: the FMU archives this process loaded, each unpacked and loaded once (by content digest).
+//! - [`slave`]: one instance of a loaded `.fmu`, with its variables looked up by name.
 //! - [`structure`]: what an FMU's outputs depend on (`<ModelStructure>`), read from its XML.
 //! - [`master`]: slaves wired output → input by name, external signals, the canonical fixed-step loop.
 //! - [`scenario`]: scenario files (TOML) → the model's typed scenario → a master wired for our two FMUs.
@@ -16,6 +17,7 @@
 pub mod batch;
 pub mod campaign;
 pub mod fmu_log;
+pub mod library;
 pub mod master;
 pub mod output;
 pub mod run;

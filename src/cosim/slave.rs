@@ -1,135 +1,63 @@
-//! One FMI 2.0 Co-Simulation instance loaded from a `.fmu` file, with name → value-reference lookup.
+//! One FMI 2.0 Co-Simulation instance of a loaded `.fmu` archive, with name → value-reference lookup.
 //!
-//! The `fmi` crate unpacks the archive, parses modelDescription.xml and loads the library; the
-//! instance itself is made and called here, through the library's function pointers: the three calls
-//! of every step (`fmi2SetReal`, `fmi2GetReal`, `fmi2DoStep`) cost a length check, an indirect call
-//! and a status compare, with no symbol re-check or status conversion on the way (issue 16). A
-//! status other than `fmi2OK` goes through the `fmi` crate's conversion ([`Fmi2Status`]), so a
-//! warning passes and anything worse is a [`CosimError::Fmi`] (with the FMU's logged messages when
-//! run under [`super::fmu_log::capture`]), as before.
+//! The archive is unpacked and its library loaded once per process ([`super::library`]); each
+//! [`Slave`] is a fresh `fmi2Instantiate` of it, called through the library's function pointers: the
+//! three calls of every step (`fmi2SetReal`, `fmi2GetReal`, `fmi2DoStep`) cost a length check, an
+//! indirect call and a status compare, with no symbol re-check or status conversion on the way
+//! (issue 16). A status other than `fmi2OK` goes through the `fmi` crate's conversion
+//! ([`Fmi2Status`]), so a warning passes and anything worse is a [`CosimError::Fmi`] (with the FMU's
+//! logged messages when run under [`super::fmu_log::capture`]), as before.
 
 use std::collections::HashMap;
-use std::ffi::CString;
 use std::path::Path;
+use std::sync::Arc;
 
-use fmi::fmi2::binding::{self, fmi2Component, fmi2Status, Fmi2Binding};
-use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::binding::{self, fmi2Component, fmi2Status};
 use fmi::fmi2::{CallbackFunctions, Fmi2Status};
-use fmi::schema::fmi2::{Causality, ScalarVariableElement};
-use fmi::traits::{FmiImport, FmiStatus};
+use fmi::schema::fmi2::Causality;
+use fmi::traits::FmiStatus;
 
-use super::structure::output_dependencies;
+use super::library::{self as library, DoStep, GetReal, Loaded, SetReal};
+pub use super::library::{Kind, VarInfo};
 use super::CosimError;
 
-/// The type of a scalar variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    Real,
-    Integer,
-    Boolean,
-    Other,
-}
-
-/// What the master needs to know of one variable.
-#[derive(Debug, Clone)]
-pub struct VarInfo {
-    pub value_reference: u32,
-    pub kind: Kind,
-    pub causality: Causality,
-    /// Declared start value of a Real variable.
-    pub start: Option<f64>,
-    /// Position in `<ModelVariables>`, 1-based (the `index` of `<ModelStructure>`).
-    pub index: usize,
-}
-
-/// `fmi2SetReal` / `fmi2GetReal` / `fmi2DoStep` of the loaded library.
-type SetReal = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
-type GetReal = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;
-type DoStep = unsafe extern "C" fn(fmi2Component, f64, f64, binding::fmi2Boolean) -> fmi2Status;
-
-/// A loaded FMU instance. Dropping it frees the instance (`fmi2FreeInstance`), then unloads the
-/// library, then deletes the unpacked files (field order).
+/// A loaded FMU instance. Dropping it frees the instance (`fmi2FreeInstance`); the library stays
+/// loaded for the next instance until [`library::unload_all`].
 pub struct Slave {
     /// The instance, valid from `fmi2Instantiate` until [`Slave`]'s drop frees it.
     component: fmi2Component,
-    /// The per-step calls, resolved once from `binding`'s library (which outlives them: same struct).
+    /// The per-step calls, copied from `loaded` (whose library outlives them: `loaded` is held here).
     set_real: SetReal,
     get_real: GetReal,
     do_step: DoStep,
-    binding: Fmi2Binding,
+    loaded: Arc<Loaded>,
     /// What `fmi2Instantiate` was given; the FMU may keep the pointer, so it lives as long as the instance.
     _callbacks: Box<CallbackFunctions>,
-    _import: Fmi2Import,
     name: String,
-    vars: HashMap<String, VarInfo>,
-    /// Output value reference → the value references of the inputs it depends on (`None`: every
-    /// input), from `<ModelStructure><Outputs>` ([`super::structure`]).
-    output_dependencies: HashMap<u32, Option<Vec<u32>>>,
 }
 
 impl Slave {
-    /// Unpacks `path`, parses its modelDescription.xml and instantiates it for Co-Simulation.
+    /// A new Co-Simulation instance of the archive `path` (unpacked and loaded on its first use in
+    /// this process).
     pub fn load(path: &Path, instance_name: &str) -> Result<Self, CosimError> {
-        let load_err = |source| CosimError::Load {
+        let loaded = library::load(path)?;
+        let (component, callbacks) = instantiate(&loaded, instance_name).map_err(|source| CosimError::Load {
             path: path.display().to_string(),
             source,
-        };
-        let import: Fmi2Import = fmi::import::from_path(path).map_err(load_err)?;
-        let vars = import
-            .model_description()
-            .model_variables
-            .variables
-            .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                let (kind, start) = match &v.elem {
-                    ScalarVariableElement::Real(r) => (Kind::Real, r.start),
-                    ScalarVariableElement::Integer(_) => (Kind::Integer, None),
-                    ScalarVariableElement::Boolean(_) => (Kind::Boolean, None),
-                    _ => (Kind::Other, None),
-                };
-                let causality = v.causality.clone();
-                (
-                    v.name.clone(),
-                    VarInfo {
-                        value_reference: v.value_reference,
-                        kind,
-                        causality,
-                        start,
-                        index: i + 1,
-                    },
-                )
-            })
-            .collect();
-        let output_dependencies = dependencies_by_vr(&import).map_err(|message| CosimError::Description {
-            path: path.display().to_string(),
-            message,
         })?;
-        let description = |message| CosimError::Description {
-            path: path.display().to_string(),
-            message,
-        };
-        let model_identifier = match &import.model_description().co_simulation {
-            Some(cs) => cs.model_identifier.clone(),
-            None => return Err(load_err(fmi::Error::UnsupportedFmuType("CoSimulation".to_owned()))),
-        };
-        let binding = import.binding(&model_identifier).map_err(load_err)?;
-        let set_real = symbol(&binding.fmi2SetReal, "fmi2SetReal").map_err(description)?;
-        let get_real = symbol(&binding.fmi2GetReal, "fmi2GetReal").map_err(description)?;
-        let do_step = symbol(&binding.fmi2DoStep, "fmi2DoStep").map_err(description)?;
-        let (component, callbacks) = instantiate(&import, &binding, instance_name).map_err(load_err)?;
         Ok(Self {
             component,
-            set_real,
-            get_real,
-            do_step,
-            binding,
+            set_real: loaded.set_real,
+            get_real: loaded.get_real,
+            do_step: loaded.do_step,
+            loaded,
             _callbacks: callbacks,
-            _import: import,
             name: instance_name.to_owned(),
-            vars,
-            output_dependencies,
         })
+    }
+
+    fn vars(&self) -> &HashMap<String, VarInfo> {
+        &self.loaded.vars
     }
 
     /// Whether reading `read` (a value reference) may see the value of input `input`: `false` only
@@ -137,7 +65,7 @@ impl Slave {
     /// Anything else (an output without a `dependencies` attribute, a variable that is not an output,
     /// such as an input read back) counts as depending on it.
     pub fn depends_on(&self, read: u32, input: u32) -> bool {
-        match self.output_dependencies.get(&read) {
+        match self.loaded.output_dependencies.get(&read) {
             Some(Some(inputs)) => inputs.contains(&input),
             Some(None) | None => true,
         }
@@ -146,7 +74,7 @@ impl Slave {
     /// The names of the variables of causality output, in the order of `<ModelVariables>`.
     pub fn outputs(&self) -> Vec<String> {
         let mut outs: Vec<(&String, &VarInfo)> = self
-            .vars
+            .vars()
             .iter()
             .filter(|(_, v)| v.causality == Causality::Output)
             .collect();
@@ -160,7 +88,7 @@ impl Slave {
 
     /// The variable called `name`.
     pub fn var(&self, name: &str) -> Result<&VarInfo, CosimError> {
-        self.vars.get(name).ok_or_else(|| CosimError::UnknownVariable {
+        self.vars().get(name).ok_or_else(|| CosimError::UnknownVariable {
             fmu: self.name.clone(),
             name: name.into(),
         })
@@ -222,7 +150,8 @@ impl Slave {
             Kind::Integer if value.fract() == 0.0 && value.abs() <= i32::MAX as f64 => {
                 // SAFETY: a live instance of this library; one value reference, one value.
                 let status = unsafe {
-                    self.binding
+                    self.loaded
+                        .binding
                         .fmi2SetInteger(self.component, vr.as_ptr(), 1, &(value as i32))
                 };
                 self.check(status, "fmi2SetInteger", 0.0)
@@ -231,7 +160,8 @@ impl Slave {
             Kind::Boolean if value == 0.0 || value == 1.0 => {
                 // SAFETY: as for fmi2SetInteger.
                 let status = unsafe {
-                    self.binding
+                    self.loaded
+                        .binding
                         .fmi2SetBoolean(self.component, vr.as_ptr(), 1, &(value as i32))
                 };
                 self.check(status, "fmi2SetBoolean", 0.0)
@@ -245,17 +175,21 @@ impl Slave {
     /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization(&mut self, t0: f64, t_end: f64) -> Result<(), CosimError> {
         // SAFETY: a live instance of this library.
-        let status = unsafe { self.binding.fmi2SetupExperiment(self.component, 0, 0.0, t0, 1, t_end) };
+        let status = unsafe {
+            self.loaded
+                .binding
+                .fmi2SetupExperiment(self.component, 0, 0.0, t0, 1, t_end)
+        };
         self.check(status, "fmi2SetupExperiment", t0)?;
         // SAFETY: as above.
-        let status = unsafe { self.binding.fmi2EnterInitializationMode(self.component) };
+        let status = unsafe { self.loaded.binding.fmi2EnterInitializationMode(self.component) };
         self.check(status, "fmi2EnterInitializationMode", t0)
     }
 
     /// `fmi2ExitInitializationMode`.
     pub fn exit_initialization(&mut self, t0: f64) -> Result<(), CosimError> {
         // SAFETY: a live instance of this library.
-        let status = unsafe { self.binding.fmi2ExitInitializationMode(self.component) };
+        let status = unsafe { self.loaded.binding.fmi2ExitInitializationMode(self.component) };
         self.check(status, "fmi2ExitInitializationMode", t0)
     }
 
@@ -302,7 +236,7 @@ impl Slave {
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Result<(), CosimError> {
         // SAFETY: a live instance of this library.
-        let status = unsafe { self.binding.fmi2Terminate(self.component) };
+        let status = unsafe { self.loaded.binding.fmi2Terminate(self.component) };
         self.check(status, "fmi2Terminate", f64::NAN)
     }
 }
@@ -311,36 +245,24 @@ impl Drop for Slave {
     fn drop(&mut self) {
         // SAFETY: `component` came from this library's fmi2Instantiate and is freed only here; the
         // library itself is unloaded after this, when `binding` drops.
-        unsafe { self.binding.fmi2FreeInstance(self.component) };
+        unsafe { self.loaded.binding.fmi2FreeInstance(self.component) };
     }
-}
-
-/// The function pointer `name` of a loaded library, or why it is missing.
-fn symbol<F: Copy, E: std::fmt::Display>(loaded: &Result<F, E>, name: &str) -> Result<F, String> {
-    loaded.as_ref().copied().map_err(|e| format!("{name}: {e}"))
 }
 
 /// `fmi2Instantiate` for Co-Simulation, as the `fmi` crate's `instantiate_cs(name, false, false)`:
 /// invisible, logging off, the `fmi` crate's callbacks (its logger hands the FMU's messages to the
 /// `log` crate, [`super::fmu_log`]).
-fn instantiate(
-    import: &Fmi2Import,
-    binding: &Fmi2Binding,
-    instance_name: &str,
-) -> Result<(fmi2Component, Box<CallbackFunctions>), fmi::Error> {
+fn instantiate(loaded: &Loaded, instance_name: &str) -> Result<(fmi2Component, Box<CallbackFunctions>), fmi::Error> {
     let callbacks = Box::<CallbackFunctions>::default();
-    let c_string = |s: &str| CString::new(s).map_err(|_| fmi::Error::Instantiation);
-    let name = c_string(instance_name)?;
-    let guid = c_string(&import.model_description().guid)?;
-    let resources = c_string(&import.canonical_resource_path_string())?;
+    let name = std::ffi::CString::new(instance_name).map_err(|_| fmi::Error::Instantiation)?;
     // SAFETY: every string is NUL-terminated and outlives the call; `callbacks` is a
     // `fmi2CallbackFunctions` (`#[repr(C)]`) kept alive by the caller as long as the instance.
     let component = unsafe {
-        binding.fmi2Instantiate(
+        loaded.binding.fmi2Instantiate(
             name.as_ptr(),
             binding::fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            resources.as_ptr(),
+            loaded.guid.as_ptr(),
+            loaded.resources.as_ptr(),
             &*callbacks as *const CallbackFunctions as *const binding::fmi2CallbackFunctions,
             0,
             0,
@@ -350,25 +272,4 @@ fn instantiate(
         return Err(fmi::Error::Instantiation);
     }
     Ok((component, callbacks))
-}
-
-/// [`output_dependencies`] of the unpacked modelDescription.xml, by value reference.
-fn dependencies_by_vr(import: &Fmi2Import) -> Result<HashMap<u32, Option<Vec<u32>>>, String> {
-    let file = import.archive_path().join("modelDescription.xml");
-    let xml = std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
-    let vars = &import.model_description().model_variables.variables;
-    let vr = |index: usize| {
-        vars.get(index - 1)
-            .map(|v| v.value_reference)
-            .ok_or_else(|| format!("ModelStructure names variable {index}, but there are {}", vars.len()))
-    };
-    output_dependencies(&xml)?
-        .into_iter()
-        .map(|(output, deps)| {
-            let deps = deps
-                .map(|d| d.into_iter().map(vr).collect::<Result<Vec<_>, _>>())
-                .transpose()?;
-            Ok((vr(output)?, deps))
-        })
-        .collect()
 }

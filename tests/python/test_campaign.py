@@ -8,6 +8,8 @@ from __future__ import annotations
 import json
 import os
 import signal
+import tempfile
+from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
@@ -178,3 +180,24 @@ def test_the_command_line_runs_on_a_given_scheduler(client, spec, tmp_path, caps
     assert_same_rows(parquet_rows(results.read(out)), expected)
     printed = capsys.readouterr().out
     assert f"{N_RUNS} runs, 0 failed" in printed and "iau_1" in printed
+
+
+def _our_temp_files() -> set[str]:
+    """What our FMU loading may leave in the temp folder: the fmi crate's old per-run folders, the
+    Dask bundle folders, and the per-process folders of the native module."""
+    tmp = Path(tempfile.gettempdir())
+    loaded = tmp / "quadrotor-fmu-loaded"
+    return ({p.name for p in tmp.glob("fmi-rs*")} | {p.name for p in tmp.glob("quadrotor-fmu-*") if p != loaded}
+            | {f"loaded/{p.name}" for p in loaded.glob("*")})
+
+
+def test_a_finished_campaign_leaves_nothing_in_the_temp_folder(spec, tmp_path):
+    """Each worker unpacks each FMU once; when the campaign's own LocalCluster closes, the workers'
+    cleanup plugin unloads the FMUs and deletes every folder they made."""
+    path, expected = spec
+    before = _our_temp_files()
+    s = run(path, tmp_path / "out.parquet")
+    assert s["new_runs"] == N_RUNS
+    assert_same_rows(parquet_rows(results.read(tmp_path / "out.parquet")), expected)
+    left = _our_temp_files() - before - {f"loaded/{os.getpid()}"}
+    assert not left, f"left in {tempfile.gettempdir()}: {sorted(left)}"
