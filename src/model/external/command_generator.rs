@@ -20,7 +20,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{check_sinusoid, TIME_DOMAIN};
-use crate::model::params::{self, number, rejected, ParamError};
+use crate::model::params::{self, number, ParamError};
 use crate::model::reference::{paper_simulation_command, Signal};
 
 /// A step of height `height` at `time`, through the prefilter ωn²/(s + ωn)².
@@ -164,19 +164,14 @@ impl CommandAxis {
             ),
         ];
         for (what, parts) in bounds {
-            let bound: f64 = parts.iter().map(|p| p.2).sum();
-            if !bound.is_finite() {
-                let (name, value, _) = parts.iter().max_by(|x, y| x.2.total_cmp(&y.2)).expect("parts");
-                return Err(rejected(
-                    name,
-                    *value,
-                    format!(
-                        "{what} reaches {} over |t| <= {} s, which overflows",
-                        number(bound),
-                        number(TIME_DOMAIN)
-                    ),
-                ));
-            }
+            let parts: Vec<(&str, f64, f64)> = parts.into_iter().map(|(n, v, p)| (n.as_str(), v, p)).collect();
+            params::finite_sum(&parts, |bound| {
+                format!(
+                    "{what} reaches {} over |t| <= {} s, which overflows",
+                    number(bound),
+                    number(TIME_DOMAIN)
+                )
+            })?;
         }
         Ok(())
     }

@@ -141,21 +141,19 @@ impl Wind {
                 "2*pi*(t - gust_start) overflows during the gust",
             ));
         }
-        for ((axis, a), bound) in ["D_x", "D_y", "D_z"].iter().zip(&self.axes).zip(self.bound()) {
-            if !bound.is_finite() {
-                // Named after the largest part.
-                let (what, x) = [("offset", a.offset), ("amplitude", a.amplitude), ("gust", a.gust)]
-                    .into_iter()
-                    .fold(("offset", 0.0_f64), |m, p| if p.1.abs() > m.1.abs() { p } else { m });
-                return Err(rejected(
-                    &format!("{axis}_{what}"),
-                    x,
-                    format!(
-                        "|{axis}| would reach |offset| + |amplitude| + |gust| = {} N.m, which overflows",
-                        number(bound)
-                    ),
-                ));
-            }
+        for (axis, a) in ["D_x", "D_y", "D_z"].iter().zip(&self.axes) {
+            let names = ["offset", "amplitude", "gust"].map(|what| format!("{axis}_{what}"));
+            let parts: Vec<(&str, f64, f64)> = names
+                .iter()
+                .zip([a.offset, a.amplitude, a.gust])
+                .map(|(name, x)| (name.as_str(), x, x.abs()))
+                .collect();
+            params::finite_sum(&parts, |bound| {
+                format!(
+                    "|{axis}| would reach |offset| + |amplitude| + |gust| = {} N.m, which overflows",
+                    number(bound)
+                )
+            })?;
         }
         Ok(())
     }
@@ -175,19 +173,16 @@ pub struct Part {
 /// names the largest part's parameter.
 pub fn check_sum_of_parts(parts: &[Part]) -> Result<(), ParamError> {
     for (i, axis) in ["D_x", "D_y", "D_z"].iter().enumerate() {
-        let sum: f64 = parts.iter().map(|p| p.bound[i]).sum();
-        if let Some(largest) = parts.iter().max_by(|a, b| a.bound[i].total_cmp(&b.bound[i])) {
-            if !sum.is_finite() {
-                return Err(rejected(
-                    &largest.names[i],
-                    largest.values[i],
-                    format!(
-                        "the bounds of the parts of {axis} (sinusoid and gust, turbulence, table) sum to {} N.m, which overflows",
-                        number(sum)
-                    ),
-                ));
-            }
-        }
+        let axis_parts: Vec<(&str, f64, f64)> = parts
+            .iter()
+            .map(|p| (p.names[i].as_str(), p.values[i], p.bound[i]))
+            .collect();
+        params::finite_sum(&axis_parts, |sum| {
+            format!(
+                "the bounds of the parts of {axis} (sinusoid and gust, turbulence, table) sum to {} N.m, which overflows",
+                number(sum)
+            )
+        })?;
     }
     Ok(())
 }

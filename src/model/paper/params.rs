@@ -48,6 +48,17 @@ pub fn rejected(name: &str, value: f64, reason: impl Into<String>) -> ParamError
     }
 }
 
+/// Refuses a bound made of `parts` — per part the parameter a message names, its value and what it
+/// contributes — whose sum is not a finite number: the error names the parameter of the largest part
+/// (the first of equal ones) and says `why(sum)`.
+pub fn finite_sum(parts: &[(&str, f64, f64)], why: impl FnOnce(f64) -> String) -> Result<(), ParamError> {
+    let sum: f64 = parts.iter().map(|p| p.2).sum();
+    match parts.iter().reduce(|m, p| if p.2 > m.2 { p } else { m }) {
+        Some((name, value, _)) if !sum.is_finite() => Err(rejected(name, *value, why(sum))),
+        _ => Ok(()),
+    }
+}
+
 /// `value` if `ok`, else the error `err` names.
 fn require(ok: bool, name: &str, value: f64, err: fn(String, f64) -> ParamError) -> Result<f64, ParamError> {
     if ok {
