@@ -212,25 +212,49 @@ fn sweep(root: &Path) {
     }
 }
 
-/// Whether the archive entry `name` is needed to instantiate on this platform.
-fn needed(name: &str, platform: &str) -> bool {
-    name == "modelDescription.xml"
-        || name.starts_with("resources/")
-        || name
-            .strip_prefix("binaries/")
-            .and_then(|rest| rest.strip_prefix(platform))
-            .is_some_and(|rest| rest.starts_with('/'))
+/// Whether the archive entry `name` is needed before this platform's binary: the model description
+/// and the resources the FMU may read.
+fn described(name: &str) -> bool {
+    name == "modelDescription.xml" || name.starts_with("resources/")
 }
 
-/// The FMI 2.0 platform folder of this machine, as the `fmi` crate loads from it.
-fn platform_folder() -> &'static str {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("windows", "x86_64") => "win64",
-        ("windows", _) => "win32",
-        ("macos", _) => "darwin64",
-        (_, "x86") => "linux32",
-        _ => "linux64",
+/// Whether the archive entry `name` lies in the folder `folder` (e.g. `binaries/linux64`).
+fn within(name: &str, folder: &str) -> bool {
+    name.strip_prefix(folder).is_some_and(|rest| rest.starts_with('/'))
+}
+
+/// Extracts the files of the archive at `path` whose names `keep` into `dir`; an entry that would
+/// leave `dir` is an error.
+fn extract(
+    archive: &mut zip::ZipArchive<File>,
+    path: &Path,
+    dir: &Path,
+    keep: impl Fn(&str) -> bool,
+) -> Result<(), CosimError> {
+    let shown = || path.display().to_string();
+    let io = |source| CosimError::Io { path: shown(), source };
+    for k in 0..archive.len() {
+        let mut entry = archive.by_index(k).map_err(|e| CosimError::Load {
+            path: shown(),
+            source: fmi::Error::from(e),
+        })?;
+        let Some(relative) = entry.enclosed_name() else {
+            return Err(CosimError::Description {
+                path: shown(),
+                message: format!("archive entry {:?} leaves the archive", entry.name()),
+            });
+        };
+        if entry.is_dir() || !keep(&relative.to_string_lossy().replace('\\', "/")) {
+            continue;
+        }
+        let target = dir.join(&relative);
+        if let Some(parent) = target.parent() {
+            std::fs::create_dir_all(parent).map_err(io)?;
+        }
+        let mut out = File::create(&target).map_err(io)?;
+        std::io::copy(&mut entry, &mut out).map_err(io)?;
     }
+    Ok(())
 }
 
 fn unpack_and_load(path: &Path, digest: &Sha, cache: &mut Cache) -> Result<Loaded, CosimError> {
@@ -245,25 +269,7 @@ fn unpack_and_load(path: &Path, digest: &Sha, cache: &mut Cache) -> Result<Loade
         .tempdir_in(&folder)
         .map_err(io)?;
     let mut archive = zip::ZipArchive::new(File::open(path).map_err(io)?).map_err(|e| load_err(fmi::Error::from(e)))?;
-    let platform = platform_folder();
-    for k in 0..archive.len() {
-        let mut entry = archive.by_index(k).map_err(|e| load_err(fmi::Error::from(e)))?;
-        let Some(relative) = entry.enclosed_name() else {
-            return Err(description(format!(
-                "archive entry {:?} leaves the archive",
-                entry.name()
-            )));
-        };
-        if entry.is_dir() || !needed(&relative.to_string_lossy().replace('\\', "/"), platform) {
-            continue;
-        }
-        let target = dir.path().join(&relative);
-        if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent).map_err(io)?;
-        }
-        let mut out = File::create(&target).map_err(io)?;
-        std::io::copy(&mut entry, &mut out).map_err(io)?;
-    }
+    extract(&mut archive, path, dir.path(), described)?;
     let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml")).map_err(io)?;
     let import = Fmi2Import::new(dir, &xml).map_err(load_err)?;
     let vars = variables(&import);
@@ -272,6 +278,15 @@ fn unpack_and_load(path: &Path, digest: &Sha, cache: &mut Cache) -> Result<Loade
         Some(cs) => cs.model_identifier.clone(),
         None => return Err(load_err(fmi::Error::UnsupportedFmuType("CoSimulation".to_owned()))),
     };
+    // This platform's binaries: the folder the `fmi` crate loads the library from.
+    let library = import.shared_lib_path(&model_identifier).map_err(load_err)?;
+    let binaries = library
+        .parent()
+        .map(|p| p.to_string_lossy().replace('\\', "/"))
+        .unwrap_or_default();
+    extract(&mut archive, path, import.archive_path(), |name| {
+        within(name, &binaries)
+    })?;
     let binding = import.binding(&model_identifier).map_err(load_err)?;
     let set_real = symbol(&binding.fmi2SetReal, "fmi2SetReal").map_err(description)?;
     let get_real = symbol(&binding.fmi2GetReal, "fmi2GetReal").map_err(description)?;
@@ -350,16 +365,17 @@ mod tests {
 
     #[test]
     fn only_the_description_this_platforms_binaries_and_resources_are_unpacked() {
-        for (name, wanted) in [
-            ("modelDescription.xml", true),
-            ("resources/table.csv", true),
-            ("binaries/linux64/Plant.so", true),
-            ("binaries/linux64x/Plant.so", false),
-            ("binaries/win64/Plant.dll", false),
-            ("documentation/index.html", false),
-            ("sources/model.c", false),
+        for (name, described_, in_linux64) in [
+            ("modelDescription.xml", true, false),
+            ("resources/table.csv", true, false),
+            ("binaries/linux64/Plant.so", false, true),
+            ("binaries/linux64x/Plant.so", false, false),
+            ("binaries/win64/Plant.dll", false, false),
+            ("documentation/index.html", false, false),
+            ("sources/model.c", false, false),
         ] {
-            assert_eq!(needed(name, "linux64"), wanted, "{name}");
+            assert_eq!(described(name), described_, "{name}");
+            assert_eq!(within(name, "binaries/linux64"), in_linux64, "{name}");
         }
     }
 }
