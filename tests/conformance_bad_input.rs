@@ -94,8 +94,8 @@ impl Catalogue {
             status,
             expect,
             "{fmu}: {input}: expected {}, got {} ({message})",
-            status_name(expect),
-            status_name(status)
+            expect.name(),
+            status.name()
         );
         for n in needles {
             assert!(message.contains(n), "{fmu}: {input}: message {message:?} lacks {n:?}");
@@ -142,7 +142,7 @@ fn write(catalogues: &[Catalogue]) {
             r.face,
             r.fmu,
             r.input.replace('|', "\\|"),
-            status_name(r.status),
+            r.status.name(),
             r.message.replace('|', "\\|")
         ));
     }

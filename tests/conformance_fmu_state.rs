@@ -135,7 +135,7 @@ fn discarded_step_then_restore_and_smaller_steps() {
                     discarded = true;
                     break;
                 }
-                other => panic!("{}: {:?}", status_name(other), i.errors()),
+                other => panic!("{}: {:?}", other.name(), i.errors()),
             }
         }
         assert!(discarded && t > 0.0 && t < 0.01, "{fmu}: t = {t}");

@@ -14,11 +14,6 @@ use common::state_tree::{at, from_tree, to_tree};
 use common::*;
 use fmi_sys::fmi2::*;
 
-/// The serialized FMU state of `i` now.
-fn blob(i: &Fmu) -> Vec<u8> {
-    i.blob()
-}
-
 /// An initialised controller running controller mode `mode`, after 20 steps of 1 ms.
 fn running_controller(mode: i32) -> Fmu {
     let i = Fmu::new(CONTROLLER);
@@ -46,7 +41,7 @@ fn running_plant() -> Fmu {
 /// `fmi2DeSerializeFMUstate` rejects it with fmi2Error, a message containing every needle, no state
 /// handed out, and the instance unchanged (it still steps).
 fn assert_crafted_rejected(i: &Fmu, edit: impl FnOnce(&mut Value), needles: &[&str]) {
-    let before = blob(i);
+    let before = i.blob();
     let mut tree = to_tree(i.api.name, &before);
     edit(&mut tree);
     let crafted = from_tree(i.api.name, &tree).expect("the edit keeps the types");
@@ -59,7 +54,7 @@ fn assert_crafted_rejected(i: &Fmu, edit: impl FnOnce(&mut Value), needles: &[&s
     for n in needles {
         assert!(e.contains(n), "message {e:?} lacks {n:?}");
     }
-    assert_eq!(blob(i), before, "a rejected blob changed the instance");
+    assert_eq!(i.blob(), before, "a rejected blob changed the instance");
     let (_, t) = i.time();
     assert_eq!(
         i.step(t, 1e-3),
@@ -267,7 +262,7 @@ fn a_state_with_stale_non_finite_outputs_round_trips() {
     assert_eq!(i.set_real("p", 1e300), OK);
     assert_eq!(i.exit_init(), ERROR);
     i.assert_error(&["non-finite outputs"]);
-    let b = blob(&i);
+    let b = i.blob();
     let (s, st) = i.deserialize(&b);
     assert_eq!(s, OK, "{:?}", i.errors().last());
     assert_eq!(i.serialize(st), b);
@@ -282,7 +277,7 @@ fn a_valid_state_re_encoded_through_the_tree_is_accepted_unchanged() {
     // The crafting path itself is faithful: decode → tree → encode gives the same bytes, and the
     // FMU accepts them (so the rejections above are the edits', not the tree's).
     for i in [running_plant(), running_controller(3), running_controller(4)] {
-        let b = blob(&i);
+        let b = i.blob();
         let again = from_tree(i.api.name, &to_tree(i.api.name, &b)).expect("round trip");
         assert_eq!(again, b);
         let (s, st) = i.deserialize(&again);
@@ -295,7 +290,7 @@ fn a_valid_state_re_encoded_through_the_tree_is_accepted_unchanged() {
 fn the_work_of_a_step_is_capped_and_the_error_says_how() {
     let i = Fmu::new(PLANT);
     i.init();
-    let before = blob(&i);
+    let before = i.blob();
     // A step in nanoseconds by mistake (1 ms = 1e6 ns), and the abuse suite's 1e9.
     for h in [1e6, 1e9, 100.001] {
         assert_eq!(i.step(0.0, h), ERROR, "h = {h}");
@@ -306,7 +301,7 @@ fn the_work_of_a_step_is_capped_and_the_error_says_how() {
             "take steps of at most 100 s",
             "[state StepComplete, instance unchanged]",
         ]);
-        assert_eq!(blob(&i), before);
+        assert_eq!(i.blob(), before);
     }
     // The longest allowed step (exactly the cap) works.
     assert_eq!(i.step(0.0, 100.0), OK, "{:?}", i.errors().last());
@@ -338,10 +333,10 @@ fn a_step_whose_end_time_is_not_finite_is_refused() {
         assert_eq!(i.setup(1e308, None), OK);
         assert_eq!(i.enter_init(), OK);
         assert_eq!(i.exit_init(), OK);
-        let before = blob(&i);
+        let before = i.blob();
         assert_eq!(i.step(1e308, 1e308), ERROR, "{fmu}");
         i.assert_error(&["ends at inf, which is not a finite time", "instance unchanged"]);
-        assert_eq!(blob(&i), before);
+        assert_eq!(i.blob(), before);
         assert_eq!(i.time(), (OK, 1e308), "the FMU's time stays finite");
     }
 }
@@ -383,7 +378,7 @@ fn unsupported_status_kinds_are_discarded() {
     for fmu in ALL_FMUS {
         let i = Fmu::new(fmu);
         i.init();
-        let before = blob(&i);
+        let before = i.blob();
         let (mut st, mut r, mut n, mut b) = (0, 0.0, 0, 0);
         let mut text: fmi2String = null();
         let f = i.api.fmi2;
@@ -399,7 +394,7 @@ fn unsupported_status_kinds_are_discarded() {
         }
         .map(|code| FMI2.status(code));
         for (k, s) in calls.into_iter().enumerate() {
-            assert_eq!(s, DISCARD, "{fmu}: call {k} returned {}", status_name(s));
+            assert_eq!(s, DISCARD, "{fmu}: call {k} returned {}", s.name());
         }
         let discards: Vec<String> = i
             .logs()
@@ -413,7 +408,7 @@ fn unsupported_status_kinds_are_discarded() {
             "{discards:?}"
         );
         assert!(discards[4].contains("instance unchanged"));
-        assert_eq!(blob(&i), before);
+        assert_eq!(i.blob(), before);
         // The supported kinds still answer.
         assert_eq!(i.time(), (OK, 0.0));
     }
@@ -476,7 +471,7 @@ fn absurd_sizes_are_refused_without_a_panic() {
     for fmu in ALL_FMUS {
         let i = Fmu::new(fmu);
         i.init();
-        let before = blob(&i);
+        let before = i.blob();
         let buf = [0u8; 16];
         for size in [usize::MAX, 1 << 63, (1 << 20) + 1] {
             let mut s: StatePtr = null_mut();
@@ -488,7 +483,7 @@ fn absurd_sizes_are_refused_without_a_panic() {
                 "instance unchanged",
             ]);
             assert!(s.is_null());
-            assert_eq!(blob(&i), before);
+            assert_eq!(i.blob(), before);
         }
         // Arrays announced bigger than any address space, on the getters and setters.
         let vr = [0u32; 4];
@@ -503,7 +498,7 @@ fn absurd_sizes_are_refused_without_a_panic() {
         // SAFETY: as above.
         let st = unsafe { i.driver().set_f64(i.c, vr.as_ptr(), 1 << 62, out.as_ptr(), 1 << 62) };
         assert_eq!(st, ERROR);
-        assert_eq!(blob(&i), before);
+        assert_eq!(i.blob(), before);
         assert_eq!(i.step(0.0, 1e-3), OK, "still usable");
     }
 }

@@ -237,16 +237,11 @@ fn check_table(face: &'static Face, fmu: &str) -> usize {
                 assert!(
                     status == OK || status == WARNING,
                     "{what}: allowed by the spec, got {}: {:?}",
-                    status_name(status),
+                    status.name(),
                     i.errors().last()
                 );
             } else {
-                assert_eq!(
-                    status,
-                    ERROR,
-                    "{what}: not allowed by the spec, got {}",
-                    status_name(status)
-                );
+                assert_eq!(status, ERROR, "{what}: not allowed by the spec, got {}", status.name());
                 let e = i.last_error();
                 let phase = face.phase_name(s);
                 let state_msg = format!("not allowed in state {phase}");

@@ -128,11 +128,6 @@ pub fn discarding_instance(face: &'static Face, fmu: &str) -> Option<Fmu> {
     Some(i)
 }
 
-/// The neutral name of a status, for messages.
-pub fn status_name(s: Status) -> String {
-    s.name()
-}
-
 // ---------------------------------------------------------------------------------------------
 // Locating and loading the shared libraries
 // ---------------------------------------------------------------------------------------------

@@ -8,7 +8,7 @@ use std::ptr::{null, null_mut};
 use fmi_sys::fmi2::{fmi2StatusKind_fmi2DoStepStatus, fmi2StatusKind_fmi2PendingStatus, fmi2StatusKind_fmi2Terminated};
 
 use super::face::{Phase, StatePtr, Status, DISCARD, ERROR, FATAL, OK, PENDING, WARNING};
-use super::{state_tree, status_name, Fmu, Ty, Var, FMI2};
+use super::{state_tree, Fmu, Ty, Var, FMI2};
 
 /// A Real value class: ordinary, extreme or non-finite.
 pub fn real_value(class: u8, x: f64) -> f64 {
@@ -238,7 +238,7 @@ fn use_crafted(inst: &Fmu, crafted: StatePtr) -> Result<(), String> {
     if s != OK {
         return Err(format!(
             "an accepted FMU state could not be restored ({}): {:?}",
-            status_name(s),
+            s.name(),
             inst.errors().last()
         ));
     }
@@ -257,7 +257,7 @@ fn use_crafted(inst: &Fmu, crafted: StatePtr) -> Result<(), String> {
     let (_, t) = inst.time();
     let s = inst.step(t, 1e-3);
     if !s.is_valid() || s == PENDING || s == FATAL {
-        return Err(format!("accepted crafted state: DoStep returned {}", status_name(s)));
+        return Err(format!("accepted crafted state: DoStep returned {}", s.name()));
     }
     finite("after a step")
 }
@@ -514,7 +514,7 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
                 let (s, back) = inst.deserialize(&bytes);
                 if corrupt.is_some() {
                     if !back.is_null() {
-                        return Err(ctx(&format!("a corrupted blob was accepted ({})", status_name(s))));
+                        return Err(ctx(&format!("a corrupted blob was accepted ({})", s.name())));
                     }
                     (s, Err_)
                 } else {
@@ -612,32 +612,30 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
             }
         };
         if !status.is_valid() || status == PENDING || status == FATAL {
-            return Err(ctx(&format!("invalid status {}", status_name(status))));
+            return Err(ctx(&format!("invalid status {}", status.name())));
         }
         match expect {
             Expect::Settled if status != OK && status != WARNING => {
                 return Err(ctx(&format!(
                     "expected OK or Warning, got {}: {:?}",
-                    status_name(status),
+                    status.name(),
                     inst.errors().last()
                 )))
             }
             Expect::OkOrError if status != OK && status != ERROR => {
-                return Err(ctx(&format!("expected OK or Error, got {}", status_name(status))))
+                return Err(ctx(&format!("expected OK or Error, got {}", status.name())))
             }
             Expect::NoDiscard if status == DISCARD => return Err(ctx("a tunable parameter's set returned Discard")),
             Expect::Ok if status != OK => {
                 return Err(ctx(&format!(
                     "expected OK, got {}: {:?}",
-                    status_name(status),
+                    status.name(),
                     inst.errors().last()
                 )))
             }
-            Expect::Error if status != ERROR => {
-                return Err(ctx(&format!("expected Error, got {}", status_name(status))))
-            }
+            Expect::Error if status != ERROR => return Err(ctx(&format!("expected Error, got {}", status.name()))),
             Expect::Discard if status != DISCARD => {
-                return Err(ctx(&format!("expected Discard, got {}", status_name(status))))
+                return Err(ctx(&format!("expected Discard, got {}", status.name())))
             }
             _ => {}
         }
