@@ -27,8 +27,9 @@ cargo run --quiet --release --example reference_trace -- target/reference
 step "the main command and batch, release (the binding tests compare against them)"
 cargo build --quiet --release --bin quadrotor-fmu --bin batch
 
-step "Python bindings into .venv (maturin develop --release: reuses the release dependencies built above)"
-VIRTUAL_ENV="$PWD/.venv" .venv/bin/maturin develop --quiet --release -m python/Cargo.toml
+step "the wheel (scripts/wheel.sh: the bindings carrying the FMUs, the SSP and the scenarios), into .venv"
+wheel="$(bash scripts/wheel.sh)"
+.venv/bin/python -m pip install -q --disable-pip-version-check --force-reinstall --no-deps "$wheel"
 
 step "valgrind memcheck (1,000 FMU lifecycles per FMU)"; bash scripts/valgrind.sh
 

@@ -24,9 +24,9 @@ use quadrotor_fmu::model::smc::GainUnits;
     about = "Run a quadrotor attitude scenario through the QuadrotorAttitude and UsdeSmcController FMUs"
 )]
 struct Cli {
-    /// Scenario file (TOML).
-    #[arg(default_value = "scenarios/paper-simulation.toml")]
-    scenario: PathBuf,
+    /// Scenario file (TOML), or a bundled scenario by name (e.g. `paper-experiment`).
+    #[arg(default_value = "paper-simulation")]
+    scenario: String,
     /// Directory holding QuadrotorAttitude.fmu and UsdeSmcController.fmu.
     #[arg(long, default_value = "dist")]
     fmu_dir: PathBuf,
@@ -182,7 +182,7 @@ fn write_outputs(dir: &Path, r: &RunResult, plots: bool) -> Result<(), String> {
 }
 
 fn main_inner(cli: Cli) -> Result<(), String> {
-    let mut file = ScenarioFile::load(&cli.scenario).map_err(|e| e.to_string())?;
+    let mut file = ScenarioFile::open(&cli.scenario).map_err(|e| e.to_string())?;
     if cli.noise {
         file.enable_noise().map_err(|e| e.to_string())?;
     }

@@ -1,14 +1,17 @@
 """quadrotor_fmu: the quadrotor-fmu FMUs run from Python by the project's Rust co-simulation master.
 
     import quadrotor_fmu
-    sim = quadrotor_fmu.simulate("scenarios/paper-simulation.toml", gain_units="rad")
+    sim = quadrotor_fmu.simulate("paper-simulation", gain_units="rad")
     sim["theta"], sim.metrics["std_ss_deg_2"]
 
-`simulate` takes a scenario as a path, as TOML text or as a dict (the main command's schema) and
-returns a `Simulation`: one numpy array per column of the main command's CSV (FMU variable names,
-`time` first, `G_1..3` last) and Table 2's metrics. It releases the GIL while the FMUs run, so
-threads can run scenarios side by side. An FMU failure raises `FmuError` with the FMU's message; a bad
-scenario raises `ScenarioError` naming the file, line and field.
+`simulate` takes a scenario as a bundled scenario's name (`scenario_names()`), a path, TOML text or a
+dict (the main command's schema) and returns a `Simulation`: one numpy array per column of the main
+command's CSV (FMU variable names, `time` first, `G_1..3` last) and Table 2's metrics. It releases the
+GIL while the FMUs run, so threads can run scenarios side by side. An FMU failure raises `FmuError`
+with the FMU's message; a bad scenario raises `ScenarioError` naming the file, line and field.
+
+The wheel carries the four FMUs, the SSP and the scenario files: `fmu_path("QuadrotorAttitude")` is
+the bundled `.fmu` (for fmpy or any other importer), `ssp_path()` the SSP.
 
 Campaigns (many runs, on Dask): `python -m quadrotor_fmu.campaign campaign.toml`, see
 `quadrotor_fmu.campaign`.
@@ -31,33 +34,71 @@ from ._native import FmuError, ScenarioError
 # unpacked files (the native module's statics are never dropped).
 atexit.register(_native.unload_fmus)
 
-__all__ = ["simulate", "Simulation", "FmuError", "ScenarioError", "METRICS", "default_fmu_dir", "scenario_source"]
+__all__ = ["simulate", "Simulation", "FmuError", "ScenarioError", "METRICS", "FMUS", "default_fmu_dir",
+           "fmu_path", "ssp_path", "scenario_names", "scenario_source"]
 
 METRICS: list[str] = list(_native.METRICS)
+
+#: The FMUs the project ships, by model name.
+FMUS: tuple[str, ...] = ("QuadrotorAttitude", "UsdeSmcController", "AttitudeReference", "WindDisturbance")
+
+#: What the wheel carries (the FMUs, the SSP, `scenarios/`); absent in a source tree.
+BUNDLED = Path(__file__).resolve().parent / "data"
+
+if (BUNDLED / "scenarios").is_dir():
+    _native.set_scenario_dir(str(BUNDLED / "scenarios"))
 
 Scenario = Union[str, os.PathLike, Mapping]
 
 
 def default_fmu_dir() -> Path:
-    """Where the FMUs are: $QUADROTOR_FMU_DIR, else ./dist, else the dist/ of the checkout this
-    package was built from."""
+    """Where the FMUs are: $QUADROTOR_FMU_DIR, else the ones this package carries (an installed
+    wheel), else the dist/ of the checkout this package is imported from."""
     env = os.environ.get("QUADROTOR_FMU_DIR")
     if env:
         return Path(env)
-    here = Path("dist")
-    if (here / "QuadrotorAttitude.fmu").is_file():
-        return here
+    if (BUNDLED / "QuadrotorAttitude.fmu").is_file():
+        return BUNDLED
     return Path(__file__).resolve().parents[2] / "dist"
 
 
+def fmu_path(name: str, fmi_version: str = "2.0") -> Path:
+    """The `.fmu` file of FMU `name` (one of `FMUS`) in `default_fmu_dir()`, for fmpy or any other
+    importer. fmi_version: "2.0" (the only version the FMUs are exported as today)."""
+    if name not in FMUS:
+        raise ValueError(f"unknown FMU {name!r}: the FMUs are {', '.join(FMUS)}")
+    if fmi_version != "2.0":
+        raise ValueError(f"fmi_version {fmi_version!r}: the FMUs are exported as FMI 2.0 only")
+    path = default_fmu_dir() / f"{name}.fmu"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} is missing: install the wheel, run `cargo build-fmu` in the "
+                                "checkout, or set $QUADROTOR_FMU_DIR")
+    return path
+
+
+def ssp_path() -> Path:
+    """The SSP of the paper's closed loop (four FMUs wired, for fmpy's `simulate_ssp` or libcosim)."""
+    path = default_fmu_dir() / "paper-simulation.ssp"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} is missing: install the wheel, run `cargo build-fmu` in the "
+                                "checkout, or set $QUADROTOR_FMU_DIR")
+    return path
+
+
+def scenario_names() -> list[str]:
+    """The bundled scenarios, by the name `simulate` and campaign files accept."""
+    return list(_native.scenario_names())
+
+
 def scenario_source(scenario: Scenario) -> tuple[str, Path]:
-    """(TOML text, path naming it) of a scenario given as a path, TOML text or dict. Text and dicts
-    are named `<cwd>/<scenario>.toml`, so their relative paths resolve against the working directory."""
+    """(TOML text, path naming it) of a scenario given as a bundled name, a path, TOML text or dict.
+    Text and dicts are named `<cwd>/<scenario>.toml`, so their relative paths resolve against the
+    working directory. A name without folder or extension is a bundled scenario (`scenario_names()`)."""
     if isinstance(scenario, Mapping):
         return _native.dict_to_toml(dict(scenario)), Path.cwd() / "<scenario>.toml"
     if isinstance(scenario, str) and ("\n" in scenario or "=" in scenario):
         return scenario, Path.cwd() / "<scenario>.toml"
-    path = Path(scenario)
+    path = Path(_native.resolve_scenario(os.fspath(scenario)))
     try:
         return path.read_text(), path
     except OSError as e:

@@ -30,7 +30,7 @@ import zipfile
 from pathlib import Path
 from typing import Callable
 
-from . import _native, default_fmu_dir
+from . import BUNDLED, _native, default_fmu_dir
 from .results import ResultWriter, ResumeError, read
 from .summary import format_summary, summarize
 from .worker import FmuBundle, cleanup_plugin, run_chunk
@@ -49,8 +49,11 @@ def fmu_guid(data: bytes) -> str:
 
 
 def project_commit(where: Path) -> str:
-    """The git commit of the checkout at `where` (`-dirty` if it has changes), else $QUADROTOR_FMU_COMMIT
-    or "unknown"."""
+    """The commit the installed wheel was built from (`-dirty` if its checkout had changes), else the
+    git commit of the checkout at `where`, else $QUADROTOR_FMU_COMMIT or "unknown"."""
+    stamped = BUNDLED / "COMMIT"
+    if stamped.is_file():
+        return stamped.read_text().strip()
     try:
         def git(*args):
             return subprocess.run(["git", *args], cwd=where, capture_output=True, text=True, check=True).stdout

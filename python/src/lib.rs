@@ -13,6 +13,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use quadrotor_fmu::cosim::bundled;
 use quadrotor_fmu::cosim::campaign::{Campaign, RunRow};
 use quadrotor_fmu::cosim::fmu_log;
 use quadrotor_fmu::cosim::run::{metric_names, metric_values, run};
@@ -227,6 +228,27 @@ fn process_folder() -> PyResult<String> {
         .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
 }
 
+/// Points bundled scenario names (`"paper-simulation"`) at `dir` for this process (the wheel's own
+/// copy); false if already fixed.
+#[pyfunction]
+fn set_scenario_dir(dir: PathBuf) -> bool {
+    bundled::set_scenario_dir(dir)
+}
+
+/// The file a scenario reference stands for: a bundled scenario by name, else the path as given.
+#[pyfunction]
+fn resolve_scenario(reference: &str) -> PyResult<String> {
+    bundled::resolve(reference, Path::new(""))
+        .map(|p| p.to_string_lossy().into_owned())
+        .map_err(|e| Failure::new(e, &[]).into())
+}
+
+/// The names of the bundled scenarios, sorted.
+#[pyfunction]
+fn scenario_names() -> Vec<String> {
+    bundled::names()
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
@@ -235,6 +257,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(unload_fmus, m)?)?;
     m.add_function(wrap_pyfunction!(process_folder, m)?)?;
+    m.add_function(wrap_pyfunction!(set_scenario_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(resolve_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_names, m)?)?;
     m.add("FmuError", m.py().get_type::<FmuError>())?;
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add("METRICS", metric_names())?;

@@ -33,9 +33,10 @@ use quadrotor_fmu::model::smc::GainUnits;
 struct Cli {
     #[command(subcommand)]
     design: DesignArg,
-    /// Scenario file (its first gain-unit convention is used unless --gain-units is given).
-    #[arg(long, global = true, default_value = "scenarios/paper-simulation.toml")]
-    scenario: PathBuf,
+    /// Scenario file, or a bundled scenario by name (its first gain-unit convention is used unless
+    /// --gain-units is given).
+    #[arg(long, global = true, default_value = "paper-simulation")]
+    scenario: String,
     /// Directory holding QuadrotorAttitude.fmu and UsdeSmcController.fmu (default: $QUADROTOR_FMU_DIR or dist).
     #[arg(long, global = true)]
     fmu_dir: Option<PathBuf>,
@@ -190,7 +191,7 @@ fn run(cli: Cli) -> Result<(), String> {
     if let DesignArg::Campaign { file } = &cli.design {
         return run_campaign(file, &fmu_dir, &cli.out, cli.quiet);
     }
-    let mut file = ScenarioFile::load(&cli.scenario).map_err(|e| e.to_string())?;
+    let mut file = ScenarioFile::open(&cli.scenario).map_err(|e| e.to_string())?;
     if let Some(d) = cli.duration {
         file.scenario.duration = d;
     }

@@ -1,5 +1,6 @@
 //! The import side: a small FMI 2.0 Co-Simulation master on the `fmi` crate (libloading beneath).
 //!
+//! - [`bundled`]: the shipped scenarios, and the rule that a bare name (`paper-simulation`) means one.
 //! - [`library`]: the FMU archives this process loaded, each unpacked and loaded once (by content digest).
 //! - [`slave`]: one instance of a loaded `.fmu`, with its variables looked up by name.
 //! - [`structure`]: what an FMU's outputs depend on (`<ModelStructure>`), read from its XML.
@@ -15,6 +16,7 @@
 //! everything it simulates comes from the `.fmu` files.
 
 pub mod batch;
+pub mod bundled;
 pub mod campaign;
 pub mod fmu_log;
 pub mod library;

@@ -105,7 +105,7 @@ impl Campaign {
         };
         let spec: CampaignSpec = from_toml(text).map_err(err)?;
         let at = |span: std::ops::Range<usize>| format!("line {}", line_of(text, span.start));
-        let scenario_path = path.parent().unwrap_or(Path::new(".")).join(&spec.scenario);
+        let scenario_path = super::bundled::resolve(&spec.scenario, path.parent().unwrap_or(Path::new(".")))?;
         let scenario_text = match scenario_text {
             Some(t) => t.to_owned(),
             None => std::fs::read_to_string(&scenario_path).map_err(|e| {

@@ -2,7 +2,8 @@
 //!
 //! ```toml
 //! name = "inertia-and-gains"            # optional (default: the file's stem)
-//! scenario = "../scenarios/paper-simulation.toml"   # the base scenario, relative to this file
+//! scenario = "../scenarios/paper-simulation.toml"   # the base scenario, relative to this file, or
+//!                                       # a bundled one by name: "paper-simulation"
 //! gain_units = "rad"                    # optional: default the scenario's first
 //! duration = 5.0                        # optional: overrides the scenario's [s]
 //! seed = 1                              # the sampling seed (default 0)
@@ -26,7 +27,6 @@
 //! rad) can set.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 
 use serde::Deserialize;
 use toml::Spanned;
@@ -52,7 +52,7 @@ pub enum NoiseMode {
 #[serde(deny_unknown_fields)]
 pub struct CampaignSpec {
     pub name: Option<String>,
-    pub scenario: PathBuf,
+    pub scenario: String,
     pub gain_units: Option<GainUnits>,
     pub duration: Option<Spanned<f64>>,
     #[serde(default)]

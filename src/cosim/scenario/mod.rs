@@ -55,6 +55,12 @@ impl ScenarioFile {
         validate::parse(&text, path)
     }
 
+    /// Reads the scenario `reference` names: a bundled one by name (`paper-simulation`), else a file
+    /// path relative to the working directory ([`super::bundled`]'s rule).
+    pub fn open(reference: &str) -> Result<Self, CosimError> {
+        Self::load(&super::bundled::resolve(reference, Path::new(""))?)
+    }
+
     /// Turns on the file's `[noise]` section; an error if it has none.
     pub fn enable_noise(&mut self) -> Result<(), CosimError> {
         match self.declared_noise {
