@@ -18,8 +18,8 @@ use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
 use super::fmu_log;
-use super::run::{metric_names, metric_values, run_scenario};
-use super::scenario::ScenarioFile;
+use super::run::{metric_names, metric_values, run_scenario_recording};
+use super::scenario::{Record, ScenarioFile};
 use super::CosimError;
 use crate::model::metrics::AxisMetrics;
 use crate::model::smc::GainUnits;
@@ -125,7 +125,8 @@ pub fn run_one(file: &ScenarioFile, fmu_dir: &Path, units: GainUnits, spec: &Run
     }
     let inertia = std::array::from_fn(|k| scn.plant_inertia[(k, k)]);
     let fmus = file.fmu_paths(fmu_dir);
-    let (result, messages) = fmu_log::capture(|| run_scenario(&scn, &fmus, spec.disturbance_scale, |_| {}));
+    let (result, messages) =
+        fmu_log::capture(|| run_scenario_recording(&scn, &fmus, spec.disturbance_scale, Record::Metrics, |_| {}));
     let metrics = result
         .map(|r| r.metrics)
         .map_err(|e| fmu_log::with_messages(e, &messages));

@@ -22,10 +22,10 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::fmu_log;
-use super::run::{metric_names, metric_values, run_scenario};
+use super::run::{metric_names, metric_values, run_scenario_recording};
 use super::scenario::params::{self, Param};
 use super::scenario::validate::{from_toml, line_of};
-use super::scenario::{FmuSet, ScenarioFile};
+use super::scenario::{FmuSet, Record, ScenarioFile};
 use super::CosimError;
 use crate::model::controller::ControllerKind;
 use crate::model::scenario::Scenario;
@@ -285,7 +285,7 @@ impl Campaign {
     pub fn run(&self, id: u64, fmus: &FmuSet) -> RunRow {
         let start = Instant::now();
         let scn = self.scenario(id);
-        let (result, messages) = fmu_log::capture(|| run_scenario(&scn, fmus, 1.0, |_| {}));
+        let (result, messages) = fmu_log::capture(|| run_scenario_recording(&scn, fmus, 1.0, Record::Metrics, |_| {}));
         let outcome = match result {
             Ok(r) => {
                 let all = metric_values(&r.metrics);

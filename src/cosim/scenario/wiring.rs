@@ -78,6 +78,11 @@ pub enum Record {
     /// and τ: `G_hat_1..3, s_1..3, tau_1..3`), named as the variable (`instance.variable` if two
     /// FMUs share a name).
     All,
+    /// Only what Table 2's metrics need — `time, M_x, M_y, M_z, e_1, e_2, e_3` — for campaigns, which
+    /// keep nothing else of a run: the same values as [`Record::Wired`]'s columns of those names, in
+    /// a quarter of the memory (not a scenario file's choice: the main command writes the wired CSV).
+    #[serde(skip)]
+    Metrics,
 }
 
 impl Record {
@@ -283,15 +288,21 @@ pub fn build_master_with(
     })
 }
 
-/// Records the wired signals and the metrics' inputs, then for [`Record::All`] every other output.
+/// Records the wired signals and the metrics' inputs, then for [`Record::All`] every other output;
+/// for [`Record::Metrics`] only the metrics' inputs.
 fn record_columns(m: &mut Master, record: Record) -> Result<(), CosimError> {
-    let wired = MEASUREMENTS
-        .iter()
-        .map(|n| (PLANT, *n))
-        .chain(COMMAND.iter().flatten().map(|n| (CONTROLLER, *n)))
-        .chain(TORQUES.iter().map(|n| (CONTROLLER, *n)))
-        .chain(DISTURBANCES.iter().map(|n| (PLANT, *n)))
-        .chain(METRIC_INPUTS.iter().map(|n| (CONTROLLER, *n)));
+    let wired: Vec<(&str, &str)> = if record == Record::Metrics {
+        (TORQUES.iter().chain(&METRIC_INPUTS))
+            .map(|n| (CONTROLLER, *n))
+            .collect()
+    } else {
+        (MEASUREMENTS.iter().map(|n| (PLANT, *n)))
+            .chain(COMMAND.iter().flatten().map(|n| (CONTROLLER, *n)))
+            .chain(TORQUES.iter().map(|n| (CONTROLLER, *n)))
+            .chain(DISTURBANCES.iter().map(|n| (PLANT, *n)))
+            .chain(METRIC_INPUTS.iter().map(|n| (CONTROLLER, *n)))
+            .collect()
+    };
     let mut names: Vec<String> = Vec::new();
     for (inst, name) in wired {
         m.record(&format!("{inst}.{name}"), name)?;
