@@ -1,21 +1,27 @@
 #!/usr/bin/env python3
-"""Benchmark (not a test): runs per second of one campaign, N runs of the paper's loop, three ways.
+"""Benchmark (not a test): campaign throughput against the cost of one run's simulation, in one run.
 
-1. `batch campaign` (Rust master, rayon, one thread per core);
-2. `quadrotor_fmu.campaign` on a Dask LocalCluster of 2 worker processes (Rust master via the
-   bindings, one run per task);
-3. fmpy driving the same two FMUs inside Dask tasks on the same cluster (the Python loop of
-   examples/closed_loop_fmpy.py, FMUs unpacked once per worker).
+- t_run: one 60 s paper run through the Rust master with the FMUs already loaded (the median `wall`
+  of single runs in this process, after a warm-up): the simulation alone, no loading;
+- `batch campaign` of N runs of 60 s on 2 threads (process start, loading and CSV included), against
+  the ideal N * t_run / 2 (target: at most 1.1 x);
+- the per-run overhead: `batch` of M runs of 0.01 s against M runs of 60 s (target: at most 5 %);
+- `quadrotor_fmu.campaign` on a Dask LocalCluster of 2 worker processes on the same N runs, one run
+  per task first on fresh workers (imports, FMU scatter and unpacking included), then on the same warm
+  workers, then with the default chunking, against batch's runs/s (target: at least 0.8 x). Cluster
+  start-up is not counted;
+- with --fmpy K: K runs of fmpy driving the same two FMUs inside Dask tasks on the same cluster (the
+  Python loop of examples/closed_loop_fmpy.py), for comparison.
 
-Also the per-run overhead of the Dask path: 2 workers x its wall time / N, minus the mean time a
-run takes inside the Rust master (the `wall_s` column). Cluster start-up is not counted.
+    .venv/bin/python scripts/bench_campaign.py [-n 1000] [-m 200] [--fmpy 0]
 
-    .venv/bin/python scripts/bench_campaign.py [-n 40] [--duration 10]
+Every verdict printed is computed from the figures above it.
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -26,7 +32,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "examples"))
 
 CAMPAIGN = """name = "bench"
-scenario = "{scenario}"
+scenario = "paper-simulation"
 gain_units = "rad"
 duration = {duration}
 seed = 1
@@ -68,72 +74,97 @@ def fmpy_run(fmu_dir: str, i_xx: float, duration: float, h: float = 1e-3) -> flo
     return iau
 
 
+def t_run(spec: Path, fmu_dir: Path, runs: int = 30) -> float:
+    """Median wall time of one run alone, FMUs loaded once before (this process, one thread)."""
+    from quadrotor_fmu import _native
+
+    text = spec.read_text()
+    scenario = _native.campaign_info(text, str(spec), str(fmu_dir))["scenario_text"]
+    walls = [_native.run_campaign(text, str(spec), scenario, str(fmu_dir), [i])[0][4] for i in range(runs + 3)]
+    return statistics.median(walls[3:])
+
+
 def batch_wall(spec: Path, out: Path, fmu_dir: Path) -> float:
     t0 = time.perf_counter()
-    subprocess.run([str(ROOT / "target/release/batch"), "--quiet", "--fmu-dir", str(fmu_dir), "--out", str(out),
-                    "campaign", str(spec)], check=True, capture_output=True)
+    subprocess.run([str(ROOT / "target/release/batch"), "--quiet", "--threads", "2", "--fmu-dir", str(fmu_dir),
+                    "--out", str(out), "campaign", str(spec)], check=True, capture_output=True)
     return time.perf_counter() - t0
 
 
-def dask_wall(spec: Path, out: Path, client, fmu_dir: Path) -> float:
+def dask_wall(spec: Path, out: Path, client, fmu_dir: Path, chunk: int | None) -> float:
     from quadrotor_fmu import campaign
 
     t0 = time.perf_counter()
-    campaign.run(spec, out, client=client, fmu_dir=fmu_dir, progress=False, print_summary=False)
+    campaign.run(spec, out, client=client, fmu_dir=fmu_dir, chunk=chunk, progress=False, print_summary=False)
     return time.perf_counter() - t0
+
+
+def verdict(ok: bool) -> str:
+    return "holds" if ok else "MISSED"
 
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("-n", type=int, default=40, help="runs (default 40)")
-    p.add_argument("--duration", type=float, default=10.0, help="simulated seconds per run (default 10)")
+    p.add_argument("-n", type=int, default=1000, help="runs of 60 s for batch and Dask (default 1000)")
+    p.add_argument("-m", type=int, default=200, help="runs of 60 s and of 0.01 s for the overhead (default 200)")
+    p.add_argument("--fmpy", type=int, default=0, metavar="K", help="also K fmpy runs of 60 s in Dask tasks")
     a = p.parse_args()
     from distributed import Client, LocalCluster
 
-    from quadrotor_fmu import results
+    from quadrotor_fmu import default_fmu_dir, results
+    from quadrotor_fmu.campaign import auto_chunk
 
-    fmu_dir = ROOT / "dist"
-    scenario = (ROOT / "scenarios/paper-simulation.toml").as_posix()
+    fmu_dir = default_fmu_dir()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        spec, tiny, tiny5 = tmp / "bench.toml", tmp / "tiny.toml", tmp / "tiny5.toml"
-        spec.write_text(CAMPAIGN.format(scenario=scenario, duration=a.duration, n=a.n))
-        tiny.write_text(CAMPAIGN.format(scenario=scenario, duration=0.01, n=a.n))
-        tiny5.write_text(CAMPAIGN.format(scenario=scenario, duration=0.01, n=5 * a.n))
+        spec, long_m, tiny_m = tmp / "bench.toml", tmp / "long.toml", tmp / "tiny.toml"
+        spec.write_text(CAMPAIGN.format(duration=60.0, n=a.n))
+        long_m.write_text(CAMPAIGN.format(duration=60.0, n=a.m))
+        tiny_m.write_text(CAMPAIGN.format(duration=0.01, n=a.m))
+        run_s = t_run(spec, fmu_dir)
         t_batch = batch_wall(spec, tmp / "batch.csv", fmu_dir)
-        t_batch_tiny = [batch_wall(f, tmp / f"{f.stem}.csv", fmu_dir) for f in (tiny, tiny5)]
+        t_long, t_tiny = (batch_wall(f, tmp / f"{f.stem}.csv", fmu_dir) for f in (long_m, tiny_m))
 
         cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
         client = Client(cluster)
-        client.run(sys.path.insert, 0, str(ROOT / "examples"))
-        # First on fresh workers (imports, FMU scatter and unpacking), then on the same, warm workers.
-        t_fresh = dask_wall(spec, tmp / "dask0.parquet", client, fmu_dir)
-        t_warm = dask_wall(spec, tmp / "dask1.parquet", client, fmu_dir)
-        t_dask_tiny = [dask_wall(f, tmp / f"{f.stem}.parquet", client, fmu_dir) for f in (tiny, tiny5)]
-        draws = results.read(tmp / "dask1.parquet").column("plant.I_xx").to_pylist()
-        t0 = time.perf_counter()
-        client.gather([client.submit(fmpy_run, str(fmu_dir), x, a.duration, pure=False) for x in draws])
-        t_fmpy = time.perf_counter() - t0
+        t_fresh = dask_wall(spec, tmp / "dask0.parquet", client, fmu_dir, 1)
+        t_warm = dask_wall(spec, tmp / "dask1.parquet", client, fmu_dir, 1)
+        t_auto = dask_wall(spec, tmp / "dask2.parquet", client, fmu_dir, None)
+        t_fmpy = None
+        if a.fmpy:
+            client.run(sys.path.insert, 0, str(ROOT / "examples"))
+            draws = results.read(tmp / "dask1.parquet").column("plant.I_xx").to_pylist()[:a.fmpy]
+            t0 = time.perf_counter()
+            client.gather([client.submit(fmpy_run, str(fmu_dir), x, 60.0, pure=False) for x in draws])
+            t_fmpy = time.perf_counter() - t0
         client.close()
         cluster.close()
 
-    rows = [("`batch campaign` (rayon, 2 threads, process start included)", t_batch),
-            ("Dask LocalCluster, 2 workers, Rust master via the bindings, fresh workers", t_fresh),
-            ("the same, a second campaign on the same (warm) workers", t_warm),
-            ("Dask LocalCluster, 2 workers, fmpy loop in each task", t_fmpy)]
-    print(f"N = {a.n} runs of {a.duration:g} s at 1 ms (paper scenario, I_xx ~ U(0.22, 0.30))\n")
-    print("| runner | wall [s] | runs/s |")
-    print("|---|---|---|")
-    for name, t in rows:
-        print(f"| {name} | {t:.2f} | {a.n / t:.1f} |")
-    # The slope between N and 5N runs of 0.01 s: fixed costs (cluster calls, scatter, summary) drop out.
-    d_dask, d_batch = t_dask_tiny[1] - t_dask_tiny[0], t_batch_tiny[1] - t_batch_tiny[0]
-    overhead = 2 * (d_dask - d_batch) / (4 * a.n)
-    fixed = t_dask_tiny[0] - a.n * d_dask / (4 * a.n)
-    print(f"\nDask overhead per run, 2 workers (slope from {a.n} to {5 * a.n} runs of 0.01 s, warm workers): "
-          f"{overhead * 1e3:.2f} ms of worker time beyond batch's per-run cost; fixed cost per campaign call "
-          f"{fixed:.2f} s (tiny runs: Dask {t_dask_tiny[0]:.2f} / {t_dask_tiny[1]:.2f} s, "
-          f"batch {t_batch_tiny[0]:.2f} / {t_batch_tiny[1]:.2f} s)")
+    ideal = a.n * run_s / 2
+    print(f"60 s paper scenario at 1 ms, I_xx ~ U(0.22, 0.30); FMUs from {fmu_dir}\n")
+    print(f"t_run (one run's simulation alone, FMUs loaded, median of 30): {run_s * 1e3:.1f} ms\n")
+    print("| runner | runs | wall [s] | runs/s |")
+    print("|---|---|---|---|")
+    rows = [("`batch campaign`, 2 threads (process start and loading included)", a.n, t_batch),
+            ("Dask LocalCluster, 2 workers, 1 run per task, fresh workers", a.n, t_fresh),
+            ("Dask LocalCluster, 2 workers, 1 run per task, the same warm workers", a.n, t_warm),
+            (f"Dask LocalCluster, 2 workers, default chunking ({auto_chunk(a.n, 2)} runs per task), warm", a.n,
+             t_auto),
+            (f"`batch campaign` of {a.m} runs of 60 s", a.m, t_long),
+            (f"`batch campaign` of {a.m} runs of 0.01 s", a.m, t_tiny)]
+    if t_fmpy is not None:
+        rows.append(("Dask LocalCluster, 2 workers, fmpy loop in each task", a.fmpy, t_fmpy))
+    for name, n, t in rows:
+        print(f"| {name} | {n} | {t:.2f} | {n / t:.1f} |")
+    batch_rate = a.n / t_batch
+    print(f"\n- batch: {t_batch:.2f} s = {t_batch / ideal:.3f} x the ideal {a.n} x t_run / 2 = {ideal:.2f} s "
+          f"(target <= 1.1 x: {verdict(t_batch <= 1.1 * ideal)})")
+    print(f"- per-run overhead: {a.m} runs of 0.01 s cost {100 * t_tiny / t_long:.1f} % of {a.m} runs of 60 s "
+          f"(target <= 5 %: {verdict(t_tiny <= 0.05 * t_long)})")
+    for label, t in (("1 run per task, fresh workers", t_fresh), ("1 run per task, warm workers", t_warm),
+                     ("default chunking, warm workers", t_auto)):
+        ratio = (a.n / t) / batch_rate
+        print(f"- Dask, {label}: {ratio:.2f} x batch's runs/s (target >= 0.8 x: {verdict(ratio >= 0.8)})")
     return 0
 
 

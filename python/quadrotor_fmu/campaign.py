@@ -8,7 +8,9 @@ metrics equal batch's. This module only schedules:
 - a Dask `LocalCluster` (2 worker processes, one thread each, by default) or the cluster at
   `--scheduler`; the FMU files are scattered once to every worker (workers need only this package)
   and unpacked once per worker process;
-- one task per chunk of run ids (`--chunk`, default 1), each running its runs with the GIL released;
+- one task per chunk of run ids (`--chunk`; by default about 50 tasks per worker, at most
+  `MAX_AUTO_CHUNK` runs each, so that Dask's per-task cost is spread over several runs of a large
+  campaign and a small one still spreads over every worker), each running its runs with the GIL released;
   a killed worker's tasks are rescheduled by Dask;
 - results go to Parquet as batches complete (`quadrotor_fmu.results`), each run id once; an
   interrupted campaign resumes from the same `--out` and skips the runs already there, and refuses
@@ -73,8 +75,20 @@ def _progress(total: int, initial: int, desc: str, enabled: bool):
                 smoothing=0.1, dynamic_ncols=True, file=sys.stderr)
 
 
+#: The most runs `auto_chunk` puts in one task (a killed worker's task reruns at most this many).
+MAX_AUTO_CHUNK = 10
+#: Tasks per worker thread `auto_chunk` aims at: enough to balance the load and update the progress bar.
+TASKS_PER_WORKER = 50
+
+
+def auto_chunk(runs: int, threads: int) -> int:
+    """Runs per task when `--chunk` is not given: `runs` spread as about `TASKS_PER_WORKER` tasks
+    per worker thread (`threads` in the cluster), 1 to `MAX_AUTO_CHUNK` runs each."""
+    return max(1, min(MAX_AUTO_CHUNK, runs // (TASKS_PER_WORKER * max(1, threads))))
+
+
 def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, scheduler: str | None = None,
-        client=None, n_workers: int = 2, fmu_dir: str | os.PathLike | None = None, chunk: int = 1,
+        client=None, n_workers: int = 2, fmu_dir: str | os.PathLike | None = None, chunk: int | None = None,
         progress: bool = True, on_result: Callable | None = None, print_summary: bool = True) -> dict:
     """Runs every run of `campaign` not yet in `out` and returns the summary (see `summary.summarize`,
     plus "out", "new_runs", "duplicates", "wall_s").
@@ -111,12 +125,11 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
     out = Path(out) if out is not None else Path("out") / f"{info['name']}.parquet"
     writer = ResultWriter(out, meta, info["inputs"], info["metrics"])
     todo = [i for i in range(info["runs"]) if i not in writer.done]
-    chunks = [todo[k:k + chunk] for k in range(0, len(todo), max(1, chunk))]
     started, new = time.perf_counter(), 0
     bar = _progress(info["runs"], len(writer.done), info["name"], progress)
     own_cluster = None
     try:
-        if chunks:
+        if todo:
             if client is None:
                 if scheduler:
                     client = Client(scheduler)
@@ -127,6 +140,9 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
                 own_client = client
             else:
                 own_client = None
+            if chunk is None:
+                chunk = auto_chunk(len(todo), sum(client.nthreads().values()))
+            chunks = [todo[k:k + chunk] for k in range(0, len(todo), max(1, chunk))]
             client.register_plugin(cleanup_plugin())
             [bundle_future] = client.scatter([bundle], broadcast=True)
             # Keys unique per call: a resumed campaign on the same client never meets its cancelled tasks.
@@ -168,7 +184,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--scheduler", help="address of a Dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster)")
     p.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
     p.add_argument("--fmu-dir", help="directory of the .fmu files (default $QUADROTOR_FMU_DIR or dist)")
-    p.add_argument("--chunk", type=int, default=1, help="runs per Dask task (default 1)")
+    p.add_argument("--chunk", type=int, help=f"runs per Dask task (default: about {TASKS_PER_WORKER} tasks per "
+                   f"worker, 1 to {MAX_AUTO_CHUNK} runs each)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     a = p.parse_args(argv)
     try:

@@ -13,7 +13,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 BIN = ROOT / "target" / "release"
 HOW_TO_BUILD = ("run the README test command `bash scripts/test.sh` (or `cargo build --release --bin "
-                "quadrotor-fmu --bin batch` and `maturin develop --release -m python/Cargo.toml`)")
+                "quadrotor-fmu --bin batch`, and `bash scripts/wheel.sh` with the wheel it prints installed into .venv)")
 
 
 def binary(name: str) -> Path:

@@ -151,6 +151,12 @@ def test_a_failing_run_is_recorded_with_its_message_and_the_campaign_goes_on(cli
     assert text.startswith("6 runs, 3 failed") and text.count("FMU says:") == len(s["failures"])
 
 
+def test_default_chunks_spread_a_campaign_over_every_worker_and_large_ones_over_several_runs():
+    assert campaign.auto_chunk(N_RUNS, 2) == 1  # the tests' campaigns: one run per task
+    assert campaign.auto_chunk(400, 2) == 4 and campaign.auto_chunk(1000, 2) == 10
+    assert campaign.auto_chunk(10**6, 2) == campaign.MAX_AUTO_CHUNK and campaign.auto_chunk(5, 0) == 1
+
+
 def test_writer_keeps_each_run_once(tmp_path):
     meta = {"fmu_guids": {"A.fmu": "{a}"}, "spec_sha256": "x", "runs": 3}
     w = results.ResultWriter(tmp_path / "r", meta, ["x"], ["m"], batch_rows=1)
