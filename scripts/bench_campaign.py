@@ -79,8 +79,8 @@ def t_run(spec: Path, fmu_dir: Path, runs: int = 30) -> float:
     from quadrotor_fmu import _native
 
     text = spec.read_text()
-    scenario = _native.campaign_info(text, str(spec), str(fmu_dir))["scenario_text"]
-    walls = [_native.run_campaign(text, str(spec), scenario, str(fmu_dir), [i])[0][4] for i in range(runs + 3)]
+    scenarios = _native.campaign_info(text, str(spec), str(fmu_dir))["scenario_texts"]
+    walls = [_native.run_campaign(text, str(spec), scenarios, str(fmu_dir), [i])[0][4] for i in range(runs + 3)]
     return statistics.median(walls[3:])
 
 

@@ -12,6 +12,18 @@ source scripts/system-deps.sh
 # wine64 runs the win64 DLLs (tests/python/test_win64.py); Debian keeps it in /usr/lib/wine.
 [ -x /usr/lib/wine/wine64 ] || command -v wine64 >/dev/null || apt_install wine64
 
+# OMSimulator opens the shipped SSP in tests/python/test_external_models.py: built once per machine from
+# the workplace's source archives (about 7 minutes on 2 cores), kept in ~/.cache/fmi-tools.
+if [ ! -x "${FMI_TOOLS:-$HOME/.cache/fmi-tools}/omsimulator/bin/OMSimulator" ]; then
+    conformance=""
+    for d in "${FMI_CONFORMANCE:-}" ../shared/tools/conformance /work/shared/tools/conformance; do
+        [ -n "$d" ] && [ -f "$d/build.sh" ] && { conformance="$d"; break; }
+    done
+    [ -n "$conformance" ] || { echo "OMSimulator is not built and no conformance/build.sh was found (set FMI_CONFORMANCE)" >&2; exit 1; }
+    step "OMSimulator for the SSP test ($conformance/build.sh omsimulator, into ~/.cache/fmi-tools)"
+    WORK="${FMI_TOOLS:-$HOME/.cache/fmi-tools}" bash "$conformance/build.sh" omsimulator
+fi
+
 step "Python venv with fmpy and pytest (.venv)"
 if [ ! -x .venv/bin/python ]; then
     python3 -m venv .venv

@@ -111,7 +111,9 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
         files[name] = Path(p).read_bytes()
     digest = hashlib.sha256(b"".join(hashlib.sha256(files[n]).digest() for n in sorted(files))).hexdigest()
     bundle = FmuBundle(digest, files)
-    spec = hashlib.sha256(text.encode() + b"\0" + info["scenario_text"].encode()).hexdigest()
+    # The spec: the campaign's text and its scenario's, with the texts of the scenarios it stands on.
+    scenario_texts = [(str(p), t) for p, t in info["scenario_texts"]]
+    spec = hashlib.sha256(b"\0".join([text.encode(), *(t.encode() for _, t in scenario_texts)])).hexdigest()
     meta = {
         "campaign": info["name"],
         "runs": info["runs"],
@@ -147,7 +149,7 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
             [bundle_future] = client.scatter([bundle], broadcast=True)
             # Keys unique per call: a resumed campaign on the same client never meets its cancelled tasks.
             tag = f"{info['name']}-{digest[:8]}-{uuid.uuid4().hex[:8]}"
-            futures = [client.submit(run_chunk, text, str(path), info["scenario_text"], bundle_future, ids,
+            futures = [client.submit(run_chunk, text, str(path), scenario_texts, bundle_future, ids,
                                      key=f"quadrotor-fmu-{tag}-{ids[0]}", pure=False, retries=2)
                        for ids in chunks]
             try:

@@ -58,6 +58,7 @@ def cleanup_plugin():
     return Cleanup()
 
 
-def run_chunk(text: str, path: str, scenario_text: str, bundle: FmuBundle, ids: list[int]) -> list[tuple]:
-    """A Dask task: runs `ids` of the campaign (GIL released) and returns their rows."""
-    return list(_native.run_campaign(text, path, scenario_text, fmu_dir(bundle), list(ids)))
+def run_chunk(text: str, path: str, scenario_texts: list, bundle: FmuBundle, ids: list[int]) -> list[tuple]:
+    """A Dask task: runs `ids` of the campaign (GIL released) and returns their rows; `scenario_texts`
+    are the (path, text) pairs of its scenario files, which the worker need not have."""
+    return list(_native.run_campaign(text, path, scenario_texts, fmu_dir(bundle), list(ids)))

@@ -142,8 +142,8 @@ fn dict_to_toml(value: &Bound<'_, PyAny>) -> PyResult<String> {
     convert::to_toml_text(value)
 }
 
-fn load_campaign(text: &str, path: &Path, scenario_text: Option<&str>) -> PyResult<Campaign> {
-    Campaign::parse(text, path, scenario_text).map_err(|e| Failure::new(e, &[]).into())
+fn load_campaign(text: &str, path: &Path, scenario_texts: Option<&[(PathBuf, String)]>) -> PyResult<Campaign> {
+    Campaign::parse(text, path, scenario_texts).map_err(|e| Failure::new(e, &[]).into())
 }
 
 /// The standard file names of a campaign's FMUs and where they are.
@@ -157,25 +157,26 @@ fn fmu_files(set: &FmuSet) -> Vec<(&'static str, PathBuf)> {
     files
 }
 
-/// A campaign's shape: `name`, `runs`, `inputs`, `metrics`, `seed`, `scenario_text` (the base
-/// scenario, for workers without the files) and `fmus` (standard file name → path under `fmu_dir`).
+/// A campaign's shape: `name`, `runs`, `inputs`, `metrics`, `seed`, `scenario_texts` (the base
+/// scenario and the scenarios it stands on, as (path, text) pairs, for workers without the files) and
+/// `fmus` (standard file name → path under `fmu_dir`).
 #[pyfunction]
-#[pyo3(signature = (text, path, fmu_dir, scenario_text=None))]
+#[pyo3(signature = (text, path, fmu_dir, scenario_texts=None))]
 fn campaign_info<'py>(
     py: Python<'py>,
     text: &str,
     path: PathBuf,
     fmu_dir: PathBuf,
-    scenario_text: Option<&str>,
+    scenario_texts: Option<Vec<(PathBuf, String)>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let c = load_campaign(text, &path, scenario_text)?;
+    let c = load_campaign(text, &path, scenario_texts.as_deref())?;
     let out = PyDict::new(py);
     out.set_item("name", &c.name)?;
     out.set_item("runs", c.runs())?;
     out.set_item("inputs", c.input_names())?;
     out.set_item("metrics", c.metric_names())?;
     out.set_item("seed", c.seed)?;
-    out.set_item("scenario_text", &c.scenario_text)?;
+    out.set_item("scenario_texts", &c.scenario_texts)?;
     let fmus = PyDict::new(py);
     for (name, p) in fmu_files(&c.fmu_files(&fmu_dir)) {
         fmus.set_item(name, p)?;
@@ -188,16 +189,16 @@ fn campaign_info<'py>(
 /// their standard names, the GIL released. Returns one tuple per run: (id, inputs, metrics, error,
 /// wall time [s]); metrics is None and error the message (FMU messages included) for a failed run.
 #[pyfunction]
-#[pyo3(signature = (text, path, scenario_text, fmu_dir, ids))]
+#[pyo3(signature = (text, path, scenario_texts, fmu_dir, ids))]
 fn run_campaign<'py>(
     py: Python<'py>,
     text: &str,
     path: PathBuf,
-    scenario_text: &str,
+    scenario_texts: Vec<(PathBuf, String)>,
     fmu_dir: PathBuf,
     ids: Vec<u64>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let c = load_campaign(text, &path, Some(scenario_text))?;
+    let c = load_campaign(text, &path, Some(&scenario_texts))?;
     let rows: Vec<RunRow> = py.detach(move || {
         let fmus = c.fmus_in(&fmu_dir);
         ids.iter().map(|&id| c.run(id, &fmus)).collect()

@@ -58,6 +58,21 @@ def test_text_and_dict_scenarios_run_the_same_as_the_file():
     assert a.metrics == b.metrics
 
 
+def test_a_dict_scenario_builds_on_a_bundled_base_and_a_bare_one_names_every_missing_field():
+    """The users' example: a few fields over a bundled scenario, by name."""
+    over = {"base": "paper-simulation", "duration": 6.0, "step": 0.002, "plant": {"I_xx": 0.28}}
+    a = simulate(over, gain_units="rad", fmu_dir=DIST)
+    text = (SCENARIO.read_text().replace("duration = 60.0", "duration = 6.0")
+            .replace("step = 0.001", "step = 0.002").replace("I_xx = 0.262", "I_xx = 0.28"))
+    assert "I_xx = 0.28\n" in text and "step = 0.002" in text
+    b = simulate(text, gain_units="rad", fmu_dir=DIST)
+    assert len(a["time"]) == 3000 and a.name == "paper-simulation"
+    np.testing.assert_array_equal(a.to_array(), b.to_array())
+    with pytest.raises(ScenarioError, match="missing fields `name`, `step`, `initial`, `command`, `disturbance` "
+                                            r"\(give them, or name a `base` scenario"):
+        simulate({"duration": 10, "plant": {"I_xx": 0.28}}, fmu_dir=DIST)
+
+
 def test_fmu_failure_is_an_exception_with_the_fmu_message():
     spec = tomllib.loads(SCENARIO.read_text())
     spec["duration"] = 1.0

@@ -50,10 +50,10 @@ def wait_for(what: str, ready, procs, timeout: float = 60.0):
 
 
 def stop(procs):
-    for p in procs:
+    """Stops `procs` by PID, the last started first (workers before their scheduler)."""
+    for p in reversed(procs):
         if p.poll() is None:
             p.send_signal(signal.SIGTERM)
-    for p in procs:
         try:
             p.wait(timeout=20)
         except subprocess.TimeoutExpired:
@@ -91,6 +91,8 @@ def cluster(tmp_path):
         yield address, workers, logs
     finally:
         stop(procs)
+        for log in sorted(logs.glob("*.log")):  # shown by pytest if the test failed
+            print(f"--- {log.name}\n{log.read_text()[-3000:]}")
 
 
 def test_a_campaign_on_a_real_cluster_survives_a_killed_worker(cluster, tmp_path):

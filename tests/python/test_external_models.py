@@ -1,12 +1,15 @@
 """The external-model FMUs (AttitudeReference, WindDisturbance) and the loop as one SSP system (issue #14):
 the four-FMU loop in fmpy against the library reference trace, the same with a Python wind, the
-wind's CSV playback and turbulence statistics through the FMU, and dist/paper-simulation.ssp run by
-libcosim."""
+wind's CSV playback and turbulence statistics through the FMU, and the shipped dist/paper-simulation.ssp
+run by libcosim, fmpy (after its SSP 1.0 schema check) and OMSimulator."""
 
 from __future__ import annotations
 
 import importlib.util
 import math
+import os
+import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -154,17 +157,67 @@ def test_the_ssp_runs_in_libcosim_and_regulates():
             x = observer.last_real_values(names["plant"], attitude)
             x_d = observer.last_real_values(names["reference"], command)
             worst = max(worst, max(abs(a - b) for a, b in zip(x, x_d)))
-    assert math.degrees(worst) < 2.0, f"attitude error up to {math.degrees(worst):.3f} deg after 5 s"
+    assert math.degrees(worst) < 0.5, f"attitude error up to {math.degrees(worst):.3f} deg after 5 s"
+
+
+def fmpy_ssp_run():
+    """fmpy's own SSP runner on the shipped SSP, 10 s at 1 ms; its reader checks the SSD against the
+    SSP 1.0 schema first."""
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssd
+
+    ssp = DIST / "paper-simulation.ssp"
+    read_ssd(str(ssp), validate=True)
+    return simulate_ssp(str(ssp), stop_time=10.0, step_size=1e-3)
+
+
+def worst_error_after_5s(time, attitude, command) -> float:
+    """The largest |attitude - command| over the three axes from t = 5 s on [deg]."""
+    late = time >= 5.0
+    return math.degrees(max(float(np.max(np.abs(attitude[x][late] - command[x][late]))) for x in range(3)))
 
 
 def test_the_ssp_runs_in_fmpy_and_regulates():
-    """fmpy's own SSP runner on dist/paper-simulation.ssp (its connections also lag one step): 10 s at
-    1 ms, the attitude within 2 deg of the command from 5 s on."""
-    from fmpy.ssp.simulation import simulate_ssp
-
-    r = simulate_ssp(str(DIST / "paper-simulation.ssp"), stop_time=10.0, step_size=1e-3)
-    late = r["time"] >= 5.0
-    worst = max(float(np.max(np.abs(r[f"plant.{x}"][late] - r[f"reference.{x}_ref"][late])))
-                for x in ("phi", "theta", "psi"))
-    assert math.degrees(worst) < 2.0, f"attitude error up to {math.degrees(worst):.3f} deg after 5 s"
+    """fmpy's SSP runner (its connections also lag one step): the attitude within 0.5 deg of the
+    command from 5 s on."""
+    r = fmpy_ssp_run()
+    worst = worst_error_after_5s(r["time"], [r[f"plant.{x}"] for x in ("phi", "theta", "psi")],
+                                 [r[f"reference.{x}_ref"] for x in ("phi", "theta", "psi")])
+    assert worst < 0.5, f"attitude error up to {worst:.3f} deg after 5 s"
     assert np.abs(r["controller.M_x"]).max() > 0.1, "the controller never acted"
+
+
+OMSIMULATOR = Path(os.environ.get("FMI_TOOLS", Path.home() / ".cache" / "fmi-tools")) / "omsimulator/bin/OMSimulator"
+
+
+def test_the_ssp_opens_and_runs_in_omsimulator_as_in_fmpy(tmp_path):
+    """OMSimulator's command line on the shipped SSP, as a user runs it: it needs identifier names and
+    its fixed-step master in the vendor annotation. 10 s at the annotation's 1 ms: no warning about
+    the file, the attitude within 0.5 deg of the command from 5 s on, and the same trajectory as fmpy's
+    runner to 1e-3 rad (the two masters order the exchange differently)."""
+    if not OMSIMULATOR.is_file():
+        pytest.fail(f"{OMSIMULATOR} not found: the README test command builds it "
+                    "(`bash ../shared/tools/conformance/build.sh omsimulator`)", pytrace=False)
+    done = subprocess.run([str(OMSIMULATOR), str(DIST / "paper-simulation.ssp"), "--stopTime=10",
+                           "--resultFile=result.csv"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    log = done.stdout + done.stderr
+    assert done.returncode == 0 and "0 errors" in log, log
+    # Its only warning is about its own installation (no SSD schema file next to the binary).
+    warnings = [line for line in log.splitlines() if line.startswith("warning:")]
+    assert all("could not load the ssd schema file" in w for w in warnings), warnings
+    data = np.genfromtxt(tmp_path / "result.csv", delimiter=",", names=True, deletechars="")
+    prefix = "paper_simulation.QuadrotorAttitudeLoop."
+    time = data["time"]
+    attitude = [data[f"{prefix}plant.{x}"] for x in ("phi", "theta", "psi")]
+    worst = worst_error_after_5s(time, attitude, [data[f"{prefix}reference.{x}_ref"] for x in ("phi", "theta", "psi")])
+    assert worst < 0.5, f"attitude error up to {worst:.3f} deg after 5 s"
+    assert time[-1] == pytest.approx(10.0)
+    # OMSimulator writes each time before and after its step: compare the last row of each time.
+    last = {round(t, 9): i for i, t in enumerate(time)}
+    r = fmpy_ssp_run()
+    rows = [(k, last[round(t, 9)]) for k, t in enumerate(r["time"]) if round(t, 9) in last]
+    assert len(rows) == len(r["time"]) == 10_001
+    for j, x in enumerate(("phi", "theta", "psi")):
+        ours = np.array([attitude[j][i] for _, i in rows])
+        theirs = np.array([r[f"plant.{x}"][k] for k, _ in rows])
+        assert np.max(np.abs(ours - theirs)) < 1e-3, f"{x}: OMSimulator and fmpy differ by {np.max(np.abs(ours - theirs))}"

@@ -24,7 +24,7 @@ use rayon::prelude::*;
 use super::fmu_log;
 use super::run::{metric_names, metric_values, run_scenario_recording};
 use super::scenario::params::{self, Param};
-use super::scenario::validate::{from_toml, line_of};
+use super::scenario::validate::{from_toml, line_of, parse_with, Files};
 use super::scenario::{FmuSet, Record, ScenarioFile};
 use super::CosimError;
 use crate::model::controller::ControllerKind;
@@ -55,9 +55,11 @@ pub struct Campaign {
     pub name: String,
     /// Where the campaign file was read from.
     pub path: PathBuf,
-    /// The base scenario file and its text (what a remote worker needs instead of the file).
+    /// The base scenario file.
     pub base: ScenarioFile,
-    pub scenario_text: String,
+    /// The (path, text) of the base scenario file and of the scenarios it stands on: what a remote
+    /// worker needs instead of the files.
+    pub scenario_texts: Vec<(PathBuf, String)>,
     pub units: GainUnits,
     pub seed: u64,
     samples: u64,
@@ -97,8 +99,9 @@ impl Campaign {
     }
 
     /// Parses campaign text; `path` names it in errors and anchors the relative scenario path. The
-    /// base scenario is read from that path unless its text is given (a worker without the files).
-    pub fn parse(text: &str, path: &Path, scenario_text: Option<&str>) -> Result<Self, CosimError> {
+    /// base scenario (and the scenarios it stands on) are read from their paths unless their texts are
+    /// given ([`Campaign::scenario_texts`] of the same campaign, on a worker without the files).
+    pub fn parse(text: &str, path: &Path, scenario_texts: Option<&[(PathBuf, String)]>) -> Result<Self, CosimError> {
         let err = |message: String| CosimError::Scenario {
             path: path.display().to_string(),
             message,
@@ -106,16 +109,17 @@ impl Campaign {
         let spec: CampaignSpec = from_toml(text).map_err(err)?;
         let at = |span: std::ops::Range<usize>| format!("line {}", line_of(text, span.start));
         let scenario_path = super::bundled::resolve(&spec.scenario, path.parent().unwrap_or(Path::new(".")))?;
-        let scenario_text = match scenario_text {
-            Some(t) => t.to_owned(),
-            None => std::fs::read_to_string(&scenario_path).map_err(|e| {
-                err(format!(
-                    "field `scenario`: cannot read {}: {e}",
-                    scenario_path.display()
-                ))
-            })?,
-        };
-        let mut base = super::scenario::validate::parse(&scenario_text, &scenario_path)?;
+        let files = scenario_texts.map_or(Files::Disk, Files::Given);
+        let scenario_text = files.read(&scenario_path).map_err(|e| {
+            err(format!(
+                "field `scenario`: cannot read {}: {e}",
+                scenario_path.display()
+            ))
+        })?;
+        let mut base = parse_with(&scenario_text, &scenario_path, files)?;
+        let scenario_texts: Vec<(PathBuf, String)> = std::iter::once((scenario_path.clone(), scenario_text))
+            .chain(base.bases.iter().cloned())
+            .collect();
         if let Some(d) = &spec.duration {
             if !(d.get_ref().is_finite() && *d.get_ref() > 0.0) {
                 return Err(err(format!(
@@ -188,7 +192,7 @@ impl Campaign {
             path: path.to_path_buf(),
             units: spec.gain_units.unwrap_or(base.gain_units[0]),
             base,
-            scenario_text,
+            scenario_texts,
             seed: spec.seed,
             samples,
             noise: spec.noise,

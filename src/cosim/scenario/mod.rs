@@ -43,6 +43,8 @@ pub struct ScenarioFile {
     pub record: Record,
     /// Where the file was read from.
     pub path: PathBuf,
+    /// The (path, text) of each scenario this one stands on (`base`), nearest first.
+    pub bases: Vec<(PathBuf, String)>,
 }
 
 impl ScenarioFile {

@@ -177,20 +177,24 @@ pub struct NoiseSpec {
     pub rate_std_deg_s: f64,
 }
 
-/// A scenario file as written.
+/// A scenario file as written. With a `base`, every field is optional and what the file leaves out
+/// is the base's; without one, `name`, `duration`, `step`, `[initial]`, `[command]` and
+/// `[disturbance]` are required ([`super::validate::REQUIRED`]).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FileSpec {
-    pub name: String,
-    #[serde(default)]
-    pub description: String,
+    /// The scenario this one builds on: a bundled scenario by name (`"paper-simulation"`) or a file,
+    /// relative to this one. A section written here replaces the base's; `[plant]` and `[controller]`
+    /// entries are set on top of the base's, by name.
+    pub base: Option<String>,
+    pub name: Option<String>,
+    pub description: Option<String>,
     /// Run length [s].
-    pub duration: Spanned<f64>,
+    pub duration: Option<Spanned<f64>>,
     /// Communication step h [s].
-    pub step: Spanned<f64>,
+    pub step: Option<Spanned<f64>>,
     /// Unit conventions of the controller gains to run (default: both).
-    #[serde(default = "both_units")]
-    pub gain_units: Vec<GainUnits>,
+    pub gain_units: Option<Vec<GainUnits>>,
     pub fmus: Option<FmuPaths>,
     /// Who computes the command and the disturbance (default: the master).
     pub sources: Option<SourcesSpec>,
@@ -200,16 +204,11 @@ pub struct FileSpec {
     /// UsdeSmcController parameters by FMU variable name (SI); `gain_units` is set from the list above.
     #[serde(default)]
     pub controller: BTreeMap<String, Spanned<f64>>,
-    pub initial: InitialSpec,
-    pub command: CommandSpec,
-    pub disturbance: DisturbanceSpec,
+    pub initial: Option<InitialSpec>,
+    pub command: Option<CommandSpec>,
+    pub disturbance: Option<DisturbanceSpec>,
     pub noise: Option<NoiseSpec>,
     /// What the master records: `"wired"` (default: the signals the loop passes between the FMUs and
     /// the metrics' inputs e_1..3) or `"all"` (also every other FMU output: Ĝ, s, τ).
-    #[serde(default)]
-    pub record: Record,
-}
-
-fn both_units() -> Vec<GainUnits> {
-    GainUnits::ALL.to_vec()
+    pub record: Option<Record>,
 }
