@@ -15,6 +15,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use quadrotor_fmu::cosim::output::{plot, write_csv, Panel, Series, BLUE, GREEN, RED};
 use quadrotor_fmu::cosim::run::{exit_code, run, RunResult};
 use quadrotor_fmu::cosim::scenario::{Record, ScenarioFile};
+use quadrotor_fmu::cosim::{fmu_log, CosimError};
 use quadrotor_fmu::model::metrics::format_table2;
 use quadrotor_fmu::model::smc::GainUnits;
 
@@ -114,6 +115,29 @@ fn col(r: &RunResult, name: &str) -> Vec<f64> {
     r.recording.column(name).unwrap_or_default()
 }
 
+/// The message of a failed run, with what the FMUs said; a run that stopped after some steps also
+/// writes what it recorded to `<dir>/<name>-<units>-partial.csv` (the recorded columns up to the last
+/// complete step, without the G columns of a full run) and says so.
+fn stopped(dir: &Path, name: &str, units: GainUnits, e: CosimError, messages: &[String]) -> String {
+    let message = fmu_log::with_messages(&e, messages);
+    let CosimError::Stopped { partial, .. } = &e else {
+        return message;
+    };
+    let csv = dir.join(format!("{name}-{}-partial.csv", units.label()));
+    let end = partial
+        .data
+        .get(partial.data.len().saturating_sub(partial.columns.len()));
+    match write_csv(&csv, partial, &[]) {
+        Ok(()) => format!(
+            "{message}\nwrote {} ({} rows, up to t = {} s, where the run stopped)",
+            csv.display(),
+            partial.rows(),
+            end.map_or("-".into(), |t| t.to_string())
+        ),
+        Err(w) => format!("{message}\n(the partial results could not be written: {w})"),
+    }
+}
+
 fn write_outputs(dir: &Path, r: &RunResult, plots: bool) -> Result<(), String> {
     let (scn, label) = (&r.scenario, r.units().label());
     let g_true = r.g_true().map_err(|e| e.to_string())?;
@@ -210,13 +234,15 @@ fn main_inner(cli: Cli) -> Result<(), String> {
                 .progress_chars("=> "),
         );
         let started = Instant::now();
-        let r = run(&file, &cli.fmu_dir, u, |k| {
-            if k % 1000 == 0 || k == n {
-                bar.set_position(k as u64);
-            }
-        })
-        .map_err(|e| e.to_string())?;
+        let (r, messages) = fmu_log::capture(|| {
+            run(&file, &cli.fmu_dir, u, |k| {
+                if k % 1000 == 0 || k == n {
+                    bar.set_position(k as u64);
+                }
+            })
+        });
         bar.finish_and_clear();
+        let r = r.map_err(|e| stopped(&dir, &scn.name, u, e, &messages))?;
         eprintln!(
             "ran {} steps of {} through the FMUs in {:.3} s (gains in {})",
             n,

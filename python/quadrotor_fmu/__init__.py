@@ -8,7 +8,10 @@
 dict (the main command's schema) and returns a `Simulation`: one numpy array per column of the main
 command's CSV (FMU variable names, `time` first, `G_1..3` last) and Table 2's metrics. It releases the
 GIL while the FMUs run, so threads can run scenarios side by side. An FMU failure raises `FmuError`
-with the FMU's message; a bad scenario raises `ScenarioError` naming the file, line and field.
+with the FMU's message and, as attributes, `fmu`, `call`, `time`, `status` ("Discard", "Error" or
+"Fatal"; None where no FMU call failed), `fmu_messages` and `partial` (column -> array of what was
+recorded up to the last complete step, or None); a bad scenario raises `ScenarioError` naming the
+file, line and field.
 
 The wheel carries the four FMUs, the SSP and the scenario files: `fmu_path("QuadrotorAttitude")` is
 the bundled `.fmu` (for fmpy or any other importer), `ssp_path()` the SSP.
@@ -137,6 +140,11 @@ def simulate(scenario: Scenario, *, gain_units: str | None = None, noise: bool =
     """
     text, path = scenario_source(scenario)
     fmu_dir = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
-    raw = _native.simulate(text, str(path), str(fmu_dir), gain_units, noise)
+    try:
+        raw = _native.simulate(text, str(path), str(fmu_dir), gain_units, noise)
+    except FmuError as e:
+        columns = getattr(e, "partial_columns", None)
+        e.partial = None if columns is None else dict(zip(columns, e.partial_series))
+        raise
     series = dict(zip(raw["columns"], raw["series"]))
     return Simulation(raw["name"], raw["gain_units"], series, dict(raw["metrics"]))

@@ -16,6 +16,7 @@ use pyo3::types::{PyDict, PyList};
 use quadrotor_fmu::cosim::bundled;
 use quadrotor_fmu::cosim::campaign::{Campaign, RunRow};
 use quadrotor_fmu::cosim::fmu_log;
+use quadrotor_fmu::cosim::master::Recording;
 use quadrotor_fmu::cosim::run::{metric_names, metric_values, run};
 use quadrotor_fmu::cosim::scenario::validate::parse;
 use quadrotor_fmu::cosim::scenario::FmuSet;
@@ -35,18 +36,42 @@ create_exception!(
     "A scenario or campaign is invalid; the message names the file, the line and the field."
 );
 
-/// A failure, converted inside the GIL-free section (plain strings, so it crosses threads).
+/// A failure, converted inside the GIL-free section (plain data, so it crosses threads).
 enum Failure {
     Scenario(String),
-    Fmu(String),
+    Fmu(Box<FmuFailure>),
+}
+
+/// What an `FmuError` carries besides its message.
+struct FmuFailure {
+    /// The error, with what the FMUs said.
+    text: String,
+    /// For a failed FMU call: the FMU instance, the call, the time and the status.
+    call: Option<(String, &'static str, f64, &'static str)>,
+    /// What the FMUs logged meanwhile.
+    messages: Vec<String>,
+    /// The recorded columns up to the last complete step of a run that stopped.
+    partial: Option<Recording>,
 }
 
 impl Failure {
     fn new(e: CosimError, messages: &[String]) -> Self {
-        match e {
-            CosimError::Scenario { .. } | CosimError::Io { .. } => Failure::Scenario(e.to_string()),
-            e => Failure::Fmu(fmu_log::with_messages(e, messages)),
-        }
+        let text = fmu_log::with_messages(&e, messages);
+        let call = match e.cause() {
+            CosimError::Scenario { .. } | CosimError::Io { .. } => return Failure::Scenario(text),
+            CosimError::Fmi { fmu, call, t, status } => Some((fmu.clone(), *call, *t, status.name())),
+            _ => None,
+        };
+        let partial = match e {
+            CosimError::Stopped { partial, .. } => Some(*partial),
+            _ => None,
+        };
+        Failure::Fmu(Box::new(FmuFailure {
+            text,
+            call,
+            messages: messages.to_vec(),
+            partial,
+        }))
     }
 }
 
@@ -54,9 +79,41 @@ impl From<Failure> for PyErr {
     fn from(f: Failure) -> Self {
         match f {
             Failure::Scenario(m) => ScenarioError::new_err(m),
-            Failure::Fmu(m) => FmuError::new_err(m),
+            Failure::Fmu(f) => Python::attach(|py| fmu_error(py, *f).unwrap_or_else(|e| e)),
         }
     }
+}
+
+/// An `FmuError` with attributes `fmu`, `call`, `time`, `status` (None where the failure was not an
+/// FMU call), `fmu_messages` and `partial_columns` / `partial_series` (the recorded columns up to the
+/// last complete step of a run that stopped, else None; the package makes them a `Simulation`).
+fn fmu_error(py: Python<'_>, f: FmuFailure) -> PyResult<PyErr> {
+    let err = FmuError::new_err(f.text);
+    let v = err.value(py);
+    let (fmu, call, t, status) = match f.call {
+        Some((fmu, call, t, status)) => (Some(fmu), Some(call), Some(t), Some(status)),
+        None => (None, None, None, None),
+    };
+    v.setattr("fmu", fmu)?;
+    v.setattr("call", call)?;
+    v.setattr("time", t)?;
+    v.setattr("status", status)?;
+    v.setattr("fmu_messages", f.messages)?;
+    match f.partial {
+        Some(rec) => {
+            let series = PyList::empty(py);
+            for c in &rec.columns {
+                series.append(rec.column(c).unwrap_or_default().into_pyarray(py))?;
+            }
+            v.setattr("partial_columns", rec.columns)?;
+            v.setattr("partial_series", series)?;
+        }
+        None => {
+            v.setattr("partial_columns", py.None())?;
+            v.setattr("partial_series", py.None())?;
+        }
+    }
+    Ok(err)
 }
 
 /// What one simulation returns before it becomes Python objects.

@@ -352,6 +352,7 @@ impl Master {
     /// Sets up, initialises and runs all slaves for `n_steps` steps of `h` from `t0`.
     ///
     /// `externals(t, values)` fills the external signals at t. `progress(n)` is called every step.
+    /// A failure in the steps is a [`CosimError::Stopped`] holding the rows recorded up to it.
     pub fn run(
         &mut self,
         t0: f64,
@@ -376,7 +377,9 @@ impl Master {
         let mut data = vec![0.0; width * n_steps];
         let noise = self.noise.get_or_insert_with(|| Gaussian::new(0));
         let externals_at = plan.layout.externals..plan.layout.externals + self.externals.len();
-        for (n, row) in data.chunks_exact_mut(width).enumerate() {
+        // Rows whose every value was recorded: what a run that stops keeps.
+        let mut completed = 0;
+        let steps = data.chunks_exact_mut(width).enumerate().try_for_each(|(n, row)| {
             let t = t0 + n as f64 * h;
             externals(t, &mut values[externals_at.clone()]);
             for (slave, sp) in self.slaves.iter_mut().zip(&mut plan.slaves) {
@@ -395,17 +398,24 @@ impl Master {
             let (time, rest) = row.split_first_mut().expect("a row holds the time");
             *time = t;
             recorded.copy(&values, rest);
+            completed = n + 1;
             for s in &mut self.slaves {
                 s.do_step(t, h)?;
             }
             progress(n + 1);
+            Ok::<(), CosimError>(())
+        });
+        let columns = std::iter::once("time".to_owned())
+            .chain(columns.into_iter().map(|(c, ..)| c))
+            .collect();
+        if let Err(error) = steps {
+            data.truncate(completed * width);
+            return Err(CosimError::Stopped {
+                error: Box::new(error),
+                partial: Box::new(Recording { columns, data }),
+            });
         }
-        let rec = Recording {
-            columns: std::iter::once("time".to_owned())
-                .chain(columns.into_iter().map(|(c, ..)| c))
-                .collect(),
-            data,
-        };
+        let rec = Recording { columns, data };
         for s in &mut self.slaves {
             s.terminate()?;
         }

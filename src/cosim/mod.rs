@@ -29,6 +29,52 @@ pub mod structure;
 
 use thiserror::Error;
 
+/// How an FMU call failed, in words every FMI version shares (FMI 2.0's and 3.0's status codes
+/// beyond OK and Warning, which pass).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// The FMU could not do what was asked (e.g. a step past gimbal lock) and stays usable.
+    Discard,
+    Error,
+    Fatal,
+}
+
+impl Status {
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Discard => "Discard",
+            Status::Error => "Error",
+            Status::Fatal => "Fatal",
+        }
+    }
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl From<fmi::fmi2::Fmi2Error> for Status {
+    fn from(e: fmi::fmi2::Fmi2Error) -> Self {
+        match e {
+            fmi::fmi2::Fmi2Error::Discard => Status::Discard,
+            fmi::fmi2::Fmi2Error::Fatal => Status::Fatal,
+            _ => Status::Error,
+        }
+    }
+}
+
+impl CosimError {
+    /// The error itself, without the partial results of a [`CosimError::Stopped`] run.
+    pub fn cause(&self) -> &CosimError {
+        match self {
+            CosimError::Stopped { error, .. } => error.cause(),
+            e => e,
+        }
+    }
+}
+
 /// Anything that can go wrong while loading, wiring or running FMUs.
 #[derive(Debug, Error)]
 pub enum CosimError {
@@ -46,12 +92,18 @@ pub enum CosimError {
         actual: String,
         expected: &'static str,
     },
-    #[error("{fmu}: {call} failed at t = {t} s: {source}")]
+    #[error("{fmu}: {call} failed at t = {t} s: {status}")]
     Fmi {
         fmu: String,
         call: &'static str,
         t: f64,
-        source: fmi::fmi2::Fmi2Error,
+        status: Status,
+    },
+    /// A run that stopped at `error`, with what was recorded up to it (the steps that completed).
+    #[error("{error}")]
+    Stopped {
+        error: Box<CosimError>,
+        partial: Box<master::Recording>,
     },
     #[error("no FMU instance named {0:?} in this master")]
     UnknownSlave(String),

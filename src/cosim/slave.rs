@@ -123,15 +123,12 @@ impl Slave {
     #[cold]
     #[inline(never)]
     fn status_error(&self, status: fmi2Status, call: &'static str, t: f64) -> Result<(), CosimError> {
-        Fmi2Status::from(status)
-            .ok()
-            .map(|_| ())
-            .map_err(|source| CosimError::Fmi {
-                fmu: self.name.clone(),
-                call,
-                t,
-                source,
-            })
+        Fmi2Status::from(status).ok().map(|_| ()).map_err(|e| CosimError::Fmi {
+            fmu: self.name.clone(),
+            call,
+            t,
+            status: e.into(),
+        })
     }
 
     /// Sets a parameter (or input start value) by name; `value` is converted to the variable's type

@@ -79,8 +79,39 @@ def test_fmu_failure_is_an_exception_with_the_fmu_message():
     spec["initial"]["rates"] = [0.0, 1500.0, 0.0]  # deg/s: pitches past 89 deg within 0.1 s
     with pytest.raises(FmuError) as e:
         simulate(spec, fmu_dir=DIST)
-    msg = str(e.value)
+    err = e.value
+    msg = str(err)
     assert "FMU says:" in msg and "89" in msg, msg
+    # The failure as fields, and what was computed up to it.
+    assert (err.fmu, err.call, err.status) == ("plant", "fmi2DoStep", "Discard")
+    assert 0.05 < err.time < 0.2 and any("gimbal lock" in m for m in err.fmu_messages), err.fmu_messages
+    partial = err.partial
+    assert list(partial)[:4] == ["time", "phi", "theta", "psi"]
+    assert partial["time"][-1] == pytest.approx(err.time)  # the last complete sample is at the failed step's start
+    assert len(partial["time"]) == round(err.time / 1e-3) + 1
+    assert np.degrees(np.abs(partial["theta"])).max() < 89.0 < np.degrees(np.abs(partial["theta"][-1])) + 1.0
+
+
+def test_the_main_command_at_gimbal_lock_gives_the_fmus_message_and_keeps_the_partial_csv(tmp_path):
+    """The same failure through the main command: its error says what the FMU said, and what was
+    computed up to it is written, marked partial, equal to the bindings' partial results."""
+    scenario = tmp_path / "lock.toml"
+    scenario.write_text('base = "paper-simulation"\nname = "lock"\nduration = 1.0\ngain_units = ["rad"]\n'
+                        '[initial]\nunit = "deg"\nattitude = [0.0, 0.0, 0.0]\nrates = [0.0, 1500.0, 0.0]\n')
+    done = subprocess.run([str(binary("quadrotor-fmu")), str(scenario), "--fmu-dir", str(DIST), "--out",
+                           str(tmp_path / "out"), "--no-plots", "--no-build"], capture_output=True, text=True)
+    assert done.returncode == 1
+    assert "plant: fmi2DoStep failed at t = " in done.stderr and "Discard (FMU says: plant: " in done.stderr
+    assert "gimbal lock" in done.stderr, done.stderr
+    csv = tmp_path / "out" / "lock" / "lock-rad-partial.csv"
+    assert f"wrote {csv} (" in done.stderr and "where the run stopped" in done.stderr, done.stderr
+    table = load_reference(csv)
+    with pytest.raises(FmuError) as e:
+        simulate(scenario, fmu_dir=DIST)
+    partial = e.value.partial
+    assert table.columns == list(partial)
+    for c in table.columns:
+        np.testing.assert_allclose(table[c], partial[c], rtol=1e-15, atol=0)
 
 
 def test_bad_scenario_names_the_field():
