@@ -21,6 +21,27 @@ fn error_of(extra: &str) -> String {
 }
 
 #[test]
+fn campaign_errors_say_campaign_and_name_no_rust_type() {
+    for (extra, said) in [
+        (
+            "[vary]\n\"plant.I_xx\" = 3\n",
+            "expected a distribution: { uniform = [lo, hi] } or { normal = [mean, std] }",
+        ),
+        (
+            "noise = \"sometimes\"\n",
+            "unknown variant `sometimes`, expected one of `scenario`, `off`, `per_run`",
+        ),
+    ] {
+        let e = error_of(extra);
+        assert!(e.starts_with("campaign ") && e.contains(said), "{e}");
+        assert!(
+            !e.contains("struct") && !e.contains("Spec") && !e.contains("enum"),
+            "{e}"
+        );
+    }
+}
+
+#[test]
 fn bad_campaign_files_name_the_field() {
     let e = error_of("[vary]\n\"plant.I_qq\" = { uniform = [0.1, 0.2] }\n");
     assert!(

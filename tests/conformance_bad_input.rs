@@ -1141,7 +1141,7 @@ fn plant_values(c: &mut Catalogue) {
         Prep::Instantiated,
         "fmi2SetReal theta_0 = 89.5 deg (declared max 89 deg)",
         ERROR,
-        &["'theta_0'", "above max"],
+        &["'theta_0' = 1.562", "rejected: above max 1.5533430342749535 rad (89°)"],
         true,
         |i| i.set_real("theta_0", 89.5f64.to_radians()),
     );

@@ -58,7 +58,9 @@ impl Failure {
     fn new(e: CosimError, messages: &[String]) -> Self {
         let text = fmu_log::with_messages(&e, messages);
         let call = match e.cause() {
-            CosimError::Scenario { .. } | CosimError::Io { .. } => return Failure::Scenario(text),
+            CosimError::Scenario { .. } | CosimError::Campaign { .. } | CosimError::Io { .. } => {
+                return Failure::Scenario(text)
+            }
             CosimError::Fmi { fmu, call, t, status } => Some((fmu.clone(), *call, *t, status.name())),
             _ => None,
         };

@@ -111,6 +111,8 @@ pub enum CosimError {
     Wiring(String),
     #[error("scenario {path}: {message}")]
     Scenario { path: String, message: String },
+    #[error("campaign {path}: {message}")]
+    Campaign { path: String, message: String },
     #[error("{path}: {source}")]
     Io { path: String, source: std::io::Error },
 }

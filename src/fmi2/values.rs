@@ -15,7 +15,7 @@ use std::any::{Any, TypeId};
 use std::fmt::{Debug, Display};
 use std::sync::Mutex;
 
-use super::contract::{Access, Causality, CoSimModel, Place, Text, Variable, MAX_STRING_LEN};
+use super::contract::{Access, Causality, CoSimModel, Place, Text, Unit, Variable, MAX_STRING_LEN};
 use super::rules::{causality_name, is_settable, variability_name};
 use super::state::Phase;
 use super::validate::validate_model;
@@ -536,12 +536,34 @@ impl Rejection {
         match self {
             Rejection::NotFinite(x) => format!("'{name}' = {} rejected: value is not finite", number(x)),
             Rejection::BelowMin { x, min } => {
-                format!("'{name}' = {} rejected: below min {}", number(x), number(min))
+                format!("'{name}' = {} rejected: below min {}", number(x), bound(var, min))
             }
             Rejection::AboveMax { x, max } => {
-                format!("'{name}' = {} rejected: above max {}", number(x), number(max))
+                format!("'{name}' = {} rejected: above max {}", number(x), bound(var, max))
             }
         }
+    }
+}
+
+/// A bound of `var` for a message: the number, and where the variable has a display unit also the
+/// unit and the bound in it (`1.5533430342749532 rad (89°)`), as a tool shows the variable.
+fn bound<M>(var: &Variable<M>, v: f64) -> String {
+    match var.unit {
+        Some(Unit {
+            name: unit,
+            display: Some((display, factor)),
+            ..
+        }) => {
+            let shown = format!("{:.6}", v * factor);
+            let shown = shown.trim_end_matches('0').trim_end_matches('.');
+            let display = if display == "deg" {
+                "°".to_owned()
+            } else {
+                format!(" {display}")
+            };
+            format!("{} {unit} ({shown}{display})", number(v))
+        }
+        _ => number(v),
     }
 }
 

@@ -102,7 +102,7 @@ impl Campaign {
     /// base scenario (and the scenarios it stands on) are read from their paths unless their texts are
     /// given ([`Campaign::scenario_texts`] of the same campaign, on a worker without the files).
     pub fn parse(text: &str, path: &Path, scenario_texts: Option<&[(PathBuf, String)]>) -> Result<Self, CosimError> {
-        let err = |message: String| CosimError::Scenario {
+        let err = |message: String| CosimError::Campaign {
             path: path.display().to_string(),
             message,
         };

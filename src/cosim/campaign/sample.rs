@@ -46,7 +46,10 @@ pub fn noise_seed(seed: u64, id: u64) -> u64 {
 /// A distribution of one varied input, as written: `{ uniform = [lo, hi] }` or
 /// `{ normal = [mean, std] }`, optionally with its own `seed` instead of the campaign's.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a distribution: { uniform = [lo, hi] } or { normal = [mean, std] }, optionally with a seed"
+)]
 pub struct DistSpec {
     pub uniform: Option<[f64; 2]>,
     pub normal: Option<[f64; 2]>,

@@ -49,7 +49,10 @@ pub enum NoiseMode {
 
 /// A campaign file as written.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a campaign file (a TOML table naming its `scenario`)"
+)]
 pub struct CampaignSpec {
     pub name: Option<String>,
     pub scenario: String,

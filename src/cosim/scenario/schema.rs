@@ -13,7 +13,12 @@ use crate::model::smc::GainUnits;
 
 /// One scalar signal as written in a scenario file.
 #[derive(Debug, Clone, Deserialize, PartialEq)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename_all = "snake_case",
+    deny_unknown_fields,
+    expecting = "a signal: { kind = \"constant\" | \"sine\" | \"cosine\" | \"step\", ... }"
+)]
 pub enum SignalSpec {
     Constant {
         value: f64,
@@ -90,7 +95,10 @@ impl AngleUnit {
 
 /// Where the FMUs are, relative to the scenario file (default `<fmu_dir>/<Name>.fmu`).
 #[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "[fmus]: paths of `plant`, `controller`, `reference`, `wind`"
+)]
 pub struct FmuPaths {
     pub plant: Option<PathBuf>,
     pub controller: Option<PathBuf>,
@@ -114,7 +122,10 @@ pub enum SourceSpec {
 
 /// `[sources]`: who computes the command and the disturbance.
 #[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "[sources]: `command` and `disturbance`, each \"signals\" or \"fmu\""
+)]
 pub struct SourcesSpec {
     #[serde(default)]
     pub command: SourceSpec,
@@ -123,7 +134,10 @@ pub struct SourcesSpec {
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "[initial]: `attitude` = [phi, theta, psi], optional `rates` and `unit`"
+)]
 pub struct InitialSpec {
     #[serde(default)]
     pub unit: AngleUnit,
@@ -135,7 +149,10 @@ pub struct InitialSpec {
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "[command]: a signal each for `phi`, `theta`, `psi`, optional `unit`"
+)]
 pub struct CommandSpec {
     #[serde(default)]
     pub unit: AngleUnit,
@@ -146,7 +163,12 @@ pub struct CommandSpec {
 
 /// The disturbance torque D [N·m].
 #[derive(Debug, Clone, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename_all = "snake_case",
+    deny_unknown_fields,
+    expecting = "[disturbance]: kind = \"none\", \"signals\" (x, y, z) or \"csv\" (path)"
+)]
 pub enum DisturbanceSpec {
     None,
     /// One signal per body axis.
@@ -163,7 +185,10 @@ pub enum DisturbanceSpec {
 
 /// Additive Gaussian measurement noise between plant outputs and controller inputs (seeded).
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "[noise]: `enabled`, `seed`, `attitude_std_deg`, `rate_std_deg_s`"
+)]
 pub struct NoiseSpec {
     #[serde(default)]
     pub enabled: bool,
@@ -181,7 +206,7 @@ pub struct NoiseSpec {
 /// is the base's; without one, `name`, `duration`, `step`, `[initial]`, `[command]` and
 /// `[disturbance]` are required ([`super::validate::REQUIRED`]).
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a scenario (a TOML table)")]
 pub struct FileSpec {
     /// The scenario this one builds on: a bundled scenario by name (`"paper-simulation"`) or a file,
     /// relative to this one. A section written here replaces the base's; `[plant]` and `[controller]`
