@@ -42,6 +42,24 @@ fn campaign_errors_say_campaign_and_name_no_rust_type() {
 }
 
 #[test]
+fn a_metric_no_run_defines_is_said_at_parse_time() {
+    // BASE's runs are 0.5 s: the steady-state std (t >= 5 s) has no sample.
+    let e = error_of("metrics = [\"iau_1\", \"std_ss_deg_2\"]\n");
+    assert!(
+        e.contains(
+            "line 3: field `metrics`: `std_ss_deg_2` is undefined for runs of 0.5 s: its window starts at t = 5 s"
+        ),
+        "{e}"
+    );
+    let c = parse(BASE).unwrap();
+    assert_eq!(c.undefined_metrics(), ["std_ss_deg_1", "std_ss_deg_2", "std_ss_deg_3"]);
+    assert!(parse(&BASE.replace("0.5", "6.0"))
+        .unwrap()
+        .undefined_metrics()
+        .is_empty());
+}
+
+#[test]
 fn bad_campaign_files_name_the_field() {
     let e = error_of("[vary]\n\"plant.I_qq\" = { uniform = [0.1, 0.2] }\n");
     assert!(

@@ -124,6 +124,8 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
         "commit": project_commit(Path(__file__).resolve().parent),
         "campaign_text": text,
     }
+    if info["undefined_note"] and print_summary:
+        print(info["undefined_note"], file=sys.stderr)
     out = Path(out) if out is not None else Path("out") / f"{info['name']}.parquet"
     writer = ResultWriter(out, meta, info["inputs"], info["metrics"])
     todo = [i for i in range(info["runs"]) if i not in writer.done]
@@ -169,7 +171,7 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
         bar.close()
         if own_cluster is not None:
             own_cluster.close()
-    summary = summarize(read(out), info["metrics"])
+    summary = summarize(read(out), info["metrics"], undefined=info["undefined_metrics"])
     summary.update(out=str(out), new_runs=new, duplicates=writer.duplicates,
                    wall_s=time.perf_counter() - started)
     if print_summary:

@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use quadrotor_fmu::cosim::bundled;
-use quadrotor_fmu::cosim::campaign::{Campaign, RunRow};
+use quadrotor_fmu::cosim::campaign::{undefined_note, Campaign, RunRow};
 use quadrotor_fmu::cosim::fmu_log;
 use quadrotor_fmu::cosim::master::Recording;
 use quadrotor_fmu::cosim::run::{metric_names, metric_values, run};
@@ -216,7 +216,8 @@ fn fmu_files(set: &FmuSet) -> Vec<(&'static str, PathBuf)> {
     files
 }
 
-/// A campaign's shape: `name`, `runs`, `inputs`, `metrics`, `seed`, `scenario_texts` (the base
+/// A campaign's shape: `name`, `runs`, `inputs`, `metrics`, `undefined_metrics` (those no run defines)
+/// and `undefined_note` (what to say about them, or None), `seed`, `scenario_texts` (the base
 /// scenario and the scenarios it stands on, as (path, text) pairs, for workers without the files) and
 /// `fmus` (standard file name → path under `fmu_dir`).
 #[pyfunction]
@@ -236,6 +237,10 @@ fn campaign_info<'py>(
     out.set_item("metrics", c.metric_names())?;
     out.set_item("seed", c.seed)?;
     out.set_item("scenario_texts", &c.scenario_texts)?;
+    let undefined = c.undefined_metrics();
+    out.set_item("undefined_metrics", &undefined)?;
+    let note = (!undefined.is_empty()).then(|| undefined_note(&undefined, c.base.scenario.duration));
+    out.set_item("undefined_note", note)?;
     let fmus = PyDict::new(py);
     for (name, p) in fmu_files(&c.fmu_files(&fmu_dir)) {
         fmus.set_item(name, p)?;

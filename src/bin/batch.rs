@@ -23,7 +23,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use quadrotor_fmu::cosim::batch::{run_batch, write_rows, Design, Grid};
-use quadrotor_fmu::cosim::campaign::Campaign;
+use quadrotor_fmu::cosim::campaign::{undefined_note, Campaign};
 use quadrotor_fmu::cosim::run::exit_code;
 use quadrotor_fmu::cosim::scenario::ScenarioFile;
 use quadrotor_fmu::model::smc::GainUnits;
@@ -154,6 +154,10 @@ fn run_campaign(
                 f.display()
             ));
         }
+    }
+    let undefined = campaign.undefined_metrics();
+    if !undefined.is_empty() {
+        eprintln!("{}", undefined_note(&undefined, campaign.base.scenario.duration));
     }
     let ids: Vec<u64> = (0..campaign.runs()).collect();
     let bar = progress_bar(ids.len(), campaign.name.clone(), quiet)?;

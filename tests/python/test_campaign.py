@@ -149,6 +149,9 @@ def test_a_failing_run_is_recorded_with_its_message_and_the_campaign_goes_on(cli
     assert sum(n for _, n, _ in s["failures"]) == 3  # grouped by message (the times differ per run)
     text = format_summary(s)
     assert text.startswith("6 runs, 3 failed") and text.count("FMU says:") == len(s["failures"])
+    # 1 s runs define no steady-state std (t >= 5 s): said so, not "no successful run".
+    assert s["undefined"] == ["std_ss_deg_1", "std_ss_deg_2", "std_ss_deg_3"]
+    assert text.count("(undefined for runs this short)") == 3 and "no successful run" not in text
 
 
 def test_default_chunks_spread_a_campaign_over_every_worker_and_large_ones_over_several_runs():

@@ -28,8 +28,10 @@ use super::scenario::validate::{from_toml, line_of, parse_with, Files};
 use super::scenario::{FmuSet, Record, ScenarioFile};
 use super::CosimError;
 use crate::model::controller::ControllerKind;
+use crate::model::metrics::STEADY_STATE_FROM;
 use crate::model::scenario::Scenario;
 use crate::model::smc::GainUnits;
+use crate::text::number;
 use sample::Dist;
 use spec::{CampaignSpec, NoiseMode};
 
@@ -167,7 +169,8 @@ impl Campaign {
             vary.push((input, d, dist.get_ref().seed.unwrap_or(spec.seed)));
         }
         let all = metric_names();
-        let metrics = match &spec.metrics {
+        let duration = base.scenario.duration;
+        let metrics: Vec<usize> = match &spec.metrics {
             None => (0..all.len()).collect(),
             Some(list) => list
                 .iter()
@@ -183,6 +186,18 @@ impl Campaign {
                 })
                 .collect::<Result<_, _>>()?,
         };
+        if let Some(list) = &spec.metrics {
+            if let Some(m) = list.iter().find(|m| undefined_for(m.get_ref(), duration)) {
+                return Err(err(format!(
+                    "{}: field `metrics`: `{}` is undefined for runs of {} s: its window starts at t = {} s \
+                     (make `duration` longer or leave it out)",
+                    at(m.span()),
+                    m.get_ref(),
+                    number(duration),
+                    number(STEADY_STATE_FROM)
+                )));
+            }
+        }
         let name = spec.name.clone().unwrap_or_else(|| {
             path.file_stem()
                 .map_or("campaign".into(), |s| s.to_string_lossy().into_owned())
@@ -237,6 +252,15 @@ impl Campaign {
     pub fn metric_names(&self) -> Vec<String> {
         let all = metric_names();
         self.metrics.iter().map(|&i| all[i].clone()).collect()
+    }
+
+    /// The metrics of [`Self::metric_names`] that no run of this campaign defines (the steady-state
+    /// std of runs that end before its window starts): their cells stay empty.
+    pub fn undefined_metrics(&self) -> Vec<String> {
+        let d = self.base.scenario.duration;
+        (self.metric_names().into_iter())
+            .filter(|m| undefined_for(m, d))
+            .collect()
     }
 
     /// The inputs of run `id`, in [`Self::input_names`] order.
@@ -315,6 +339,24 @@ impl Campaign {
             })
             .collect()
     }
+}
+
+/// What the runners say before a campaign whose `undefined` metrics ([`Campaign::undefined_metrics`])
+/// no run defines.
+pub fn undefined_note(undefined: &[String], duration: f64) -> String {
+    format!(
+        "note: {} {} undefined for runs of {} s (the steady-state window starts at t = {} s): those cells stay empty",
+        undefined.join(", "),
+        if undefined.len() > 1 { "are" } else { "is" },
+        number(duration),
+        number(STEADY_STATE_FROM)
+    )
+}
+
+/// Whether metric `name` is undefined for runs of `duration`: the steady-state std needs samples at
+/// t ≥ [`STEADY_STATE_FROM`], and a run's last sample is at duration − step.
+fn undefined_for(name: &str, duration: f64) -> bool {
+    name.starts_with("std_ss_") && duration <= STEADY_STATE_FROM
 }
 
 /// The input called `name`, or why there is none (`grid`: whether it is a grid's input).
