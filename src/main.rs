@@ -12,6 +12,7 @@ use std::time::{Instant, SystemTime};
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
+use quadrotor_fmu::cosim::bundled::{self, FmuDirFrom};
 use quadrotor_fmu::cosim::output::{plot, write_csv, Panel, Series, BLUE, GREEN, RED};
 use quadrotor_fmu::cosim::run::{exit_code, run, RunResult};
 use quadrotor_fmu::cosim::scenario::{Record, ScenarioFile};
@@ -28,9 +29,10 @@ struct Cli {
     /// Scenario file (TOML), or a bundled scenario by name (e.g. `paper-experiment`).
     #[arg(default_value = "paper-simulation")]
     scenario: String,
-    /// Directory holding QuadrotorAttitude.fmu and UsdeSmcController.fmu.
-    #[arg(long, default_value = "dist")]
-    fmu_dir: PathBuf,
+    /// Directory of the .fmu files (default: $QUADROTOR_FMU_DIR, else the checkout's dist/, built there
+    /// when missing or older than the sources).
+    #[arg(long)]
+    fmu_dir: Option<PathBuf>,
     /// Output directory; results go to <out>/<scenario name>/.
     #[arg(long, default_value = "out")]
     out: PathBuf,
@@ -80,7 +82,7 @@ fn newest_source(root: &Path) -> Option<SystemTime> {
     newest
 }
 
-/// Runs `cargo build-fmu` when an FMU is missing or older than its sources (workspace checkouts only).
+/// Runs `cargo build-fmu` when an FMU of the checkout's `dist/` is missing or older than its sources.
 fn ensure_fmus(fmu_dir: &Path) -> Result<(), String> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let fmus = ["QuadrotorAttitude.fmu", "UsdeSmcController.fmu"].map(|f| fmu_dir.join(f));
@@ -214,9 +216,18 @@ fn main_inner(cli: Cli) -> Result<(), String> {
         file.record = record;
     }
     let scn = &file.scenario;
-    if !cli.no_build {
-        ensure_fmus(&cli.fmu_dir)?;
+    let fmu_dir = bundled::fmu_dir(cli.fmu_dir.as_deref());
+    if !cli.no_build && fmu_dir.from == FmuDirFrom::Checkout {
+        ensure_fmus(&fmu_dir.path)?;
     }
+    let fmus = file.fmu_paths(&fmu_dir.path);
+    fmu_dir.check(
+        [&fmus.plant, &fmus.controller]
+            .into_iter()
+            .chain(fmus.reference.iter())
+            .chain(fmus.wind.iter())
+            .map(PathBuf::as_path),
+    )?;
     let units = if cli.units.is_empty() {
         file.gain_units.clone()
     } else {
@@ -235,7 +246,7 @@ fn main_inner(cli: Cli) -> Result<(), String> {
         );
         let started = Instant::now();
         let (r, messages) = fmu_log::capture(|| {
-            run(&file, &cli.fmu_dir, u, |k| {
+            run(&file, &fmu_dir.path, u, |k| {
                 if k % 1000 == 0 || k == n {
                     bar.set_position(k as u64);
                 }

@@ -183,3 +183,43 @@ fn noise_seeds_come_from_the_grid_or_per_run() {
     assert_ne!(rows[0].outcome, rows[1].outcome);
     assert_eq!(rows[0].outcome, rows[2].outcome);
 }
+
+#[test]
+fn batch_campaign_help_lists_only_the_options_it_uses() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_batch"))
+        .args(["campaign", "--help"])
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&out.stdout);
+    for used in ["--fmu-dir", "--out", "--threads", "--quiet"] {
+        assert!(help.contains(used), "{used} missing from:\n{help}");
+    }
+    for unused in ["--scenario", "--gain-units", "--duration"] {
+        assert!(!help.contains(unused), "{unused} listed:\n{help}");
+    }
+}
+
+#[test]
+fn missing_fmus_say_where_the_directory_came_from_and_the_fix_only_where_it_is_one() {
+    let run = |bin: &str, args: &[&str]| {
+        let out = std::process::Command::new(bin).args(args).output().unwrap();
+        assert!(!out.status.success());
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let e = run(
+        env!("CARGO_BIN_EXE_quadrotor-fmu"),
+        &["--fmu-dir", "/no/such/dir", "--no-plots"],
+    );
+    assert!(
+        e.contains("/no/such/dir/QuadrotorAttitude.fmu is missing (the directory given)") && !e.contains("build-fmu"),
+        "{e}"
+    );
+    let e = run(
+        env!("CARGO_BIN_EXE_batch"),
+        &["--fmu-dir", "/no/such/dir", "--quiet", "monte-carlo", "-n", "1"],
+    );
+    assert!(
+        e.contains("/no/such/dir/QuadrotorAttitude.fmu is missing (the directory given)"),
+        "{e}"
+    );
+}

@@ -50,19 +50,16 @@ BUNDLED = Path(__file__).resolve().parent / "data"
 
 if (BUNDLED / "scenarios").is_dir():
     _native.set_scenario_dir(str(BUNDLED / "scenarios"))
+if (BUNDLED / "QuadrotorAttitude.fmu").is_file():
+    _native.set_fmu_dir(str(BUNDLED))
 
 Scenario = Union[str, os.PathLike, Mapping]
 
 
 def default_fmu_dir() -> Path:
-    """Where the FMUs are: $QUADROTOR_FMU_DIR, else the ones this package carries (an installed
-    wheel), else the dist/ of the checkout this package is imported from."""
-    env = os.environ.get("QUADROTOR_FMU_DIR")
-    if env:
-        return Path(env)
-    if (BUNDLED / "QuadrotorAttitude.fmu").is_file():
-        return BUNDLED
-    return Path(__file__).resolve().parents[2] / "dist"
+    """Where the FMUs are, by the rule of the main command and `batch`: $QUADROTOR_FMU_DIR, else the
+    ones this package carries (an installed wheel), else the dist/ of the checkout it was built in."""
+    return Path(_native.fmu_dir())
 
 
 def fmu_path(name: str, fmi_version: str = "2.0") -> Path:
@@ -73,18 +70,18 @@ def fmu_path(name: str, fmi_version: str = "2.0") -> Path:
     if fmi_version != "2.0":
         raise ValueError(f"fmi_version {fmi_version!r}: the FMUs are exported as FMI 2.0 only")
     path = default_fmu_dir() / f"{name}.fmu"
-    if not path.is_file():
-        raise FileNotFoundError(f"{path} is missing: install the wheel, run `cargo build-fmu` in the "
-                                "checkout, or set $QUADROTOR_FMU_DIR")
+    missing = _native.missing_fmus([str(path)])
+    if missing:
+        raise FileNotFoundError(missing)
     return path
 
 
 def ssp_path() -> Path:
     """The SSP of the paper's closed loop (four FMUs wired, for fmpy's `simulate_ssp` or libcosim)."""
     path = default_fmu_dir() / "paper-simulation.ssp"
-    if not path.is_file():
-        raise FileNotFoundError(f"{path} is missing: install the wheel, run `cargo build-fmu` in the "
-                                "checkout, or set $QUADROTOR_FMU_DIR")
+    missing = _native.missing_fmus([str(path)])
+    if missing:
+        raise FileNotFoundError(missing)
     return path
 
 
@@ -139,7 +136,7 @@ def simulate(scenario: Scenario, *, gain_units: str | None = None, noise: bool =
     (default: `default_fmu_dir()`).
     """
     text, path = scenario_source(scenario)
-    fmu_dir = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
+    fmu_dir = Path(_native.fmu_dir(None if fmu_dir is None else str(fmu_dir)))
     try:
         raw = _native.simulate(text, str(path), str(fmu_dir), gain_units, noise)
     except FmuError as e:

@@ -32,7 +32,7 @@ import zipfile
 from pathlib import Path
 from typing import Callable
 
-from . import BUNDLED, _native, default_fmu_dir
+from . import BUNDLED, _native
 from .results import ResultWriter, ResumeError, read
 from .summary import format_summary, summarize
 from .worker import FmuBundle, cleanup_plugin, run_chunk
@@ -102,13 +102,12 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
 
     path = Path(campaign)
     text = path.read_text()
-    fmu_dir = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
-    info = _native.campaign_info(text, str(path), str(fmu_dir))
-    files = {}
-    for name, p in info["fmus"].items():
-        if not Path(p).is_file():
-            raise FileNotFoundError(f"{p} is missing: run `cargo build-fmu` or pass --fmu-dir")
-        files[name] = Path(p).read_bytes()
+    given = None if fmu_dir is None else str(fmu_dir)
+    info = _native.campaign_info(text, str(path), str(_native.fmu_dir(given)))
+    missing = _native.missing_fmus(list(info["fmus"].values()), given)
+    if missing:
+        raise FileNotFoundError(missing)
+    files = {name: Path(p).read_bytes() for name, p in info["fmus"].items()}
     digest = hashlib.sha256(b"".join(hashlib.sha256(files[n]).digest() for n in sorted(files))).hexdigest()
     bundle = FmuBundle(digest, files)
     # The spec: the campaign's text and its scenario's, with the texts of the scenarios it stands on.
@@ -187,7 +186,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", help="results directory of Parquet files (default out/<name>.parquet)")
     p.add_argument("--scheduler", help="address of a Dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster)")
     p.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
-    p.add_argument("--fmu-dir", help="directory of the .fmu files (default $QUADROTOR_FMU_DIR or dist)")
+    p.add_argument("--fmu-dir", help="directory of the .fmu files (default: $QUADROTOR_FMU_DIR, else the "
+                   "package's own, else the checkout's dist/)")
     p.add_argument("--chunk", type=int, help=f"runs per Dask task (default: about {TASKS_PER_WORKER} tasks per "
                    f"worker, 1 to {MAX_AUTO_CHUNK} runs each)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -300,6 +300,29 @@ fn set_scenario_dir(dir: PathBuf) -> bool {
     bundled::set_scenario_dir(dir)
 }
 
+/// Points the FMUs' default at `dir` for this process (the wheel's own copy); false if already fixed.
+#[pyfunction]
+fn set_fmu_dir(dir: PathBuf) -> bool {
+    bundled::set_fmu_dir(dir)
+}
+
+/// The FMU directory by the one rule: `given`, else $QUADROTOR_FMU_DIR, else the package's own, else
+/// the checkout's dist/.
+#[pyfunction]
+#[pyo3(signature = (given=None))]
+fn fmu_dir(given: Option<PathBuf>) -> PathBuf {
+    bundled::fmu_dir(given.as_deref()).path
+}
+
+/// None if every one of `files` exists, else what is missing, where the directory came from and the fix.
+#[pyfunction]
+#[pyo3(signature = (files, given=None))]
+fn missing_fmus(files: Vec<PathBuf>, given: Option<PathBuf>) -> Option<String> {
+    bundled::fmu_dir(given.as_deref())
+        .check(files.iter().map(PathBuf::as_path))
+        .err()
+}
+
 /// The file a scenario reference stands for: a bundled scenario by name, else the path as given.
 #[pyfunction]
 fn resolve_scenario(reference: &str) -> PyResult<String> {
@@ -323,6 +346,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(unload_fmus, m)?)?;
     m.add_function(wrap_pyfunction!(process_folder, m)?)?;
     m.add_function(wrap_pyfunction!(set_scenario_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(set_fmu_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(fmu_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(missing_fmus, m)?)?;
     m.add_function(wrap_pyfunction!(resolve_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_names, m)?)?;
     m.add("FmuError", m.py().get_type::<FmuError>())?;

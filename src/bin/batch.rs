@@ -23,6 +23,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use quadrotor_fmu::cosim::batch::{run_batch, write_rows, Design, Grid};
+use quadrotor_fmu::cosim::bundled::{self, FmuDir};
 use quadrotor_fmu::cosim::campaign::{undefined_note, Campaign};
 use quadrotor_fmu::cosim::run::exit_code;
 use quadrotor_fmu::cosim::scenario::ScenarioFile;
@@ -33,19 +34,9 @@ use quadrotor_fmu::model::smc::GainUnits;
 struct Cli {
     #[command(subcommand)]
     design: DesignArg,
-    /// Scenario file, or a bundled scenario by name (its first gain-unit convention is used unless
-    /// --gain-units is given).
-    #[arg(long, global = true, default_value = "paper-simulation")]
-    scenario: String,
-    /// Directory holding QuadrotorAttitude.fmu and UsdeSmcController.fmu (default: $QUADROTOR_FMU_DIR or dist).
+    /// Directory of the .fmu files (default: $QUADROTOR_FMU_DIR, else the checkout's dist/).
     #[arg(long, global = true)]
     fmu_dir: Option<PathBuf>,
-    /// Gain units: rad or deg.
-    #[arg(long, global = true)]
-    gain_units: Option<String>,
-    /// Run length [s] (default: the scenario's).
-    #[arg(long, global = true)]
-    duration: Option<f64>,
     /// Output CSV, one row per run.
     #[arg(long, global = true, default_value = "out/batch.csv")]
     out: PathBuf,
@@ -57,6 +48,21 @@ struct Cli {
     quiet: bool,
 }
 
+/// The scenario a sweep or a Monte Carlo design varies (a campaign file names its own).
+#[derive(clap::Args)]
+struct ScenarioArgs {
+    /// Scenario file, or a bundled scenario by name (its first gain-unit convention is used unless
+    /// --gain-units is given).
+    #[arg(long, default_value = "paper-simulation")]
+    scenario: String,
+    /// Gain units: rad or deg.
+    #[arg(long)]
+    gain_units: Option<String>,
+    /// Run length [s] (default: the scenario's).
+    #[arg(long)]
+    duration: Option<f64>,
+}
+
 #[derive(Subcommand)]
 enum DesignArg {
     /// Full factorial grid: inertia scale (all axes) × disturbance scale, each LO:HI:N.
@@ -65,6 +71,8 @@ enum DesignArg {
         inertia: Grid,
         #[arg(long, default_value = "0.5:1.5:5", value_parser = grid)]
         disturbance: Grid,
+        #[command(flatten)]
+        scenario: ScenarioArgs,
     },
     /// N seeded random runs: I_ii × (1 + U(−spread, spread)), D × U(LO, HI).
     MonteCarlo {
@@ -76,8 +84,11 @@ enum DesignArg {
         inertia_spread: f64,
         #[arg(long, default_value = "0.5:1.5", value_parser = range)]
         disturbance: (f64, f64),
+        #[command(flatten)]
+        scenario: ScenarioArgs,
     },
-    /// Every run of a campaign file (one CSV row per run: run, inputs, metrics, error).
+    /// Every run of a campaign file (one CSV row per run: run, inputs, metrics, error); the file
+    /// names its scenario, gain units and duration.
     Campaign {
         /// The campaign file (TOML).
         file: PathBuf,
@@ -135,26 +146,16 @@ fn create_parent(path: &std::path::Path) -> Result<(), String> {
 }
 
 /// `batch campaign FILE`.
-fn run_campaign(
-    file: &std::path::Path,
-    fmu_dir: &std::path::Path,
-    out: &std::path::Path,
-    quiet: bool,
-) -> Result<(), String> {
+fn run_campaign(file: &std::path::Path, fmu_dir: &FmuDir, out: &std::path::Path, quiet: bool) -> Result<(), String> {
     let campaign = Campaign::load(file).map_err(|e| e.to_string())?;
-    let fmus = campaign.fmu_files(fmu_dir);
-    for f in [&fmus.plant, &fmus.controller]
-        .into_iter()
-        .chain(fmus.reference.iter())
-        .chain(fmus.wind.iter())
-    {
-        if !f.is_file() {
-            return Err(format!(
-                "{} is missing: run `cargo build-fmu` or pass --fmu-dir",
-                f.display()
-            ));
-        }
-    }
+    let fmus = campaign.fmu_files(&fmu_dir.path);
+    fmu_dir.check(
+        [&fmus.plant, &fmus.controller]
+            .into_iter()
+            .chain(fmus.reference.iter())
+            .chain(fmus.wind.iter())
+            .map(PathBuf::as_path),
+    )?;
     let undefined = campaign.undefined_metrics();
     if !undefined.is_empty() {
         eprintln!("{}", undefined_note(&undefined, campaign.base.scenario.duration));
@@ -187,49 +188,48 @@ fn run(cli: Cli) -> Result<(), String> {
             .build_global()
             .map_err(|e| e.to_string())?;
     }
-    let fmu_dir = cli
-        .fmu_dir
-        .clone()
-        .or_else(|| std::env::var_os("QUADROTOR_FMU_DIR").map(PathBuf::from))
-        .unwrap_or_else(|| PathBuf::from("dist"));
-    if let DesignArg::Campaign { file } = &cli.design {
-        return run_campaign(file, &fmu_dir, &cli.out, cli.quiet);
-    }
-    let mut file = ScenarioFile::open(&cli.scenario).map_err(|e| e.to_string())?;
-    if let Some(d) = cli.duration {
-        file.scenario.duration = d;
-    }
-    let units = match cli.gain_units.as_deref() {
-        None => file.gain_units[0],
-        Some(s) => GainUnits::parse(s).map_err(|e| format!("--gain-units {e}"))?,
-    };
-    let scn = &file.scenario;
-    for f in ["QuadrotorAttitude.fmu", "UsdeSmcController.fmu"] {
-        if !fmu_dir.join(f).is_file() {
-            return Err(format!(
-                "{} is missing: run `cargo build-fmu` or pass --fmu-dir",
-                fmu_dir.join(f).display()
-            ));
-        }
-    }
-    let design = match cli.design {
-        DesignArg::Sweep { inertia, disturbance } => Design::Sweep {
-            inertia_scale: inertia,
-            disturbance_scale: disturbance,
-        },
+    let fmu_dir = bundled::fmu_dir(cli.fmu_dir.as_deref());
+    let (design, args) = match cli.design {
+        DesignArg::Campaign { file } => return run_campaign(&file, &fmu_dir, &cli.out, cli.quiet),
+        DesignArg::Sweep {
+            inertia,
+            disturbance,
+            scenario,
+        } => (
+            Design::Sweep {
+                inertia_scale: inertia,
+                disturbance_scale: disturbance,
+            },
+            scenario,
+        ),
         DesignArg::MonteCarlo {
             n,
             seed,
             inertia_spread,
             disturbance,
-        } => Design::MonteCarlo {
-            n,
-            seed,
-            inertia_spread,
-            disturbance_scale: disturbance,
-        },
-        DesignArg::Campaign { .. } => unreachable!("handled above"),
+            scenario,
+        } => (
+            Design::MonteCarlo {
+                n,
+                seed,
+                inertia_spread,
+                disturbance_scale: disturbance,
+            },
+            scenario,
+        ),
     };
+    let mut file = ScenarioFile::open(&args.scenario).map_err(|e| e.to_string())?;
+    if let Some(d) = args.duration {
+        file.scenario.duration = d;
+    }
+    let units = match args.gain_units.as_deref() {
+        None => file.gain_units[0],
+        Some(s) => GainUnits::parse(s).map_err(|e| format!("--gain-units {e}"))?,
+    };
+    let scn = &file.scenario;
+    let fmus = file.fmu_paths(&fmu_dir.path);
+    fmu_dir.check([fmus.plant.as_path(), fmus.controller.as_path()])?;
+    let fmu_dir = fmu_dir.path;
     let specs = design.runs();
     let message = format!("{} ({} s, gains in {})", scn.name, scn.duration, units.label());
     let bar = progress_bar(specs.len(), message, cli.quiet)?;

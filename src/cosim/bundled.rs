@@ -1,10 +1,16 @@
-//! The scenarios shipped with the project, and the one rule for naming one.
+//! What the project ships — its FMUs and its scenarios — and the one rule for finding each.
 //!
-//! A scenario reference without a folder and without an extension (`"paper-simulation"`) names a
-//! bundled scenario: `<scenario dir>/<name>.toml`. Anything else is a file path, relative to whatever
-//! names it (the working directory for a command-line argument, the campaign file's folder for a
-//! campaign's `scenario`). The scenario dir is the checkout's `scenarios/` unless the distribution
-//! that ships them says otherwise once per process (the Python wheel points it at its own copy).
+//! **FMUs** (the main command, `batch` and the Python bindings alike): the directory given (`--fmu-dir`,
+//! `fmu_dir=`), else `$QUADROTOR_FMU_DIR`, else the distribution's own (the Python wheel's copy, set
+//! once per process), else the checkout's `dist/` (what `cargo build-fmu` writes). [`FmuDir`] says
+//! which of these it is, so that a missing file is reported as what it is (`cargo build-fmu` is
+//! the fix only for the checkout's `dist/`).
+//!
+//! **Scenarios**: a reference without a folder and without an extension (`"paper-simulation"`) names
+//! a bundled scenario: `<scenario dir>/<name>.toml`. Anything else is a file path, relative to
+//! whatever names it (the working directory for a command-line argument, the campaign file's folder
+//! for a campaign's `scenario`, the scenario's folder for its `base`). The scenario dir is the
+//! checkout's `scenarios/` unless the distribution says otherwise (the wheel: its own copy).
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -12,6 +18,71 @@ use std::sync::OnceLock;
 use super::CosimError;
 
 static SCENARIO_DIR: OnceLock<PathBuf> = OnceLock::new();
+static FMU_DIR: OnceLock<PathBuf> = OnceLock::new();
+
+/// Where FMUs are looked for, and by which step of the rule.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FmuDir {
+    pub path: PathBuf,
+    pub from: FmuDirFrom,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmuDirFrom {
+    /// `--fmu-dir` or `fmu_dir=`.
+    Given,
+    /// `$QUADROTOR_FMU_DIR`.
+    Environment,
+    /// The distribution's own copy ([`set_fmu_dir`]).
+    Distribution,
+    /// The checkout's `dist/`.
+    Checkout,
+}
+
+/// The directory of the FMUs: `given`, else `$QUADROTOR_FMU_DIR`, else the distribution's, else the
+/// checkout's `dist/`.
+pub fn fmu_dir(given: Option<&Path>) -> FmuDir {
+    let (path, from) = if let Some(p) = given {
+        (p.to_path_buf(), FmuDirFrom::Given)
+    } else if let Some(p) = std::env::var_os("QUADROTOR_FMU_DIR").filter(|p| !p.is_empty()) {
+        (PathBuf::from(p), FmuDirFrom::Environment)
+    } else if let Some(p) = FMU_DIR.get() {
+        (p.clone(), FmuDirFrom::Distribution)
+    } else {
+        (checkout_dist(), FmuDirFrom::Checkout)
+    };
+    FmuDir { path, from }
+}
+
+/// The checkout's `dist/`, where `cargo build-fmu` writes the FMUs.
+pub fn checkout_dist() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("dist")
+}
+
+/// Points the FMUs' default at the distribution's own copy for this process (the Python wheel);
+/// `false` (and no change) if already fixed.
+pub fn set_fmu_dir(dir: PathBuf) -> bool {
+    FMU_DIR.set(dir).is_ok()
+}
+
+impl FmuDir {
+    /// Checks that every one of `files` exists; else says which is missing, where the directory came
+    /// from, and the fix.
+    pub fn check<'a>(&self, files: impl IntoIterator<Item = &'a Path>) -> Result<(), String> {
+        let Some(missing) = files.into_iter().find(|f| !f.is_file()) else {
+            return Ok(());
+        };
+        let why = match self.from {
+            FmuDirFrom::Given => "the directory given".to_owned(),
+            FmuDirFrom::Environment => "$QUADROTOR_FMU_DIR".to_owned(),
+            FmuDirFrom::Distribution => "the installed package's FMUs".to_owned(),
+            FmuDirFrom::Checkout => "the checkout's dist/: run `cargo build-fmu`, \
+                 or give the directory (--fmu-dir, $QUADROTOR_FMU_DIR)"
+                .to_owned(),
+        };
+        Err(format!("{} is missing ({why})", missing.display()))
+    }
+}
 
 /// Points bundled names at `dir` for this process; `false` (and no change) if already fixed.
 pub fn set_scenario_dir(dir: PathBuf) -> bool {
@@ -103,6 +174,32 @@ mod tests {
         let q = resolve("../scenarios/paper-simulation.toml", Path::new("/a/campaigns")).unwrap();
         assert_eq!(q, Path::new("/a/campaigns/../scenarios/paper-simulation.toml"));
         assert!(names().contains(&"paper-experiment".to_string()), "{:?}", names());
+    }
+
+    #[test]
+    fn the_fmu_directory_rule_and_its_messages() {
+        let given = fmu_dir(Some(Path::new("/x")));
+        assert_eq!((given.path.as_path(), given.from), (Path::new("/x"), FmuDirFrom::Given));
+        let e = given.check([Path::new("/x/QuadrotorAttitude.fmu")]).unwrap_err();
+        assert_eq!(e, "/x/QuadrotorAttitude.fmu is missing (the directory given)");
+        assert!(given
+            .check([Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml").as_path()])
+            .is_ok());
+        let default = fmu_dir(None);
+        match std::env::var_os("QUADROTOR_FMU_DIR").filter(|v| !v.is_empty()) {
+            Some(v) => assert_eq!(
+                (default.path, default.from),
+                (PathBuf::from(v), FmuDirFrom::Environment)
+            ),
+            None => {
+                assert_eq!(
+                    (default.path.clone(), default.from),
+                    (checkout_dist(), FmuDirFrom::Checkout)
+                );
+                let e = default.check([default.path.join("Nope.fmu").as_path()]).unwrap_err();
+                assert!(e.ends_with("(the checkout's dist/: run `cargo build-fmu`, or give the directory (--fmu-dir, $QUADROTOR_FMU_DIR))"), "{e}");
+            }
+        }
     }
 
     #[test]
