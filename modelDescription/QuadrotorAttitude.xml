@@ -79,15 +79,15 @@
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="I_xx" valueReference="100" description="Moment of inertia about body x of the simulated vehicle (the controller assumes its own, nominal, value). Default 0.262 = 0.23 + 0.032 (I*_x + Delta I_x, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_xx" valueReference="100" description="Moment of inertia about body x of the simulated vehicle (&gt; 0, and the tensor with the products of inertia positive definite; the controller assumes its own, nominal, value). Default 0.262 = 0.23 + 0.032 (I*_x + Delta I_x, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0.0" start="0.262"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="I_yy" valueReference="101" description="Moment of inertia about body y. Default 0.178 = 0.21 - 0.032 (I*_y + Delta I_y, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_yy" valueReference="101" description="Moment of inertia about body y (&gt; 0). Default 0.178 = 0.21 - 0.032 (I*_y + Delta I_y, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0.0" start="0.178"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="I_zz" valueReference="102" description="Moment of inertia about body z. Default 0.486 = 0.39 + 0.096 (I*_z + Delta I_z, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_zz" valueReference="102" description="Moment of inertia about body z (&gt; 0). Default 0.486 = 0.39 + 0.096 (I*_z + Delta I_z, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0.0" start="0.486"/>
     </ScalarVariable>
     <!-- index 16 -->

@@ -158,7 +158,7 @@
       <Real unit="rad/s2" displayUnit="deg/s2"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="a" valueReference="200" description="Slope of the reaching law&apos;s tanh term, how sharply the correction near the sliding surface saturates; s/rad (gain_units = 0) or s/deg (1). Used by controller modes 0 and 3. Default 3 (a of eq. 13, Table 1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="a" valueReference="200" description="Slope of the reaching law&apos;s tanh term (&gt; 0), how sharply the correction near the sliding surface saturates; s/rad (gain_units = 0) or s/deg (1). Used by controller modes 0 and 3. Default 3 (a of eq. 13, Table 1)" causality="parameter" variability="tunable" initial="exact">
       <Real min="0.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 32 -->
@@ -178,15 +178,15 @@
       <Real min="0.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="k2_1" valueReference="205" description="Roll reaching-law gain of the |s| cosh(b s) term, dominant far from the sliding surface. Used by controller modes 0 and 3. Default 2 (k_21 of eq. 13, Table 1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="k2_1" valueReference="205" description="Roll reaching-law gain of the s cosh(b s) term (the odd form of eq. 13, -k2 s cosh(b s)), dominant far from the sliding surface. Used by controller modes 0 and 3. Default 2 (k_21 of eq. 13, Table 1)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="k2_2" valueReference="206" description="Pitch reaching-law gain of the |s| cosh(b s) term. Used by controller modes 0 and 3. Default 2 (k_22 of eq. 13, Table 1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="k2_2" valueReference="206" description="Pitch reaching-law gain of the s cosh(b s) term. Used by controller modes 0 and 3. Default 2 (k_22 of eq. 13, Table 1)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="k2_3" valueReference="207" description="Yaw reaching-law gain of the |s| cosh(b s) term. Used by controller modes 0 and 3. Default 3 (k_23 of eq. 13, Table 1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="k2_3" valueReference="207" description="Yaw reaching-law gain of the s cosh(b s) term. Used by controller modes 0 and 3. Default 3 (k_23 of eq. 13, Table 1)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="0.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 39 -->
@@ -202,31 +202,31 @@
       <Real unit="1/s" min="0.0" start="1.5"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="mu_1" valueReference="211" description="Roll sliding-surface slope: on the surface the error decays like exp(-mu_1 t). Used by controller modes 0 and 3. Default 2 (mu_1 of eq. 18, Table 1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="mu_1" valueReference="211" description="Roll sliding-surface slope (&gt; 0): on the surface the error decays like exp(-mu_1 t). Used by controller modes 0 and 3. Default 2 (mu_1 of eq. 18, Table 1)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="mu_2" valueReference="212" description="Pitch sliding-surface slope. Used by controller modes 0 and 3. Default 2 (mu_2 of eq. 18, Table 1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="mu_2" valueReference="212" description="Pitch sliding-surface slope (&gt; 0). Used by controller modes 0 and 3. Default 2 (mu_2 of eq. 18, Table 1)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="mu_3" valueReference="213" description="Yaw sliding-surface slope. Used by controller modes 0 and 3. Default 2 (mu_3 of eq. 18, Table 1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="mu_3" valueReference="213" description="Yaw sliding-surface slope (&gt; 0). Used by controller modes 0 and 3. Default 2 (mu_3 of eq. 18, Table 1)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="k" valueReference="214" description="Time constant of the disturbance estimator&apos;s low-pass filters: smaller follows disturbances faster and passes more noise; below 1 s for the stability guarantee (a warning otherwise), and the communication step should not exceed it. Used by controller modes 0 and 5. Default 0.05 s (k of eq. 5, Table 1; Theorem 3)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="k" valueReference="214" description="Time constant of the disturbance estimator&apos;s low-pass filters (&gt; 0): smaller follows disturbances faster and passes more noise; below 1 s for the stability guarantee (a warning otherwise), and the communication step should not exceed it. Used by controller modes 0 and 5. Default 0.05 s (k of eq. 5, Table 1; Theorem 3)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="s" min="0.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="I_xx_nom" valueReference="215" description="Nominal inertia about body x that the controller assumes (the plant&apos;s may differ). Used by every controller mode. Default 0.23 (I*_x, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_xx_nom" valueReference="215" description="Nominal inertia about body x that the controller assumes (&gt; 0; the plant&apos;s may differ). Used by every controller mode. Default 0.23 (I*_x, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0.0" start="0.23"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="I_yy_nom" valueReference="216" description="Nominal inertia about body y that the controller assumes. Used by every controller mode. Default 0.21 (I*_y, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_yy_nom" valueReference="216" description="Nominal inertia about body y (&gt; 0) that the controller assumes. Used by every controller mode. Default 0.21 (I*_y, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0.0" start="0.21"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="I_zz_nom" valueReference="217" description="Nominal inertia about body z that the controller assumes. Used by every controller mode. Default 0.39 (I*_z, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_zz_nom" valueReference="217" description="Nominal inertia about body z (&gt; 0) that the controller assumes. Used by every controller mode. Default 0.39 (I*_z, Section IV-A)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0.0" start="0.39"/>
     </ScalarVariable>
     <!-- index 49 -->

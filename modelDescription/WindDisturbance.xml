@@ -128,7 +128,7 @@
       <Integer start="1"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="csv_file" valueReference="122" description="CSV file time,D_x,D_y,D_z added to D (linear interpolation, held beyond the ends), absolute or relative to the FMU&apos;s resources folder; a regular file of at most 4 MiB and 20000 rows, every slope finite; empty = none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="csv_file" valueReference="122" description="CSV table added to D (linear interpolation, held beyond the ends); empty = none. Its header row must name the columns time, D_x, D_y and D_z (any order, other columns ignored, none of the four may be missing), then one row per time, times increasing, every slope finite; a regular file of at most 4 MiB and 20000 rows. An absolute path, or one relative to the resources/ folder of the unpacked FMU, which this FMU does not have as built: to ship a table inside the FMU, add it to the archive as resources/&lt;file&gt;.csv and give &lt;file&gt;.csv; a master that passes no resource location resolves a relative path against its working directory" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
   </ModelVariables>

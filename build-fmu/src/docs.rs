@@ -7,7 +7,10 @@ use quadrotor_fmu::fmi2::description::unit_label;
 use quadrotor_fmu::fmi2::rules::{causality_name, variability_name};
 use quadrotor_fmu::fmi2::values::VarType;
 use quadrotor_fmu::fmus::usde_smc_controller::{LoopBehaviour, STEP_LIMITS};
+use quadrotor_fmu::model::closed_loop::Scenario;
 use quadrotor_fmu::model::controller::ControllerKind;
+use quadrotor_fmu::model::smc::GainUnits;
+use quadrotor_fmu::text::number;
 
 use crate::reference;
 
@@ -100,44 +103,77 @@ fn step_sizes() -> String {
 }
 
 /// The reference-result section (`None`: the FMU was packaged without one, the linux64 library being absent).
+/// Its sentences follow from the files: whether the FMU has inputs, how far its outputs drift from the
+/// closed loop's when run alone.
 fn reference_section(name: &str, files: Option<&reference::Files>) -> String {
     let Some(files) = files else {
         return "<h2>Reference result</h2>\n<p>Not included in this build (packaged without the linux64 binary).</p>\n"
             .into();
     };
     let interval = reference::INTERVAL;
-    let (input_link, input_arg, import) = match files.input {
+    let closed_loop_ms = Scenario::paper_simulation(GainUnits::Rad).step * 1e3;
+    let (input_link, input_arg, import, order) = match files.input {
         Some(_) => (
             format!(
-                "the inputs it saw in the paper's closed loop, <a href=\"{name}_in.csv\"><code>{name}_in.csv</code></a>, and "
+                "the inputs it saw in the paper's closed loop, <a href=\"{name}_in.csv\"><code>{name}_in.csv</code></a> \
+                 (the closed loop runs at {closed_loop_ms} ms; the file holds every {}th of its samples, one per {} ms), and ",
+                (interval * 1e3 / closed_loop_ms).round(),
+                interval * 1e3
             ),
             format!(", input=read_csv(\"documentation/{name}_in.csv\")"),
             "from fmpy.util import read_csv\n",
+            "The inputs of each row are set at its time before the step that starts there; the outputs of each row \
+             are read at its time after the step that ends there (the first row after initialisation)",
         ),
-        None => (String::new(), String::new(), ""),
+        None => (
+            String::new(),
+            String::new(),
+            "",
+            "The FMU has no inputs; the outputs of each row are read at its time after the step that ends there \
+             (the first row after initialisation)",
+        ),
     };
     format!(
-        "<h2>Reference result</h2>\n<p>To check a master against this FMU: {input_link}the outputs the FMU gives with them, \
+        "<h2>Reference result</h2>\n<p>To check a master against this FMU: {input_link}the outputs the FMU gives {with}, \
          <a href=\"{name}_ref.csv\"><code>{name}_ref.csv</code></a>, over {duration} s with communication steps of \
-         {ms} ms and the default parameters. The inputs of each row are set at its time before the step that starts there; \
-         the outputs of each row are read at its time after the step that ends there (the first row after initialisation): \
-         the order of fmpy's <code>simulate_fmu</code>, which reproduces the file exactly:</p>\n\
+         {ms} ms and the default parameters. {order}: the order of fmpy's <code>simulate_fmu</code>, which reproduces \
+         the file exactly:</p>\n\
          <pre>from fmpy import simulate_fmu\n{import}\
          result = simulate_fmu(\"{name}.fmu\", stop_time={duration}, output_interval={interval}{input_arg})</pre>\n\
          {open_loop}<p><img src=\"{name}_ref.png\" alt=\"plot of the reference result\" style=\"max-width:100%\"></p>\n",
-        open_loop = if files.input.is_some() {
-            format!(
-                "<p>The FMU runs alone here, its inputs replayed from the loop every {} ms instead of reacting to it, so \
-                 its outputs drift away from the closed loop's (the plant's attitude by tens of degrees over the minute, \
-                 nothing correcting it): the files check how a master feeds, steps and reads the FMU, not the closed \
-                 loop.</p>\n",
-                interval * 1e3
-            )
-        } else {
-            String::new()
-        },
+        with = if files.input.is_some() { "with them" } else { "alone" },
+        open_loop = open_loop_sentence(files, interval),
         duration = reference::DURATION,
         ms = interval * 1e3,
+    )
+}
+
+/// For an FMU with inputs: that it runs alone here, and how far its outputs end up from the closed
+/// loop's (the largest drift of its attitude outputs in degrees, else of its other outputs).
+fn open_loop_sentence(files: &reference::Files, interval: f64) -> String {
+    if files.input.is_none() {
+        return String::new();
+    }
+    let angle = |n: &str| ["phi", "theta", "psi"].contains(&n);
+    let worst = |pick: &dyn Fn(&str) -> bool| {
+        (files.drift.iter())
+            .filter(|(n, ..)| pick(n))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .copied()
+    };
+    let how_far = match worst(&angle).or_else(|| worst(&|_| true)) {
+        Some((n, d, _)) if angle(n) => format!(", {n} by up to {:.0}° over the minute", d.to_degrees()),
+        Some((n, d, unit)) => format!(
+            ", {n} by up to {} {unit} over the minute",
+            number((d * 1e3).round() / 1e3)
+        ),
+        None => String::new(),
+    };
+    format!(
+        "<p>The FMU runs alone here, its inputs replayed from the loop every {} ms instead of reacting to it, so its \
+         outputs drift away from the closed loop's{how_far}, nothing correcting them: the files check how a master \
+         feeds, steps and reads the FMU, not the closed loop.</p>\n",
+        interval * 1e3
     )
 }
 
@@ -198,6 +234,46 @@ mod tests {
         let page = index_html::<M>(None);
         let start = page.find(&format!("<tr><td><code>{name}</code>")).expect("a row");
         page[start..].lines().next().unwrap_or_default().to_owned()
+    }
+
+    fn files(input: bool, drift: Vec<(&'static str, f64, &'static str)>) -> reference::Files {
+        reference::Files {
+            input: input.then(String::new),
+            result: String::new(),
+            plot_png: Vec::new(),
+            drift,
+        }
+    }
+
+    #[test]
+    fn the_reference_text_follows_from_the_files() {
+        // The plant: its largest attitude drift, in degrees, whatever its rates do.
+        let plant = files(
+            true,
+            vec![("phi", 0.1, "rad"), ("psi", 2.74, "rad"), ("r", 9.0, "rad/s")],
+        );
+        let text = reference_section("QuadrotorAttitude", Some(&plant));
+        assert!(
+            text.contains("drift away from the closed loop's, psi by up to 157° over the minute"),
+            "{text}"
+        );
+        assert!(
+            text.contains("(the closed loop runs at 1 ms; the file holds every 10th of its samples, one per 10 ms)")
+        );
+        // The controller: its torques, in their unit.
+        let controller = files(true, vec![("M_x", 0.25, "N.m"), ("M_z", 0.8179749, "N.m")]);
+        let text = reference_section("UsdeSmcController", Some(&controller));
+        assert!(text.contains("M_z by up to 0.818 N.m over the minute"), "{text}");
+        // An FMU without inputs has no input file, no replay and says so.
+        let text = reference_section("WindDisturbance", Some(&files(false, vec![])));
+        assert!(
+            text.contains("The FMU has no inputs;") && text.contains("the outputs the FMU gives alone,"),
+            "{text}"
+        );
+        assert!(
+            !text.contains("_in.csv") && !text.contains("replayed") && !text.contains("inputs of each row"),
+            "{text}"
+        );
     }
 
     #[test]

@@ -31,6 +31,9 @@ pub struct Files {
     pub input: Option<String>,
     pub result: String,
     pub plot_png: Vec<u8>,
+    /// For each output the closed loop also has (the plant's Θ, Ω; the controller's M): its name, the
+    /// largest |this result − the closed loop's| over the run, and its unit's name (`""` for none).
+    pub drift: Vec<(&'static str, f64, &'static str)>,
 }
 
 /// The value an input of our FMUs had at a closed-loop sample, by variable name.
@@ -119,12 +122,26 @@ pub fn files<M: CoSimModel>(fmu: &Path, scratch: &Path) -> Result<Files, String>
     }
     slave.terminate().map_err(fail)?;
 
+    let drift = (outputs.iter().enumerate())
+        .filter_map(|(j, name)| {
+            let worst = (out_rows.iter().enumerate())
+                .map(|(k, row)| Some((row[j + 1] - closed_loop_value(&trace.samples[k * every], name)?).abs()))
+                .try_fold(0.0, |worst: f64, d| Some(worst.max(d?)))?;
+            let unit = vars
+                .iter()
+                .find(|v| v.name == *name)
+                .and_then(|v| v.unit)
+                .map_or("", |u| u.name);
+            Some((*name, worst, unit))
+        })
+        .collect();
     let png = scratch.join(format!("{}_ref.png", M::MODEL_IDENTIFIER));
     draw::<M>(&png, &outputs, &out_rows, !inputs.is_empty())?;
     Ok(Files {
         input: (!inputs.is_empty()).then(|| csv(&inputs, &in_rows)),
         result: csv(&outputs, &out_rows),
         plot_png: std::fs::read(&png).map_err(|e| format!("{}: {e}", png.display()))?,
+        drift,
     })
 }
 

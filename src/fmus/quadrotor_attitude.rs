@@ -81,10 +81,10 @@ static VARIABLES: [Variable<QuadrotorAttitude>; 25] = [
         d),
     // Parameters: true inertia I = I* + Delta I (Section IV-A) and the initial state Theta(0), Omega(0).
     parameter(["I_xx", "I_yy", "I_zz"], 100, defaults::INERTIA_TRUE, KGM2, [POSITIVE; 3],
-        ["Moment of inertia about body x of the simulated vehicle (the controller assumes its own, nominal, value). \
-          Default 0.262 = 0.23 + 0.032 (I*_x + Delta I_x, Section IV-A)",
-         "Moment of inertia about body y. Default 0.178 = 0.21 - 0.032 (I*_y + Delta I_y, Section IV-A)",
-         "Moment of inertia about body z. Default 0.486 = 0.39 + 0.096 (I*_z + Delta I_z, Section IV-A)"],
+        ["Moment of inertia about body x of the simulated vehicle (> 0, and the tensor with the products of inertia \
+          positive definite; the controller assumes its own, nominal, value). Default 0.262 = 0.23 + 0.032 (I*_x + Delta I_x, Section IV-A)",
+         "Moment of inertia about body y (> 0). Default 0.178 = 0.21 - 0.032 (I*_y + Delta I_y, Section IV-A)",
+         "Moment of inertia about body z (> 0). Default 0.486 = 0.39 + 0.096 (I*_z + Delta I_z, Section IV-A)"],
         inertia),
     parameter(["I_xy", "I_xz", "I_yz"], 103, [0.0; 3], KGM2, [UNBOUNDED; 3],
         ["Off-diagonal entry xy of the inertia tensor, with the tensor sign I_xy = -integral(x y dm) (flip the sign of \

@@ -183,7 +183,7 @@ static VARIABLES: [Variable<UsdeSmcController>; 51] = [
         out.tau),
     // Gains (Table 1), tunable between steps. Units of a, b, k1 depend on gain_units, so they stay undeclared.
     tunable("a", 200, defaults::A, None, POSITIVE,
-        "Slope of the reaching law's tanh term, how sharply the correction near the sliding surface saturates; \
+        "Slope of the reaching law's tanh term (> 0), how sharply the correction near the sliding surface saturates; \
          s/rad (gain_units = 0) or s/deg (1). Used by controller modes 0 and 3. Default 3 (a of eq. 13, Table 1)", a),
     tunable("b", 201, defaults::B, None, POSITIVE,
         "Slope of the reaching law's cosh term, how fast the correction far from the sliding surface grows; \
@@ -197,11 +197,11 @@ static VARIABLES: [Variable<UsdeSmcController>; 51] = [
           0 and 3. Default 4 (k_13 of eq. 13, Table 1)"],
         k1),
     tunable(["k2_1", "k2_2", "k2_3"], 205, defaults::K2, PER_S, [POSITIVE; 3],
-        ["Roll reaching-law gain of the |s| cosh(b s) term, dominant far from the sliding surface. Used by \
+        ["Roll reaching-law gain of the s cosh(b s) term (the odd form of eq. 13, -k2 s cosh(b s)), dominant far from the sliding surface. Used by \
           controller modes 0 and 3. Default 2 (k_21 of eq. 13, Table 1)",
-         "Pitch reaching-law gain of the |s| cosh(b s) term. Used by controller modes 0 and 3. Default 2 \
+         "Pitch reaching-law gain of the s cosh(b s) term. Used by controller modes 0 and 3. Default 2 \
           (k_22 of eq. 13, Table 1)",
-         "Yaw reaching-law gain of the |s| cosh(b s) term. Used by controller modes 0 and 3. Default 3 \
+         "Yaw reaching-law gain of the s cosh(b s) term. Used by controller modes 0 and 3. Default 3 \
           (k_23 of eq. 13, Table 1)"],
         k2),
     tunable(["k3_1", "k3_2", "k3_3"], 208, defaults::K3, PER_S, [POSITIVE; 3],
@@ -213,23 +213,23 @@ static VARIABLES: [Variable<UsdeSmcController>; 51] = [
           modes 0 and 3. Default 1.5 (k_33 of eq. 20, Table 1; Theorem 3)"],
         k3),
     tunable(["mu_1", "mu_2", "mu_3"], 211, defaults::MU, PER_S, [POSITIVE; 3],
-        ["Roll sliding-surface slope: on the surface the error decays like exp(-mu_1 t). Used by controller modes \
+        ["Roll sliding-surface slope (> 0): on the surface the error decays like exp(-mu_1 t). Used by controller modes \
           0 and 3. Default 2 (mu_1 of eq. 18, Table 1)",
-         "Pitch sliding-surface slope. Used by controller modes 0 and 3. Default 2 (mu_2 of eq. 18, Table 1)",
-         "Yaw sliding-surface slope. Used by controller modes 0 and 3. Default 2 (mu_3 of eq. 18, Table 1)"],
+         "Pitch sliding-surface slope (> 0). Used by controller modes 0 and 3. Default 2 (mu_2 of eq. 18, Table 1)",
+         "Yaw sliding-surface slope (> 0). Used by controller modes 0 and 3. Default 2 (mu_3 of eq. 18, Table 1)"],
         mu),
     tunable("k", 214, defaults::K, S, POSITIVE,
-        "Time constant of the disturbance estimator's low-pass filters: smaller follows disturbances faster and \
+        "Time constant of the disturbance estimator's low-pass filters (> 0): smaller follows disturbances faster and \
          passes more noise; below 1 s for the stability guarantee (a warning otherwise), and the communication \
          step should not exceed it. Used by controller modes 0 and 5. Default 0.05 s (k of eq. 5, Table 1; Theorem 3)",
         k),
     // Fixed for the run.
     parameter(["I_xx_nom", "I_yy_nom", "I_zz_nom"], 215, defaults::INERTIA_NOMINAL, KGM2, [POSITIVE; 3],
-        ["Nominal inertia about body x that the controller assumes (the plant's may differ). Used by every \
+        ["Nominal inertia about body x that the controller assumes (> 0; the plant's may differ). Used by every \
           controller mode. Default 0.23 (I*_x, Section IV-A)",
-         "Nominal inertia about body y that the controller assumes. Used by every controller mode. Default 0.21 \
+         "Nominal inertia about body y (> 0) that the controller assumes. Used by every controller mode. Default 0.21 \
           (I*_y, Section IV-A)",
-         "Nominal inertia about body z that the controller assumes. Used by every controller mode. Default 0.39 \
+         "Nominal inertia about body z (> 0) that the controller assumes. Used by every controller mode. Default 0.39 \
           (I*_z, Section IV-A)"],
         inertia_nominal),
     integer("gain_units", 218, GainUnits::Rad.code(),

@@ -6,7 +6,9 @@
 //!   ([`crate::model::turbulence`]; exact for any communication step),
 //! - a CSV table `time,D_x,D_y,D_z` played with linear interpolation and held beyond its ends
 //!   ([`crate::model::time_table`]), read at initialisation from `csv_file` (absolute, or relative
-//!   to the FMU's resources folder; a regular file of at most [`MAX_CSV_BYTES`] and 20 000 rows,
+//!   to the unpacked FMU's `resources/` folder, where a user may add a table to the archive; the
+//!   working directory when the master passes no resource location; a header `time,D_x,D_y,D_z`;
+//!   a regular file of at most [`MAX_CSV_BYTES`] and 20 000 rows,
 //!   read as [`read_regular_file`] describes: never a FIFO or a device, never more than the cap).
 //!
 //! Domain: every parameter has a physical range, declared as min/max (inclusive; a bound that
@@ -28,11 +30,11 @@ use super::table::{
     TORQUE_RANGE, TORQUE_STD_RANGE,
 };
 use crate::fmi2::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Text, Warnings};
-use crate::model::defaults;
 use crate::model::reference::Sinusoids;
 use crate::model::time_table::TimeTable;
 use crate::model::turbulence::GaussMarkov;
 use crate::model::wind::{check_sum_of_parts, Gust, Part, Wind, WindAxis};
+use crate::model::{defaults, params};
 
 /// The largest CSV file `csv_file` may name [bytes] (bounds the work of initialisation).
 pub const MAX_CSV_BYTES: u64 = 4 << 20;
@@ -77,6 +79,8 @@ impl WindDisturbance {
 
     /// The turbulence its parameters describe, from its stationary start (`None` if every σ is 0).
     fn fresh_turbulence(&self) -> Result<Option<GaussMarkov>, String> {
+        // Refused also while the turbulence is off: the description's bound holds for every value set.
+        params::positive("turbulence_tau", self.turbulence_tau).map_err(|e| e.to_string())?;
         if self.turbulence_std.iter().all(|s| *s == 0.0) {
             return Ok(None);
         }
@@ -240,7 +244,7 @@ static VARIABLES: [Variable<WindDisturbance>; 26] = [
         "Correlation time of the turbulence (> 0, <= 1e9 s): autocorrelation std^2*exp(-|lag|/turbulence_tau)", turbulence_tau),
     integer("seed", 121, 1, "Seed of the turbulence generator (xorshift64* + Box-Muller): the same seed gives the same torques", seed),
     row("csv_file", 122,
-        "CSV file time,D_x,D_y,D_z added to D (linear interpolation, held beyond the ends), absolute or relative to the FMU's resources folder; a regular file of at most 4 MiB and 20000 rows, every slope finite; empty = none",
+        "CSV table added to D (linear interpolation, held beyond the ends); empty = none. Its header row must name the columns time, D_x, D_y and D_z (any order, other columns ignored, none of the four may be missing), then one row per time, times increasing, every slope finite; a regular file of at most 4 MiB and 20000 rows. An absolute path, or one relative to the resources/ folder of the unpacked FMU, which this FMU does not have as built: to ship a table inside the FMU, add it to the archive as resources/<file>.csv and give <file>.csv; a master that passes no resource location resolves a relative path against its working directory",
         PARAMETER, Some(Start::String("")), None,
         Access::String(Text { get: |m| &m.csv_file, set: Some(|m, v| m.csv_file = v.to_owned()) })),
 ];

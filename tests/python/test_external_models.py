@@ -97,6 +97,24 @@ def test_wind_csv_playback_interpolates_and_bad_files_are_named(tmp_path):
         assert errors and str(path) in errors[-1] and needle in errors[-1], messages
 
 
+def test_a_table_shipped_inside_the_fmu_is_found_by_its_relative_path(tmp_path):
+    """What the WindDisturbance page says: add the table to the archive as resources/<file>.csv and
+    set csv_file = "<file>.csv"; fmpy passes the unpacked resources folder and the FMU reads it there."""
+    import shutil
+    import zipfile
+
+    fmu = tmp_path / "WindWithTable.fmu"
+    shutil.copy(DIST / "WindDisturbance.fmu", fmu)
+    with zipfile.ZipFile(fmu, "a") as z:
+        z.writestr("resources/gust.csv", "D_z,time,D_y,D_x,note\n0,0,0,0,a\n2,1,-1,0.5,b\n")
+    page = zipfile.ZipFile(fmu).read("documentation/index.html").decode()
+    assert "add it to the archive as <code>resources/gust.csv</code>" in page
+    zero = {f"D_{a}_{k}": 0.0 for a in "xyz" for k in ("offset", "amplitude")}
+    r = simulate_fmu(str(fmu), stop_time=1.0, output_interval=0.25, start_values={**zero, "csv_file": "gust.csv"})
+    assert np.max(np.abs(r["D_y"] - np.interp(r["time"], [0, 1], [0, -1]))) < 1e-12
+    assert np.max(np.abs(r["D_z"] - np.interp(r["time"], [0, 1], [0, 2]))) < 1e-12
+
+
 def _turbulence(h: float, duration: float, tau: float, sigma: float, seed: int) -> np.ndarray:
     zero = {f"D_x_{k}": 0.0 for k in ("offset", "amplitude")}
     r = simulate_fmu(str(DIST / "WindDisturbance.fmu"), stop_time=duration, step_size=h, output_interval=h,

@@ -252,3 +252,29 @@ def test_metadata_tools_show(fmu_paths, name):
     assert f"Generation Date    {md.generationDateAndTime}" in info
     archives = set(zipfile.ZipFile(fmu_paths[name]).namelist())
     assert {f"binaries/{p}/{name}.{e}" for p, e in (("linux64", "so"), ("win64", "dll"), ("darwin64", "dylib"))} <= archives
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_an_exclusive_bound_is_in_the_description_exactly_where_the_fmu_refuses_it(fmu_paths, name):
+    """FMI's min is inclusive: a parameter declared min = 0 that refuses 0 says "> 0" in its
+    description, and one that says so refuses 0 (at initialisation, whatever else is set)."""
+    from fmpy import simulate_fmu
+
+    md = read_model_description(fmu_paths[name])
+    checked = 0
+    for v in md.modelVariables:
+        if v.type != "Real" or v.causality != "parameter" or v.min is None or float(v.min) != 0.0:
+            continue
+        messages = []
+        try:
+            simulate_fmu(str(fmu_paths[name]), stop_time=0.002, output_interval=0.001, start_values={v.name: 0.0},
+                         logger=lambda c, i, s, cat, m: messages.append(m.decode()))
+            refused = False
+        except Exception:
+            refused = True
+            # The message names the parameter (the plant's inertia: the tensor it makes).
+            assert any(f"'{v.name}' = 0 rejected: must be > 0" in m or f"{v.name} = 0," in m for m in messages), messages
+        says = "> 0" in (v.description or "")
+        assert refused == says, f"{v.name}: {'refused' if refused else 'accepted'} 0, description: {v.description!r}"
+        checked += 1
+    assert checked > 0
