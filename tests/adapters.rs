@@ -181,16 +181,32 @@ fn invalid_tuned_gains_are_refused_with_a_message() {
     let warnings = ctrl.tuned().unwrap();
     assert!(warnings.len() == 1 && warnings[0].contains("k3_2"), "{warnings:?}");
 
-    // A controller mode that reads none of the gains says that tuning them changes nothing.
+    // A gain the controller mode does not read: tuning it changes nothing, and it says so, naming it.
     let mut pid: UsdeSmcController = instantiate();
     set_integer(&mut pid, "controller", 4);
     pid.exit_initialization(&Environment::default()).unwrap();
     set_real(&mut pid, "k1_1", 9.0);
     let warnings = pid.tuned().unwrap();
+    assert_eq!(
+        warnings,
+        ["controller mode 4 (cascade-pid) does not read k1_1: the value set changes nothing"]
+    );
+    // Also at initialisation, and for a mode that reads some gains (INDI reads only k).
+    let mut indi: UsdeSmcController = instantiate();
+    set_integer(&mut indi, "controller", 5);
+    set_real(&mut indi, "mu_2", 3.0);
+    set_real(&mut indi, "b", 0.2);
+    set_real(&mut indi, "k", 0.04);
+    let warnings = indi.exit_initialization(&Environment::default()).unwrap();
     assert!(
-        warnings.len() == 1 && warnings[0].contains("change nothing"),
+        warnings.contains(&"controller mode 5 (indi) does not read b, mu_2: the values set change nothing".to_owned()),
         "{warnings:?}"
     );
+    // The paper's mode reads every gain: no such warning.
+    let mut smc: UsdeSmcController = instantiate();
+    set_real(&mut smc, "mu_2", 3.0);
+    let warnings = smc.exit_initialization(&Environment::default()).unwrap();
+    assert!(!warnings.iter().any(|w| w.contains("does not read")), "{warnings:?}");
 }
 
 #[test]

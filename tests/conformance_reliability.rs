@@ -436,6 +436,43 @@ fn a_category_list_selects_exactly_what_is_logged() {
 }
 
 #[test]
+fn a_traced_call_is_logged_after_it_with_the_status_it_returned() {
+    for fmu in ALL_FMUS {
+        let i = Fmu::with(fmu, true, None);
+        assert_eq!(i.step(5.0, 1e-3), ERROR); // not allowed before initialisation
+        let logs = i.logs();
+        let error = logs
+            .iter()
+            .position(|(l, m)| *l == log::Level::Error && m.starts_with("fmi2DoStep: not allowed"));
+        let trace = logs.iter().position(|(_, m)| m.starts_with("fmi2DoStep("));
+        let (Some(error), Some(trace)) = (error, trace) else {
+            panic!("{fmu}: {logs:?}");
+        };
+        assert!(
+            error < trace,
+            "{fmu}: the trace comes after what the call logged: {logs:?}"
+        );
+        assert_eq!(
+            logs[trace].0,
+            log::Level::Error,
+            "{fmu}: delivered with the call's status"
+        );
+        assert!(logs[trace].1.ends_with(") -> fmi2Error"), "{fmu}: {}", logs[trace].1);
+        assert_eq!(
+            logs.iter().filter(|(_, m)| m.starts_with("fmi2DoStep(")).count(),
+            1,
+            "{fmu}: once"
+        );
+        // A call that succeeds: its trace says so.
+        assert_eq!(i.setup(0.0, None), OK);
+        assert!(i
+            .logs()
+            .last()
+            .is_some_and(|(l, m)| *l == log::Level::Info && m.ends_with(") -> fmi2OK")));
+    }
+}
+
+#[test]
 fn call_traces_read_like_c() {
     let name = unique_name("trace");
     let i = Fmu::named(CONTROLLER, &name, true, Some("file:///tmp/r"));

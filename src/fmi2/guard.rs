@@ -7,6 +7,7 @@ use fmi_sys::fmi2::{fmi2Component, fmi2Status, fmi2Status_fmi2Discard, fmi2Statu
 use super::contract::CoSimModel;
 use super::handle;
 use super::instance::Instance;
+use super::logger::Category;
 use super::panic::contain;
 use super::state::{Func, Phase};
 
@@ -54,7 +55,8 @@ pub unsafe fn instance<'a, M: CoSimModel>(c: fmi2Component) -> Option<&'a mut In
 /// Runs `body` on the instance behind `c` for entry point `func`.
 ///
 /// - NULL or foreign `c` → `fmi2Error` (nothing can be logged: there is no logger to log to).
-/// - `trace` is logged under `logCalls` (built only when that category is on).
+/// - `trace` is logged under `logCalls` after the call, with the status it returned (built only when
+///   that category is on).
 /// - A call not allowed in the current state → logged error naming the state, `fmi2Error`, no change.
 /// - A panic → state `Error` (or stays `Fatal` if the body had entered it), logged with its location,
 ///   `fmi2Error` (`fmi2Fatal`); it never unwinds into the master and prints nothing ([`contain`]).
@@ -72,15 +74,21 @@ pub unsafe fn with_instance<M: CoSimModel>(
         return fmi2Status_fmi2Error;
     };
     let result = contain(|| {
-        inst.logger.call(|| format!("{}({})", func.name(), trace()));
+        // The arguments as the call received them, logged after it with its outcome.
+        let traced = (inst.logger.is_enabled(Category::Calls)).then(|| format!("{}({})", func.name(), trace()));
         let phase = inst.rt.phase;
-        if !func.is_allowed_in(phase) {
-            return report(inst, func, not_allowed(func, phase));
+        let status = if !func.is_allowed_in(phase) {
+            report(inst, func, not_allowed(func, phase))
+        } else {
+            match body(inst) {
+                Ok(status) => status,
+                Err(failure) => report(inst, func, failure),
+            }
+        };
+        if let Some(trace) = traced {
+            inst.logger.call_outcome(status, &trace);
         }
-        match body(inst) {
-            Ok(status) => status,
-            Err(failure) => report(inst, func, failure),
-        }
+        status
     });
     match result {
         Ok(status) => status,

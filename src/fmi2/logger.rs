@@ -20,7 +20,7 @@ use std::ffi::{CStr, CString};
 
 use fmi_sys::fmi2::{
     fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error,
-    fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
+    fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Pending, fmi2Status_fmi2Warning,
 };
 
 /// One log category declared in `<LogCategories>`.
@@ -177,7 +177,11 @@ impl Logger {
 
     /// Delivers `message` with `status` (its category derived from the status) if enabled.
     pub fn log(&self, status: fmi2Status, message: &str) {
-        let category = Category::of_status(status);
+        self.deliver(Category::of_status(status), status, message);
+    }
+
+    /// Delivers `message` with `status` under `category` if enabled.
+    fn deliver(&self, category: Category, status: fmi2Status, message: &str) {
         if !self.is_enabled(category) {
             return;
         }
@@ -225,6 +229,27 @@ impl Logger {
             self.log(fmi2Status_fmi2OK, &message());
         }
     }
+
+    /// Logs a finished call's trace with the status it returned (category `logCalls`, delivered with
+    /// that status): `fmi2DoStep(…) -> fmi2Discard`, after whatever the call itself logged.
+    pub fn call_outcome(&self, status: fmi2Status, trace: &str) {
+        self.deliver(Category::Calls, status, &format!("{trace} -> {}", status_name(status)));
+    }
+}
+
+/// The name of an FMI 2.0 status, as the standard spells it.
+pub fn status_name(status: fmi2Status) -> &'static str {
+    [
+        (fmi2Status_fmi2OK, "fmi2OK"),
+        (fmi2Status_fmi2Warning, "fmi2Warning"),
+        (fmi2Status_fmi2Discard, "fmi2Discard"),
+        (fmi2Status_fmi2Error, "fmi2Error"),
+        (fmi2Status_fmi2Fatal, "fmi2Fatal"),
+        (fmi2Status_fmi2Pending, "fmi2Pending"),
+    ]
+    .into_iter()
+    .find(|(s, _)| *s == status)
+    .map_or("an unknown status", |(_, name)| name)
 }
 
 #[cfg(test)]

@@ -51,6 +51,39 @@ pub struct UsdeSmcController {
 }
 
 impl UsdeSmcController {
+    /// The tunable gains away from their defaults that controller mode `kind` does not read
+    /// ([`ControllerKind::gains_read`]), said at initialisation and at every tuning: set, but changing
+    /// nothing.
+    fn unread_gains_warning(&self, kind: ControllerKind) -> Option<String> {
+        let read = kind.gains_read();
+        let per_axis = |stem: &'static str, now: [f64; 3], default: [f64; 3]| {
+            (0..3).map(move |i| (stem, format!("{stem}_{}", i + 1), now[i], default[i]))
+        };
+        let unread: Vec<String> = [
+            ("a", "a".to_owned(), self.a, defaults::A),
+            ("b", "b".to_owned(), self.b, defaults::B),
+        ]
+        .into_iter()
+        .chain(per_axis("k1", self.k1, defaults::K1))
+        .chain(per_axis("k2", self.k2, defaults::K2))
+        .chain(per_axis("k3", self.k3, defaults::K3))
+        .chain(per_axis("mu", self.mu, defaults::MU))
+        .chain(std::iter::once(("k", "k".to_owned(), self.k, defaults::K)))
+        .filter(|(stem, _, now, default)| !read.contains(stem) && now.to_bits() != default.to_bits())
+        .map(|(_, name, ..)| name)
+        .collect();
+        (!unread.is_empty()).then(|| {
+            format!(
+                "controller mode {} ({}) does not read {}: the value{} set change{} nothing",
+                kind.code(),
+                kind.name(),
+                unread.join(", "),
+                if unread.len() > 1 { "s" } else { "" },
+                if unread.len() > 1 { "" } else { "s" },
+            )
+        })
+    }
+
     fn params(&self) -> Result<SmcParams, ModelError> {
         let units = match self.gain_units {
             0 => GainUnits::Rad,
@@ -267,7 +300,9 @@ impl CoSimModel for UsdeSmcController {
         self.ctrl = Some(ctrl);
         self.primed = false;
         self.update_outputs(env.start_time)?;
-        Ok(warnings.iter().map(|w| w.to_string()).collect())
+        let mut warnings: Warnings = warnings.iter().map(|w| w.to_string()).collect();
+        warnings.extend(self.unread_gains_warning(kind));
+        Ok(warnings)
     }
 
     type Outputs = ControlOutput;
@@ -313,13 +348,7 @@ impl CoSimModel for UsdeSmcController {
             .iter()
             .map(|w| w.to_string())
             .collect();
-        if kind.gains_read().is_empty() {
-            warnings.push(format!(
-                "controller mode {} ({}) reads none of the tunable gains: the new values are kept but change nothing",
-                kind.code(),
-                kind.name()
-            ));
-        }
+        warnings.extend(self.unread_gains_warning(kind));
         Ok(warnings)
     }
 
