@@ -61,15 +61,13 @@ fn a_metric_no_run_defines_is_said_at_parse_time() {
 
 #[test]
 fn bad_campaign_files_name_the_field() {
-    let e = error_of("[vary]\n\"plant.I_qq\" = { uniform = [0.1, 0.2] }\n");
-    assert!(
-        e.contains("line 4") && e.contains("vary.plant.I_qq") && e.contains("I_xx"),
-        "{e}"
-    );
     let e = error_of("[vary]\n\"plant.I_xx\" = { uniform = [0.3, 0.2] }\n");
     assert!(e.contains("vary.plant.I_xx") && e.contains("lo ≤ hi"), "{e}");
     let e = error_of("[vary]\n\"wing.span\" = { normal = [1.0, 0.1] }\n");
-    assert!(e.contains("unknown input `wing.span`"), "{e}");
+    assert!(
+        e.contains("unknown input `wing.span`") && e.contains("plant, controller, reference, wind"),
+        "{e}"
+    );
     let e = error_of("metrics = [\"iau_1\", \"iau_4\"]\n");
     assert!(
         e.contains("line 3") && e.contains("unknown metric `iau_4`") && e.contains("tv_3"),
@@ -222,4 +220,34 @@ fn missing_fmus_say_where_the_directory_came_from_and_the_fix_only_where_it_is_o
         e.contains("/no/such/dir/QuadrotorAttitude.fmu is missing (the directory given)"),
         "{e}"
     );
+}
+
+#[test]
+fn parameters_set_on_the_fmus_by_name_are_checked_against_them_before_any_run() {
+    let fmus = quadrotor_fmu::cosim::scenario::FmuSet::in_dir(&fmu_dir());
+    let check = |extra: &str| {
+        parse(&format!("{BASE}{extra}"))
+            .expect("parses: the FMUs check the names")
+            .check_fmus(&fmus)
+            .map_err(|e| e.to_string())
+    };
+    let e = check("[vary]\n\"plant.I_qq\" = { uniform = [0.1, 0.2] }\n").unwrap_err();
+    assert!(
+        e.starts_with("campaign ")
+            && e.contains("line 4: field `vary.plant.I_qq`")
+            && e.contains("no variable named \"I_qq\""),
+        "{e}"
+    );
+    // A Boolean parameter takes 0 and 1 (in a grid), not 0.5.
+    assert!(check("[grid]\n\"controller.wrap_angle_errors\" = [0, 1]\n").is_ok());
+    let e = check("[grid]\n\"controller.wrap_angle_errors\" = [0, 0.5]\n").unwrap_err();
+    assert!(
+        e.contains("controller.wrap_angle_errors is a Boolean parameter, which these values do not fit"),
+        "{e}"
+    );
+    // An output is not a parameter; the wind FMU is not in a loop whose D comes from the scenario.
+    let e = check("[grid]\n\"plant.phi\" = [0, 1]\n").unwrap_err();
+    assert!(e.contains("plant.phi is a Real output, not a parameter"), "{e}");
+    let e = check("[grid]\n\"wind.D_x_gust\" = [0, 1]\n").unwrap_err();
+    assert!(e.contains("the wind FMU is not in this loop"), "{e}");
 }

@@ -147,7 +147,10 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
                 chunk = auto_chunk(len(todo), sum(client.nthreads().values()))
             chunks = [todo[k:k + chunk] for k in range(0, len(todo), max(1, chunk))]
             client.register_plugin(cleanup_plugin())
-            [bundle_future] = client.scatter([bundle], broadcast=True)
+            # A fresh key per call (hash=False): the same bundle scattered again while the scheduler
+            # still forgets the previous call's copy (an interrupted campaign resumed on the same client)
+            # would otherwise race with it, and the new tasks were cancelled with it.
+            [bundle_future] = client.scatter([bundle], broadcast=True, hash=False)
             # Keys unique per call: a resumed campaign on the same client never meets its cancelled tasks.
             tag = f"{info['name']}-{digest[:8]}-{uuid.uuid4().hex[:8]}"
             futures = [client.submit(run_chunk, text, str(path), scenario_texts, bundle_future, ids,

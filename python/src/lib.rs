@@ -230,6 +230,11 @@ fn campaign_info<'py>(
     scenario_texts: Option<Vec<(PathBuf, String)>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let c = load_campaign(text, &path, scenario_texts.as_deref())?;
+    let fmus = c.fmu_files(&fmu_dir);
+    if fmus.plant.is_file() && fmus.controller.is_file() {
+        // The parameters it sets on the FMUs by name, checked before any run is scheduled.
+        c.check_fmus(&fmus).map_err(|e| PyErr::from(Failure::new(e, &[])))?;
+    }
     let out = PyDict::new(py);
     out.set_item("name", &c.name)?;
     out.set_item("runs", c.runs())?;
@@ -241,11 +246,11 @@ fn campaign_info<'py>(
     out.set_item("undefined_metrics", &undefined)?;
     let note = (!undefined.is_empty()).then(|| undefined_note(&undefined, c.base.scenario.duration));
     out.set_item("undefined_note", note)?;
-    let fmus = PyDict::new(py);
-    for (name, p) in fmu_files(&c.fmu_files(&fmu_dir)) {
-        fmus.set_item(name, p)?;
+    let files = PyDict::new(py);
+    for (name, p) in fmu_files(&fmus) {
+        files.set_item(name, p)?;
     }
-    out.set_item("fmus", fmus)?;
+    out.set_item("fmus", files)?;
     Ok(out)
 }
 

@@ -156,6 +156,7 @@ fn run_campaign(file: &std::path::Path, fmu_dir: &FmuDir, out: &std::path::Path,
             .chain(fmus.wind.iter())
             .map(PathBuf::as_path),
     )?;
+    campaign.check_fmus(&fmus).map_err(|e| e.to_string())?;
     let undefined = campaign.undefined_metrics();
     if !undefined.is_empty() {
         eprintln!("{}", undefined_note(&undefined, campaign.base.scenario.duration));

@@ -32,6 +32,7 @@ pub enum Kind {
     Real,
     Integer,
     Boolean,
+    String,
     Other,
 }
 
@@ -321,6 +322,7 @@ fn variables(import: &Fmi2Import) -> HashMap<String, VarInfo> {
                 ScalarVariableElement::Real(r) => (Kind::Real, r.start),
                 ScalarVariableElement::Integer(_) => (Kind::Integer, None),
                 ScalarVariableElement::Boolean(_) => (Kind::Boolean, None),
+                ScalarVariableElement::String => (Kind::String, None),
                 _ => (Kind::Other, None),
             };
             let info = VarInfo {

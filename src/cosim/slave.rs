@@ -21,6 +21,24 @@ use super::library::{self as library, DoStep, GetReal, Loaded, SetReal};
 pub use super::library::{Kind, VarInfo};
 use super::CosimError;
 
+/// A parameter value as a scenario or campaign gives it, set by [`Slave::set_value`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamValue {
+    Number(f64),
+    Boolean(bool),
+    String(String),
+}
+
+impl std::fmt::Display for ParamValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ParamValue::Number(x) => write!(f, "{}", crate::text::number(*x)),
+            ParamValue::Boolean(b) => write!(f, "{b}"),
+            ParamValue::String(s) => write!(f, "{s:?}"),
+        }
+    }
+}
+
 /// A loaded FMU instance. Dropping it frees the instance (`fmi2FreeInstance`); the library stays
 /// loaded for the next instance until [`library::unload_all`].
 pub struct Slave {
@@ -164,7 +182,41 @@ impl Slave {
                 self.check(status, "fmi2SetBoolean", 0.0)
             }
             Kind::Boolean => Err(bad("0 or 1")),
+            Kind::String => Err(bad("a string")),
             Kind::Other => Err(bad("Real, Integer or Boolean")),
+        }
+    }
+
+    /// Sets a parameter by name to `value`, which must be of the variable's declared type: a number
+    /// for a Real or an Integer (whole), `true`/`false` (or 0/1) for a Boolean, text for a String.
+    pub fn set_value(&mut self, name: &str, value: &ParamValue) -> Result<(), CosimError> {
+        let v = self.var(name)?.clone();
+        let wrong = |expected| CosimError::WrongVariable {
+            fmu: self.name.clone(),
+            name: name.into(),
+            actual: format!("{:?}, given {value}", v.kind),
+            expected,
+        };
+        match (v.kind, value) {
+            (Kind::Real | Kind::Integer, ParamValue::Number(x)) => self.set_by_name(name, *x),
+            (Kind::Boolean, ParamValue::Boolean(b)) => self.set_by_name(name, f64::from(u8::from(*b))),
+            // A campaign's values are numbers: 0 and 1 stand for false and true.
+            (Kind::Boolean, ParamValue::Number(x)) if *x == 0.0 || *x == 1.0 => self.set_by_name(name, *x),
+            (Kind::String, ParamValue::String(text)) => {
+                let text = std::ffi::CString::new(text.as_str()).map_err(|_| wrong("text without NUL"))?;
+                let vr = [v.value_reference];
+                // SAFETY: a live instance of this library; one value reference, one NUL-terminated string.
+                let status = unsafe {
+                    self.loaded
+                        .binding
+                        .fmi2SetString(self.component, vr.as_ptr(), 1, &text.as_ptr())
+                };
+                self.check(status, "fmi2SetString", 0.0)
+            }
+            (Kind::Real | Kind::Integer, _) => Err(wrong("a number")),
+            (Kind::Boolean, _) => Err(wrong("true or false (or 0 or 1)")),
+            (Kind::String, _) => Err(wrong("a string")),
+            (Kind::Other, _) => Err(wrong("Real, Integer, Boolean or String")),
         }
     }
 

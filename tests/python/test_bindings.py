@@ -73,6 +73,31 @@ def test_a_dict_scenario_builds_on_a_bundled_base_and_a_bare_one_names_every_mis
         simulate({"duration": 10, "plant": {"I_xx": 0.28}}, fmu_dir=DIST)
 
 
+def test_every_fmu_parameter_can_be_set_from_a_scenario_with_its_type(tmp_path):
+    """[plant], [controller], [reference] and [wind] take any parameter of their FMU by name, with a
+    value of its declared type: a Real gust on the wind FMU, a String table, a Boolean switch."""
+    base = {"base": "paper-simulation", "duration": 2.0, "gain_units": ["rad"], "record": "wired",
+            "sources": {"disturbance": "fmu"}}
+    calm = simulate(base, fmu_dir=DIST)
+    gust = simulate({**base, "wind": {"D_y_gust": 2.0, "gust_start": 0.5, "gust_duration": 0.5}}, fmu_dir=DIST)
+    t, extra = calm["time"], gust["D_y"] - calm["D_y"]
+    assert abs(extra.max() - 2.0) < 1e-3 and np.all(extra[(t < 0.5) | (t > 1.0)] == 0.0)
+    table = tmp_path / "table.csv"
+    table.write_text("time,D_x,D_y,D_z\n0,0,0,0\n2,0,0,4\n")
+    played = simulate({**base, "wind": {"csv_file": str(table)}}, fmu_dir=DIST)
+    np.testing.assert_allclose(played["D_z"] - calm["D_z"], 2.0 * t, atol=1e-12)
+    wrapped = simulate({**base, "controller": {"wrap_angle_errors": True}}, fmu_dir=DIST)
+    assert len(wrapped["time"]) == 2000
+    # A value of the wrong type names the field and the variable's type.
+    with pytest.raises(ScenarioError, match=r"\[controller\] `wrap_angle_errors`: variable controller.wrap_angle_errors "
+                                            r"is Boolean, given 0.5, not true or false"):
+        simulate({**base, "controller": {"wrap_angle_errors": 0.5}}, fmu_dir=DIST)
+    with pytest.raises(ScenarioError, match=r"\[plant\] `I_xx` = true: must be a number"):
+        simulate({**base, "plant": {"I_xx": True}}, fmu_dir=DIST)
+    with pytest.raises(ScenarioError, match=r"\[plant\] `I_qq`: FMU plant has no variable named \"I_qq\""):
+        simulate({**base, "plant": {"I_qq": 1.0}}, fmu_dir=DIST)
+
+
 def test_fmu_failure_is_an_exception_with_the_fmu_message():
     spec = tomllib.loads(SCENARIO.read_text())
     spec["duration"] = 1.0
@@ -116,7 +141,7 @@ def test_the_main_command_at_gimbal_lock_gives_the_fmus_message_and_keeps_the_pa
 
 def test_bad_scenario_names_the_field():
     text = SCENARIO.read_text().replace("I_xx = 0.262", "I_qq = 0.262")
-    with pytest.raises(ScenarioError, match=r"line \d+: \[plant\] unknown parameter `I_qq`"):
+    with pytest.raises(ScenarioError, match=r"line \d+: \[plant\] `I_qq`: FMU plant has no variable named"):
         simulate(text, fmu_dir=DIST)
     with pytest.raises(ScenarioError, match="no-such.toml"):
         simulate(ROOT / "no-such.toml", fmu_dir=DIST)

@@ -160,6 +160,30 @@ def test_default_chunks_spread_a_campaign_over_every_worker_and_large_ones_over_
     assert campaign.auto_chunk(10**6, 2) == campaign.MAX_AUTO_CHUNK and campaign.auto_chunk(5, 0) == 1
 
 
+def test_any_fmu_parameter_varies_by_name_and_the_fmus_check_it_first(client, tmp_path):
+    """`<fmu>.<name>` for a parameter the scenario types do not hold: set on the FMU by name, with its
+    type (a Boolean from a grid of 0 and 1, a Real gust of the wind FMU); the same rows as batch; a name
+    the FMU does not have is refused before any run."""
+    scenario = tmp_path / "gusty.toml"
+    scenario.write_text('base = "paper-simulation"\nname = "gusty"\nrecord = "wired"\n'
+                        '[sources]\ndisturbance = "fmu"\n[wind]\ngust_start = 0.5\ngust_duration = 0.5\n')
+    path = tmp_path / "typed.toml"
+    path.write_text(f'scenario = "{scenario.name}"\nduration = 2.0\nsamples = 3\nmetrics = ["iau_1", "iau_2", "tv_2"]\n'
+                    '[grid]\n"controller.wrap_angle_errors" = [0, 1]\n[vary]\n"wind.D_y_gust" = { uniform = [0.0, 2.0] }\n')
+    expected = batch_rows(path, tmp_path / "batch.csv")
+    s = run(path, tmp_path / "out.parquet", client=client)
+    assert s["runs"] == 6 and s["failed"] == 0
+    rows = parquet_rows(results.read(tmp_path / "out.parquet"))
+    assert_same_rows(rows, expected)
+    # The gust reached the plant: a larger one costs more pitch torque.
+    by_gust = sorted((r["wind.D_y_gust"], r["iau_2"]) for r in rows.values() if r["controller.wrap_angle_errors"] == 0)
+    assert by_gust[0][1] < by_gust[-1][1], by_gust
+    bad = tmp_path / "bad.toml"
+    bad.write_text(path.read_text().replace("wind.D_y_gust", "wind.D_y_gusty"))
+    with pytest.raises(ScenarioError, match=r"field `vary.wind.D_y_gusty`: FMU wind has no variable named"):
+        run(bad, tmp_path / "bad.parquet", client=client)
+
+
 def test_writer_keeps_each_run_once(tmp_path):
     meta = {"fmu_guids": {"A.fmu": "{a}"}, "spec_sha256": "x", "runs": 3}
     w = results.ResultWriter(tmp_path / "r", meta, ["x"], ["m"], batch_rows=1)
@@ -174,7 +198,7 @@ def test_writer_keeps_each_run_once(tmp_path):
 
 def test_bad_campaign_file_is_a_clear_error(tmp_path):
     path = write_campaign(tmp_path, '[vary]\n"controller.kk" = { uniform = [0, 1] }\n', name="bad")
-    with pytest.raises(ScenarioError, match=r"line 4: field `vary.controller.kk`: unknown controller parameter `kk`"):
+    with pytest.raises(ScenarioError, match=r"^campaign .*line 4: field `vary.controller.kk`: FMU controller has no variable named \"kk\""):
         run(path, tmp_path / "out.parquet")
     assert campaign.main([str(path), "--no-progress", "--fmu-dir", str(FMU_DIR)]) == 2
 

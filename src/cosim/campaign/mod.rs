@@ -22,16 +22,21 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::fmu_log;
+use super::library::Kind;
 use super::run::{metric_names, metric_values, run_scenario_recording};
 use super::scenario::params::{self, Param};
 use super::scenario::validate::{from_toml, line_of, parse_with, Files};
-use super::scenario::{FmuSet, Record, ScenarioFile};
+use super::scenario::{
+    FmuParameter, FmuSet, Origin, ParamValue, Record, ScenarioFile, CONTROLLER, PLANT, REFERENCE, WIND,
+};
+use super::slave::Slave;
 use super::CosimError;
 use crate::model::controller::ControllerKind;
 use crate::model::metrics::STEADY_STATE_FROM;
 use crate::model::scenario::Scenario;
 use crate::model::smc::GainUnits;
 use crate::text::number;
+use fmi::schema::fmi2::Causality;
 use sample::Dist;
 use spec::{CampaignSpec, NoiseMode};
 
@@ -40,15 +45,22 @@ use spec::{CampaignSpec, NoiseMode};
 enum Target {
     Step,
     NoiseSeed,
+    /// A parameter of the typed scenario ([`params`]).
     Plant(String),
     Controller(String),
+    /// Any other parameter of an FMU of the loop, set on it by name (`wind.D_x_gust`).
+    Fmu {
+        instance: &'static str,
+        name: String,
+    },
 }
 
-/// One varied input: its name (`plant.I_xx`, `step`, …) and what it sets.
+/// One varied input: its name (`plant.I_xx`, `step`, …), what it sets and where the file gives it.
 #[derive(Debug, Clone)]
 struct Input {
     name: String,
     target: Target,
+    field: String,
 }
 
 /// A checked campaign, ready to run any of its runs.
@@ -149,7 +161,7 @@ impl Campaign {
         let mut grid = Vec::new();
         for (name, values) in &spec.grid {
             let field = format!("{}: field `grid.{name}`", at(values.span()));
-            let input = input(name, true).map_err(|m| err(format!("{field}: {m}")))?;
+            let input = input(name, true, &field).map_err(|m| err(format!("{field}: {m}")))?;
             if values.get_ref().is_empty() {
                 return Err(err(format!("{field}: give at least one value")));
             }
@@ -161,7 +173,7 @@ impl Campaign {
         let mut vary = Vec::new();
         for (name, dist) in &spec.vary {
             let field = format!("{}: field `vary.{name}`", at(dist.span()));
-            let input = input(name, false).map_err(|m| err(format!("{field}: {m}")))?;
+            let input = input(name, false, &field).map_err(|m| err(format!("{field}: {m}")))?;
             if spec.grid.contains_key(name) {
                 return Err(err(format!("{field}: `{name}` is in [grid] too")));
             }
@@ -300,6 +312,7 @@ impl Campaign {
     /// The same FMUs, all under their standard names in `dir` (where a worker unpacked them).
     pub fn fmus_in(&self, dir: &Path) -> FmuSet {
         let mut set = FmuSet::in_dir(dir);
+        set.parameters = self.base.fmu_parameters.clone();
         set.reference = self
             .base
             .reference_fmu
@@ -309,10 +322,104 @@ impl Campaign {
         set
     }
 
+    /// `fmus` with run `id`'s values of the inputs set on the FMUs by name (after the base's).
+    pub fn fmus_for(&self, id: u64, fmus: &FmuSet) -> FmuSet {
+        let mut set = fmus.clone();
+        for (input, v) in self.inputs_of(id) {
+            if let Target::Fmu { instance, name } = &input.target {
+                set.parameters.push(FmuParameter {
+                    instance,
+                    name: name.clone(),
+                    value: ParamValue::Number(v),
+                    origin: Origin {
+                        campaign: true,
+                        path: self.path.display().to_string(),
+                        field: input.field.clone(),
+                    },
+                });
+            }
+        }
+        set
+    }
+
+    /// Checks, before any run, that every parameter the campaign sets on an FMU by name (its base
+    /// scenario's and its inputs') is a parameter of that FMU in `fmus` of a type its values fit.
+    pub fn check_fmus(&self, fmus: &FmuSet) -> Result<(), CosimError> {
+        let set = self.fmus_for(0, fmus);
+        let path = |instance: &str| match instance {
+            PLANT => Some(&set.plant),
+            CONTROLLER => Some(&set.controller),
+            REFERENCE => set.reference.as_ref(),
+            _ => set.wind.as_ref(),
+        };
+        for p in &set.parameters {
+            let failed = |why: String| p.origin.error(why);
+            let fmu = path(p.instance).ok_or_else(|| {
+                failed(format!(
+                    "the {} FMU is not in this loop (set its [sources] entry to \"fmu\" in the scenario)",
+                    p.instance
+                ))
+            })?;
+            let slave = Slave::load(fmu, p.instance).map_err(|e| failed(e.to_string()))?;
+            let var = slave.var(&p.name).map_err(|e| failed(e.to_string()))?;
+            let fits = match (var.kind, &p.value) {
+                (Kind::Real, ParamValue::Number(_)) => true,
+                (Kind::Integer | Kind::Boolean, ParamValue::Number(_)) => {
+                    let values = self.values_of(p.instance, &p.name);
+                    values
+                        .iter()
+                        .all(|v| v.fract() == 0.0 && (var.kind == Kind::Integer || *v == 0.0 || *v == 1.0))
+                }
+                (Kind::Boolean, ParamValue::Boolean(_)) | (Kind::String, ParamValue::String(_)) => true,
+                _ => false,
+            };
+            let what = format!(
+                "{}.{} is a {:?} {}",
+                p.instance,
+                p.name,
+                var.kind,
+                format!("{:?}", var.causality).to_lowercase()
+            );
+            if var.causality != Causality::Parameter {
+                return Err(failed(format!("{what}, not a parameter")));
+            }
+            if !fits {
+                return Err(failed(format!(
+                    "{what}, which these values do not fit (Real: any number, Integer: whole numbers, Boolean: 0 or 1)"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every value the campaign gives input `<instance>.<name>` (its grid or a draw of its
+    /// distribution; for a distribution the first run's).
+    fn values_of(&self, instance: &str, name: &str) -> Vec<f64> {
+        let key = format!("{instance}.{name}");
+        if let Some((_, values)) = self.grid.iter().find(|(i, _)| i.name == key) {
+            return values.clone();
+        }
+        (self.inputs_of(0).into_iter())
+            .filter(|(i, _)| i.name == key)
+            .map(|(_, v)| v)
+            .collect()
+    }
+
+    /// The inputs of run `id` with their values, in [`Self::input_names`] order.
+    fn inputs_of(&self, id: u64) -> Vec<(&Input, f64)> {
+        let inputs = self
+            .grid
+            .iter()
+            .map(|(i, _)| i)
+            .chain(self.vary.iter().map(|(i, ..)| i));
+        inputs.zip(self.inputs(id)).collect()
+    }
+
     /// Runs run `id` through `fmus`; a failure carries the error and what the FMUs logged.
     pub fn run(&self, id: u64, fmus: &FmuSet) -> RunRow {
         let start = Instant::now();
         let scn = self.scenario(id);
+        let fmus = &self.fmus_for(id, fmus);
         let (result, messages) = fmu_log::capture(|| run_scenario_recording(&scn, fmus, 1.0, Record::Metrics, |_| {}));
         let outcome = match result {
             Ok(r) => {
@@ -359,32 +466,40 @@ fn undefined_for(name: &str, duration: f64) -> bool {
     name.starts_with("std_ss_") && duration <= STEADY_STATE_FROM
 }
 
-/// The input called `name`, or why there is none (`grid`: whether it is a grid's input).
-fn input(name: &str, grid: bool) -> Result<Input, String> {
+/// The input called `name` (given at `field`), or why there is none (`grid`: whether it is a grid's).
+/// An FMU's parameter the typed scenario does not hold is set on the FMU by name: the FMUs check it
+/// ([`Campaign::check_fmus`]).
+fn input(name: &str, grid: bool, field: &str) -> Result<Input, String> {
     let target = match name.split_once('.') {
         None if name == "step" => Target::Step,
         None if name == "noise_seed" && grid => Target::NoiseSeed,
         None if name == "noise_seed" => return Err("noise seeds vary by `noise = \"per_run\"` or a grid".into()),
-        Some(("plant", p)) => Target::Plant(p.into()),
-        Some(("controller", p)) => Target::Controller(p.into()),
-        _ => {
-            return Err(format!(
-                "unknown input `{name}`: use `step`, `noise_seed` (grid only), `plant.<parameter>` or `controller.<parameter>`"
-            ))
+        Some(("plant", p)) if params::plant().iter().any(|t| t.name == p) => Target::Plant(p.into()),
+        Some(("controller", p)) if params::controller().iter().any(|t| t.name == p) => Target::Controller(p.into()),
+        Some((fmu, p)) if !p.is_empty() => {
+            let instance = [PLANT, CONTROLLER, REFERENCE, WIND]
+                .into_iter()
+                .find(|i| *i == fmu)
+                .ok_or_else(|| unknown(name))?;
+            Target::Fmu {
+                instance,
+                name: p.into(),
+            }
         }
+        _ => return Err(unknown(name)),
     };
-    if let Target::Plant(p) | Target::Controller(p) = &target {
-        let table = param_table(&target);
-        if !table.iter().any(|t| t.name == *p) {
-            let known: Vec<&str> = table.iter().map(|t| t.name.as_str()).collect();
-            let fmu = name.split_once('.').map_or("", |(f, _)| f);
-            return Err(format!("unknown {fmu} parameter `{p}` (known: {})", known.join(", ")));
-        }
-    }
     Ok(Input {
         name: name.into(),
         target,
+        field: field.into(),
     })
+}
+
+fn unknown(name: &str) -> String {
+    format!(
+        "unknown input `{name}`: use `step`, `noise_seed` (grid only) or `<fmu>.<parameter>` with <fmu> one of \
+         plant, controller, reference, wind"
+    )
 }
 
 /// Whether `v` is a value `input` can take.
@@ -422,5 +537,6 @@ fn apply(scn: &mut Scenario, base: &ScenarioFile, target: &Target, v: f64) {
             let param = table.iter().find(|t| t.name == *p).expect("checked at parse");
             (param.set)(scn, v);
         }
+        Target::Fmu { .. } => {} // set on the FMU: [`Campaign::fmus_for`]
     }
 }

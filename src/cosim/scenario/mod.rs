@@ -20,7 +20,8 @@ use crate::model::scenario::Scenario;
 use crate::model::smc::GainUnits;
 
 pub use wiring::{
-    build_master, build_master_with, Connection, FmuSet, LoopWiring, Record, Wiring, CONTROLLER, PLANT, REFERENCE, WIND,
+    build_master, build_master_with, Connection, FmuParameter, FmuSet, LoopWiring, Origin, ParamValue, Record, Wiring,
+    CONTROLLER, PLANT, REFERENCE, WIND,
 };
 
 /// A scenario file, read: the typed scenario and what only the file says.
@@ -45,6 +46,9 @@ pub struct ScenarioFile {
     pub path: PathBuf,
     /// The (path, text) of each scenario this one stands on (`base`), nearest first.
     pub bases: Vec<(PathBuf, String)>,
+    /// FMU parameters the typed scenario does not hold, set on the FMUs by name after its own (the
+    /// entries of `[plant]`, `[controller]`, `[reference]`, `[wind]` that are not [`params`] names).
+    pub fmu_parameters: Vec<FmuParameter>,
 }
 
 impl ScenarioFile {
@@ -92,6 +96,7 @@ impl ScenarioFile {
             controller: path(&self.controller_fmu, "UsdeSmcController.fmu"),
             reference: self.reference_fmu.as_ref().map(|p| path(p, "AttitudeReference.fmu")),
             wind: self.wind_fmu.as_ref().map(|p| path(p, "WindDisturbance.fmu")),
+            parameters: self.fmu_parameters.clone(),
         }
     }
 }

@@ -223,12 +223,20 @@ pub struct FileSpec {
     pub fmus: Option<FmuPaths>,
     /// Who computes the command and the disturbance (default: the master).
     pub sources: Option<SourcesSpec>,
-    /// QuadrotorAttitude parameters by FMU variable name (SI).
+    /// QuadrotorAttitude parameters by FMU variable name (SI), each a value of the variable's type.
     #[serde(default)]
-    pub plant: BTreeMap<String, Spanned<f64>>,
+    pub plant: BTreeMap<String, Spanned<toml::Value>>,
     /// UsdeSmcController parameters by FMU variable name (SI); `gain_units` is set from the list above.
     #[serde(default)]
-    pub controller: BTreeMap<String, Spanned<f64>>,
+    pub controller: BTreeMap<String, Spanned<toml::Value>>,
+    /// AttitudeReference parameters by FMU variable name, set after those the `[command]` gives it
+    /// (with `[sources] command = "fmu"`).
+    #[serde(default)]
+    pub reference: BTreeMap<String, Spanned<toml::Value>>,
+    /// WindDisturbance parameters by FMU variable name, set after those the `[disturbance]` gives it
+    /// (with `[sources] disturbance = "fmu"`).
+    #[serde(default)]
+    pub wind: BTreeMap<String, Spanned<toml::Value>>,
     pub initial: Option<InitialSpec>,
     pub command: Option<CommandSpec>,
     pub disturbance: Option<DisturbanceSpec>,

@@ -2,14 +2,14 @@
 //! angles to rad and apply the parameters. Unknown fields are errors, and every error names the file,
 //! the line and the field.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 use toml::Spanned;
 
-use super::params::{self, Param};
+use super::params;
 use super::schema::{DisturbanceSpec, FileSpec, SourceSpec};
+use super::wiring::{FmuParameter, Origin, ParamValue, CONTROLLER, PLANT, REFERENCE, WIND};
 use super::ScenarioFile;
 use crate::cosim::bundled;
 use crate::cosim::CosimError;
@@ -150,12 +150,14 @@ fn parse_chain(text: &str, path: &Path, files: Files, chain: &mut Vec<PathBuf>) 
             "set the initial state in [initial], not `{name}` in [plant]"
         )));
     }
+    let line = |v: &Spanned<toml::Value>| line_of(text, v.span().start);
     if let Some(v) = spec.controller.get("controller") {
-        let code = *v.get_ref();
-        if code.fract() != 0.0 || ControllerKind::from_code(code as i32).is_none() {
+        let code = v.get_ref().as_float().or(v.get_ref().as_integer().map(|i| i as f64));
+        if !code.is_some_and(|c| c.fract() == 0.0 && ControllerKind::from_code(c as i32).is_some()) {
             return Err(err(format!(
-                "line {}: [controller] `controller` = {code} is not a controller code (0 to {})",
-                at(v),
+                "line {}: [controller] `controller` = {} is not a controller code (0 to {})",
+                line(v),
+                v.get_ref(),
                 ControllerKind::ALL.len() - 1
             )));
         }
@@ -212,12 +214,35 @@ fn parse_chain(text: &str, path: &Path, files: Files, chain: &mut Vec<PathBuf>) 
             }
         };
     }
-    for (section, given, table) in [
-        ("plant", &spec.plant, params::plant()),
-        ("controller", &spec.controller, params::controller()),
+    // Each entry: a parameter of the typed scenario (set on it), else one set on the FMU by name.
+    let mut fmu_parameters: Vec<FmuParameter> = base.as_ref().map(|b| b.fmu_parameters.clone()).unwrap_or_default();
+    for (section, instance, given, table) in [
+        ("plant", PLANT, &spec.plant, params::plant()),
+        ("controller", CONTROLLER, &spec.controller, params::controller()),
+        ("reference", REFERENCE, &spec.reference, Vec::new()),
+        ("wind", WIND, &spec.wind, Vec::new()),
     ] {
-        apply(&mut scn, given, &table)
-            .map_err(|(name, msg)| err(format!("line {}: [{section}] {msg}", at(&given[&name]))))?;
+        for (name, v) in given {
+            let field = format!("line {}: [{section}] `{name}`", line(v));
+            let value = param_value(v.get_ref()).map_err(|m| err(format!("{field}: {m}")))?;
+            match (table.iter().find(|p| p.name == *name), value) {
+                (Some(p), ParamValue::Number(x)) => (p.set)(&mut scn, x),
+                (Some(_), other) => return Err(err(format!("{field} = {other}: must be a number"))),
+                (None, value) => {
+                    fmu_parameters.retain(|p| !(p.instance == instance && p.name == *name));
+                    fmu_parameters.push(FmuParameter {
+                        instance,
+                        name: name.clone(),
+                        value,
+                        origin: Origin {
+                            campaign: false,
+                            path: path.display().to_string(),
+                            field: field.clone(),
+                        },
+                    });
+                }
+            }
+        }
     }
     let declared_noise = match &spec.noise {
         Some(n) => {
@@ -267,22 +292,19 @@ fn parse_chain(text: &str, path: &Path, files: Files, chain: &mut Vec<PathBuf>) 
             .unwrap_or_default(),
         path: path.to_path_buf(),
         bases: base.map(|b| b.bases).unwrap_or_default(),
+        fmu_parameters,
     })
 }
 
-/// Sets each `[section]` entry on the field behind its name; an unknown name is an error.
-fn apply(scn: &mut Scenario, given: &BTreeMap<String, Spanned<f64>>, table: &[Param]) -> Result<(), (String, String)> {
-    for (name, v) in given {
-        let p = table.iter().find(|p| p.name == *name).ok_or_else(|| {
-            let known: Vec<&str> = table.iter().map(|p| p.name.as_str()).collect();
-            (
-                name.clone(),
-                format!("unknown parameter `{name}` (known: {})", known.join(", ")),
-            )
-        })?;
-        (p.set)(scn, *v.get_ref());
+/// A scenario's parameter value: a number (TOML float or integer), a Boolean or a string.
+fn param_value(v: &toml::Value) -> Result<ParamValue, String> {
+    match v {
+        toml::Value::Float(x) if x.is_finite() => Ok(ParamValue::Number(*x)),
+        toml::Value::Integer(i) => Ok(ParamValue::Number(*i as f64)),
+        toml::Value::Boolean(b) => Ok(ParamValue::Boolean(*b)),
+        toml::Value::String(s) => Ok(ParamValue::String(s.clone())),
+        other => Err(format!("{other} is not a finite number, a Boolean or a string")),
     }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -14,6 +14,7 @@ use nalgebra::Vector3;
 
 use super::params;
 use crate::cosim::master::{Master, Recording};
+pub use crate::cosim::slave::ParamValue;
 use crate::cosim::slave::Slave;
 use crate::cosim::CosimError;
 use crate::model::command_generator::CommandAxis;
@@ -35,6 +36,9 @@ pub struct FmuSet {
     pub controller: PathBuf,
     pub reference: Option<PathBuf>,
     pub wind: Option<PathBuf>,
+    /// Parameters set on the FMUs after the scenario's own: those the typed scenario does not hold
+    /// (e.g. `wind.D_x_gust`, `controller.wrap_angle_errors`), by FMU variable name.
+    pub parameters: Vec<FmuParameter>,
 }
 
 impl FmuSet {
@@ -45,6 +49,40 @@ impl FmuSet {
             controller: dir.join("UsdeSmcController.fmu"),
             reference: None,
             wind: None,
+            parameters: Vec::new(),
+        }
+    }
+}
+
+/// One FMU parameter set by name: instance ([`PLANT`], [`CONTROLLER`], [`REFERENCE`], [`WIND`]),
+/// variable name and value (checked against the variable's declared type when set).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FmuParameter {
+    pub instance: &'static str,
+    pub name: String,
+    pub value: ParamValue,
+    /// Where it was given, for its errors.
+    pub origin: Origin,
+}
+
+/// The file and field that gave an [`FmuParameter`]: a parameter the FMU refuses is an error of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Origin {
+    /// A campaign file (else a scenario).
+    pub campaign: bool,
+    pub path: String,
+    /// `line 12: [wind] `D_x_gust``.
+    pub field: String,
+}
+
+impl Origin {
+    /// The error `why` of the parameter given here, as its file's error.
+    pub fn error(&self, why: impl std::fmt::Display) -> CosimError {
+        let (path, message) = (self.path.clone(), format!("{}: {why}", self.field));
+        if self.campaign {
+            CosimError::Campaign { path, message }
+        } else {
+            CosimError::Scenario { path, message }
         }
     }
 }
@@ -244,6 +282,18 @@ pub fn build_master_with(
     set_all(&mut m, CONTROLLER, &params::controller(), scn)?;
     m.slave_mut(CONTROLLER)?
         .set_by_name("gain_units", scn.controller.units.code() as f64)?;
+    for p in &fmus.parameters {
+        let failed = |why: String| p.origin.error(why);
+        m.slave_mut(p.instance)
+            .map_err(|_| {
+                failed(format!(
+                    "the {} FMU is not in this loop (set its [sources] entry to \"fmu\")",
+                    p.instance
+                ))
+            })?
+            .set_value(&p.name, &p.value)
+            .map_err(|e| failed(e.to_string()))?;
+    }
     let std = scn.noise.map_or([0.0; 6], |n| n.channel_std());
     if let Some(n) = &scn.noise {
         m.seed(n.seed);
