@@ -221,13 +221,7 @@ fn main_inner(cli: Cli) -> Result<(), String> {
         ensure_fmus(&fmu_dir.path)?;
     }
     let fmus = file.fmu_paths(&fmu_dir.path);
-    fmu_dir.check(
-        [&fmus.plant, &fmus.controller]
-            .into_iter()
-            .chain(fmus.reference.iter())
-            .chain(fmus.wind.iter())
-            .map(PathBuf::as_path),
-    )?;
+    fmu_dir.check(fmus.files())?;
     let units = if cli.units.is_empty() {
         file.gain_units.clone()
     } else {

@@ -198,7 +198,7 @@ pub fn index_html<M: CoSimModel>(reference: Option<&reference::Files>) -> String
             causality_name(v.causality),
             variability_name(v.variability),
             VarType::of(&v.access).name(),
-            unit_cell(VarType::of(&v.access), v.unit.map(unit_label)),
+            unit_cell(VarType::of(&v.access), v.unit.map(unit_label).or_else(|| M::unit_note(v.name))),
             escape(&start_text(v.start)),
             escape(v.description)
         ));
@@ -281,5 +281,32 @@ mod tests {
         assert!(row::<WindDisturbance>("D_x").contains("<td>Real</td><td>N.m</td>"));
         assert!(row::<WindDisturbance>("seed").contains("<td>Integer</td><td></td>"));
         assert!(row::<WindDisturbance>("csv_file").contains("<td>String</td><td></td>"));
+    }
+
+    #[test]
+    fn a_gain_whose_unit_follows_gain_units_shows_both_as_its_description_says() {
+        use quadrotor_fmu::fmus::usde_smc_controller::GAIN_UNITS_OF;
+        use quadrotor_fmu::fmus::UsdeSmcController;
+        let mut shown = 0;
+        for v in UsdeSmcController::variables() {
+            let Some(note) = UsdeSmcController::unit_note(v.name) else {
+                continue;
+            };
+            assert!(v.unit.is_none(), "{}: declares a unit and a note", v.name);
+            let page = index_html::<UsdeSmcController>(None);
+            let row = format!(
+                "<tr><td><code>{}</code></td><td>{}</td><td>parameter</td><td>tunable</td><td>Real</td><td>{note}</td>",
+                v.name, v.value_reference
+            );
+            assert!(page.contains(&row), "{}: no {row}", v.name);
+            assert!(
+                v.description.contains(&note),
+                "{}: the description does not say {note:?}",
+                v.name
+            );
+            shown += 1;
+        }
+        assert_eq!(shown, 5, "a, b, k1_1..3 ({GAIN_UNITS_OF:?})");
+        assert!(row::<UsdeSmcController>("mu_1").contains("<td>Real</td><td>1/s</td>"));
     }
 }

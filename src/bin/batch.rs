@@ -149,13 +149,7 @@ fn create_parent(path: &std::path::Path) -> Result<(), String> {
 fn run_campaign(file: &std::path::Path, fmu_dir: &FmuDir, out: &std::path::Path, quiet: bool) -> Result<(), String> {
     let campaign = Campaign::load(file).map_err(|e| e.to_string())?;
     let fmus = campaign.fmu_files(&fmu_dir.path);
-    fmu_dir.check(
-        [&fmus.plant, &fmus.controller]
-            .into_iter()
-            .chain(fmus.reference.iter())
-            .chain(fmus.wind.iter())
-            .map(PathBuf::as_path),
-    )?;
+    fmu_dir.check(fmus.files())?;
     campaign.check_fmus(&fmus).map_err(|e| e.to_string())?;
     let undefined = campaign.undefined_metrics();
     if !undefined.is_empty() {
@@ -229,7 +223,7 @@ fn run(cli: Cli) -> Result<(), String> {
     };
     let scn = &file.scenario;
     let fmus = file.fmu_paths(&fmu_dir.path);
-    fmu_dir.check([fmus.plant.as_path(), fmus.controller.as_path()])?;
+    fmu_dir.check(fmus.files())?;
     let fmu_dir = fmu_dir.path;
     let specs = design.runs();
     let message = format!("{} ({} s, gains in {})", scn.name, scn.duration, units.label());

@@ -381,6 +381,12 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     /// The variable table (single source of truth for XML and get/set).
     fn variables() -> &'static [Variable<Self>];
 
+    /// For documentation: the unit of variable `name` where no fixed unit can be declared because it
+    /// follows a parameter (e.g. `s/rad (gain_units = 0) or s/deg (1)`); `None` for the others.
+    fn unit_note(_name: &str) -> Option<String> {
+        None
+    }
+
     /// Validate parameters and initialise internal states from parameters, current inputs and the
     /// environment (start time, resources folder).
     fn exit_initialization(&mut self, env: &Environment) -> Result<Warnings, ModelError>;

@@ -19,6 +19,14 @@ use crate::model::plant::AttitudeState;
 use crate::model::reaching_law::ReachingLaw;
 use crate::model::smc::{Command, ControlError, ControlOutput, GainUnits, SmcParams};
 
+/// The gains whose unit follows `gain_units` (stem, unit with gains on rad, on deg): FMI declares no
+/// unit for them; their descriptions and the documentation page say both.
+pub const GAIN_UNITS_OF: [(&str, &str, &str); 3] = [
+    ("a", "s/rad", "s/deg"),
+    ("b", "s/rad", "s/deg"),
+    ("k1", "rad/s2", "deg/s2"),
+];
+
 /// Parameters, inputs, outputs and the controller state of the `UsdeSmcController` FMU.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct UsdeSmcController {
@@ -291,6 +299,16 @@ impl CoSimModel for UsdeSmcController {
         direct_feedthrough: true,
         table: VARIABLES
     );
+
+    fn unit_note(name: &str) -> Option<String> {
+        let stem = name
+            .split_once('_')
+            .map_or(name, |(stem, axis)| if axis.len() == 1 { stem } else { name });
+        GAIN_UNITS_OF
+            .iter()
+            .find(|(s, ..)| *s == stem)
+            .map(|(_, rad, deg)| format!("{rad} (gain_units = 0) or {deg} (1)"))
+    }
 
     fn exit_initialization(&mut self, env: &Environment) -> Result<Warnings, ModelError> {
         let params = self.params()?;

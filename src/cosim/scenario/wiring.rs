@@ -42,6 +42,15 @@ pub struct FmuSet {
 }
 
 impl FmuSet {
+    /// The `.fmu` files of the set: plant, controller, then the reference and the wind where present.
+    pub fn files(&self) -> impl Iterator<Item = &Path> {
+        [&self.plant, &self.controller]
+            .into_iter()
+            .chain(self.reference.iter())
+            .chain(self.wind.iter())
+            .map(PathBuf::as_path)
+    }
+
     /// The plant and controller in `dir`, command and disturbance from the master.
     pub fn in_dir(dir: &Path) -> Self {
         Self {
