@@ -176,10 +176,16 @@ fn bad_scenario_files_name_file_line_and_field() {
         "kind = \"sinus\", amplitude = 10.0",
         &["sinus", "line"],
     );
-    check(
-        "k = 0.05",
-        "kk = 0.05",
-        &["unknown parameter `kk`", "[controller]", "line 31"],
+    // A name the typed scenario does not hold is set on the FMU by name: the FMU refuses it when the
+    // loop is built, and the error still names the file, the line and the section.
+    let typo = parse(&good.replace("k = 0.05", "kk = 0.05"), Path::new("bad.toml")).unwrap();
+    let Err(err) = run(&typo, &fmu_dir(), GainUnits::Rad, |_| {}) else {
+        panic!("the controller FMU took a parameter it does not have");
+    };
+    let err = err.to_string();
+    assert!(
+        err.starts_with("scenario bad.toml: line 31: [controller] `kk`: FMU controller has no variable named \"kk\""),
+        "{err}"
     );
     check("I_zz = 0.486", "I_zz = 0.486\nphi_0 = 0.1", &["[initial]", "phi_0"]);
     check("k = 0.05", "k = 0.05\ncontroller = 9", &["`controller` = 9", "line 32"]);

@@ -65,7 +65,7 @@ fn the_documented_step_limits_are_what_the_loop_does() {
 
 /// The README's sentence on the step limits is the measured table's.
 #[test]
-fn the_readme_states_the_measured_limits() {
+fn the_closed_loop_page_states_the_measured_limits() {
     let ms = |delayed: bool| -> Vec<f64> {
         let limits: Vec<_> = STEP_LIMITS.iter().filter(|l| l.one_step_delayed == delayed).collect();
         let behaviours: Vec<_> = limits.iter().map(|l| l.behaviour).collect();
@@ -85,9 +85,9 @@ fn the_readme_states_the_measured_limits() {
          one-step-delayed connections it tracks at {} ms, limit-cycles at {} ms and diverges at {} ms.",
         c[0], c[1], c[2], d[0], d[1], d[2]
     );
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let page = std::fs::read_to_string(root().join("docs/CLOSED_LOOP.md")).unwrap();
     assert!(
-        readme.replace('\n', " ").contains(&sentence),
-        "README.md does not say: {sentence}"
+        page.replace('\n', " ").contains(&sentence),
+        "docs/CLOSED_LOOP.md does not say: {sentence}"
     );
 }
