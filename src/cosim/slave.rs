@@ -29,6 +29,21 @@ pub enum ParamValue {
     String(String),
 }
 
+impl ParamValue {
+    /// Whether a variable of `kind` takes this value ([`Slave::set_value`]): any number for a Real, a
+    /// whole number within i32 for an Integer, `true`/`false` or 0/1 for a Boolean (a campaign's values
+    /// are numbers), text for a String.
+    pub fn fits(&self, kind: Kind) -> bool {
+        match (kind, self) {
+            (Kind::Real, ParamValue::Number(_)) => true,
+            (Kind::Integer, ParamValue::Number(x)) => x.fract() == 0.0 && x.abs() <= i32::MAX as f64,
+            (Kind::Boolean, ParamValue::Number(x)) => *x == 0.0 || *x == 1.0,
+            (Kind::Boolean, ParamValue::Boolean(_)) | (Kind::String, ParamValue::String(_)) => true,
+            _ => false,
+        }
+    }
+}
+
 impl std::fmt::Display for ParamValue {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -187,8 +202,8 @@ impl Slave {
         }
     }
 
-    /// Sets a parameter by name to `value`, which must be of the variable's declared type: a number
-    /// for a Real or an Integer (whole), `true`/`false` (or 0/1) for a Boolean, text for a String.
+    /// Sets a parameter by name to `value`, which must fit the variable's declared type
+    /// ([`ParamValue::fits`]).
     pub fn set_value(&mut self, name: &str, value: &ParamValue) -> Result<(), CosimError> {
         let v = self.var(name)?.clone();
         let wrong = |expected| CosimError::WrongVariable {
@@ -197,12 +212,19 @@ impl Slave {
             actual: format!("{:?}, given {value}", v.kind),
             expected,
         };
-        match (v.kind, value) {
-            (Kind::Real | Kind::Integer, ParamValue::Number(x)) => self.set_by_name(name, *x),
-            (Kind::Boolean, ParamValue::Boolean(b)) => self.set_by_name(name, f64::from(u8::from(*b))),
-            // A campaign's values are numbers: 0 and 1 stand for false and true.
-            (Kind::Boolean, ParamValue::Number(x)) if *x == 0.0 || *x == 1.0 => self.set_by_name(name, *x),
-            (Kind::String, ParamValue::String(text)) => {
+        if !value.fits(v.kind) {
+            return Err(wrong(match v.kind {
+                Kind::Real => "a number",
+                Kind::Integer => "a whole number",
+                Kind::Boolean => "true or false (or 0 or 1)",
+                Kind::String => "a string",
+                Kind::Other => "Real, Integer, Boolean or String",
+            }));
+        }
+        match value {
+            ParamValue::Number(x) => self.set_by_name(name, *x),
+            ParamValue::Boolean(b) => self.set_by_name(name, f64::from(u8::from(*b))),
+            ParamValue::String(text) => {
                 let text = std::ffi::CString::new(text.as_str()).map_err(|_| wrong("text without NUL"))?;
                 let vr = [v.value_reference];
                 // SAFETY: a live instance of this library; one value reference, one NUL-terminated string.
@@ -213,10 +235,6 @@ impl Slave {
                 };
                 self.check(status, "fmi2SetString", 0.0)
             }
-            (Kind::Real | Kind::Integer, _) => Err(wrong("a number")),
-            (Kind::Boolean, _) => Err(wrong("true or false (or 0 or 1)")),
-            (Kind::String, _) => Err(wrong("a string")),
-            (Kind::Other, _) => Err(wrong("Real, Integer, Boolean or String")),
         }
     }
 

@@ -22,7 +22,6 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::fmu_log;
-use super::library::Kind;
 use super::run::{metric_names, metric_values, run_scenario_recording};
 use super::scenario::params::{self, Param};
 use super::scenario::validate::{from_toml, line_of, parse_with, Files};
@@ -343,35 +342,23 @@ impl Campaign {
     }
 
     /// Checks, before any run, that every parameter the campaign sets on an FMU by name (its base
-    /// scenario's and its inputs') is a parameter of that FMU in `fmus` of a type its values fit.
+    /// scenario's and its inputs', every value of a grid) is a parameter of that FMU in `fmus` of a
+    /// type its values fit ([`ParamValue::fits`]). Each FMU is loaded once.
     pub fn check_fmus(&self, fmus: &FmuSet) -> Result<(), CosimError> {
         let set = self.fmus_for(0, fmus);
-        let path = |instance: &str| match instance {
-            PLANT => Some(&set.plant),
-            CONTROLLER => Some(&set.controller),
-            REFERENCE => set.reference.as_ref(),
-            _ => set.wind.as_ref(),
-        };
+        let mut slaves: Vec<Slave> = Vec::new();
         for p in &set.parameters {
             let failed = |why: String| p.origin.error(why);
-            let fmu = path(p.instance).ok_or_else(|| {
-                failed(format!(
-                    "the {} FMU is not in this loop (set its [sources] entry to \"fmu\" in the scenario)",
-                    p.instance
-                ))
-            })?;
-            let slave = Slave::load(fmu, p.instance).map_err(|e| failed(e.to_string()))?;
+            let fmu = set.path_of(p.instance).ok_or_else(|| p.not_in_loop())?;
+            if !slaves.iter().any(|s| s.name() == p.instance) {
+                slaves.push(Slave::load(fmu, p.instance).map_err(|e| failed(e.to_string()))?);
+            }
+            let slave = slaves.iter().find(|s| s.name() == p.instance).expect("loaded above");
             let var = slave.var(&p.name).map_err(|e| failed(e.to_string()))?;
-            let fits = match (var.kind, &p.value) {
-                (Kind::Real, ParamValue::Number(_)) => true,
-                (Kind::Integer | Kind::Boolean, ParamValue::Number(_)) => {
-                    let values = self.values_of(p.instance, &p.name);
-                    values
-                        .iter()
-                        .all(|v| v.fract() == 0.0 && (var.kind == Kind::Integer || *v == 0.0 || *v == 1.0))
-                }
-                (Kind::Boolean, ParamValue::Boolean(_)) | (Kind::String, ParamValue::String(_)) => true,
-                _ => false,
+            let key = format!("{}.{}", p.instance, p.name);
+            let fits = match self.grid.iter().find(|(i, _)| i.name == key) {
+                Some((_, values)) => values.iter().all(|v| ParamValue::Number(*v).fits(var.kind)),
+                None => p.value.fits(var.kind),
             };
             let what = format!(
                 "{}.{} is a {:?} {}",
@@ -390,19 +377,6 @@ impl Campaign {
             }
         }
         Ok(())
-    }
-
-    /// Every value the campaign gives input `<instance>.<name>` (its grid or a draw of its
-    /// distribution; for a distribution the first run's).
-    fn values_of(&self, instance: &str, name: &str) -> Vec<f64> {
-        let key = format!("{instance}.{name}");
-        if let Some((_, values)) = self.grid.iter().find(|(i, _)| i.name == key) {
-            return values.clone();
-        }
-        (self.inputs_of(0).into_iter())
-            .filter(|(i, _)| i.name == key)
-            .map(|(_, v)| v)
-            .collect()
     }
 
     /// The inputs of run `id` with their values, in [`Self::input_names`] order.

@@ -51,6 +51,17 @@ impl FmuSet {
             .map(PathBuf::as_path)
     }
 
+    /// The `.fmu` file of loop instance `instance` ([`PLANT`] … [`WIND`]), if the loop has it.
+    pub fn path_of(&self, instance: &str) -> Option<&Path> {
+        match instance {
+            PLANT => Some(&self.plant),
+            CONTROLLER => Some(&self.controller),
+            REFERENCE => self.reference.as_deref(),
+            WIND => self.wind.as_deref(),
+            _ => None,
+        }
+    }
+
     /// The plant and controller in `dir`, command and disturbance from the master.
     pub fn in_dir(dir: &Path) -> Self {
         Self {
@@ -72,6 +83,16 @@ pub struct FmuParameter {
     pub value: ParamValue,
     /// Where it was given, for its errors.
     pub origin: Origin,
+}
+
+impl FmuParameter {
+    /// The error of this parameter when its FMU is not in the loop.
+    pub fn not_in_loop(&self) -> CosimError {
+        self.origin.error(format!(
+            "the {} FMU is not in this loop (set its [sources] entry to \"fmu\" in the scenario)",
+            self.instance
+        ))
+    }
 }
 
 /// The file and field that gave an [`FmuParameter`]: a parameter the FMU refuses is an error of it.
@@ -292,16 +313,10 @@ pub fn build_master_with(
     m.slave_mut(CONTROLLER)?
         .set_by_name("gain_units", scn.controller.units.code() as f64)?;
     for p in &fmus.parameters {
-        let failed = |why: String| p.origin.error(why);
         m.slave_mut(p.instance)
-            .map_err(|_| {
-                failed(format!(
-                    "the {} FMU is not in this loop (set its [sources] entry to \"fmu\")",
-                    p.instance
-                ))
-            })?
+            .map_err(|_| p.not_in_loop())?
             .set_value(&p.name, &p.value)
-            .map_err(|e| failed(e.to_string()))?;
+            .map_err(|e| p.origin.error(e))?;
     }
     let std = scn.noise.map_or([0.0; 6], |n| n.channel_std());
     if let Some(n) = &scn.noise {
