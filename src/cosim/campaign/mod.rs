@@ -483,14 +483,10 @@ fn check_value(input: &Input, v: f64) -> Result<(), String> {
         Target::NoiseSeed if !(v >= 0.0 && v.fract() == 0.0 && v < 2f64.powi(53)) => {
             Err(format!("noise seed {v} must be a whole number in [0, 2^53)"))
         }
-        Target::Controller(p)
-            if p == "controller" && (v.fract() != 0.0 || ControllerKind::from_code(v as i32).is_none()) =>
-        {
-            Err(format!(
-                "{v} is not a controller code (0 to {})",
-                ControllerKind::ALL.len() - 1
-            ))
-        }
+        Target::Controller(p) if p == "controller" && ControllerKind::from_number(v).is_none() => Err(format!(
+            "{v} is not a controller code (0 to {})",
+            ControllerKind::ALL.len() - 1
+        )),
         _ if !v.is_finite() => Err(format!("{v} is not a finite number")),
         _ => Ok(()),
     }

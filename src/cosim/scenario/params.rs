@@ -161,7 +161,7 @@ pub fn controller() -> Vec<Param> {
         "controller",
         Box::new(|s| Some(s.controller_kind.code() as f64)),
         Box::new(|s, v| {
-            if let Some(k) = ControllerKind::from_code(v as i32).filter(|_| v.fract() == 0.0) {
+            if let Some(k) = ControllerKind::from_number(v) {
                 s.controller_kind = k;
             }
         }),

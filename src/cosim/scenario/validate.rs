@@ -153,7 +153,7 @@ fn parse_chain(text: &str, path: &Path, files: Files, chain: &mut Vec<PathBuf>) 
     let line = |v: &Spanned<toml::Value>| line_of(text, v.span().start);
     if let Some(v) = spec.controller.get("controller") {
         let code = v.get_ref().as_float().or(v.get_ref().as_integer().map(|i| i as f64));
-        if !code.is_some_and(|c| c.fract() == 0.0 && ControllerKind::from_code(c as i32).is_some()) {
+        if code.and_then(ControllerKind::from_number).is_none() {
             return Err(err(format!(
                 "line {}: [controller] `controller` = {} is not a controller code (0 to {})",
                 line(v),

@@ -54,6 +54,16 @@ impl ControllerKind {
         usize::try_from(code).ok().and_then(|i| Self::ALL.get(i).copied())
     }
 
+    /// The controller whose code is `v`, given as a number (scenario and campaign values are
+    /// numbers): a whole number that is a code, else `None`.
+    pub fn from_number(v: f64) -> Option<Self> {
+        if v.fract() == 0.0 && v.abs() <= i32::MAX as f64 {
+            Self::from_code(v as i32)
+        } else {
+            None
+        }
+    }
+
     /// The tunable gains of [`SmcParams`] this controller reads, by FMU parameter group (`k1` stands
     /// for `k1_1..3`). I* and the gain units are read by every controller; the baselines' own gains
     /// are fixed at their tuned values.
