@@ -69,16 +69,17 @@ def fmu_path(name: str, fmi_version: str = "2.0") -> Path:
         raise ValueError(f"unknown FMU {name!r}: the FMUs are {', '.join(FMUS)}")
     if fmi_version != "2.0":
         raise ValueError(f"fmi_version {fmi_version!r}: the FMUs are exported as FMI 2.0 only")
-    path = default_fmu_dir() / f"{name}.fmu"
-    missing = _native.missing_fmus([str(path)])
-    if missing:
-        raise FileNotFoundError(missing)
-    return path
+    return _shipped(f"{name}.fmu")
 
 
 def ssp_path() -> Path:
     """The SSP of the paper's closed loop (four FMUs wired, for fmpy's `simulate_ssp` or libcosim)."""
-    path = default_fmu_dir() / "paper-simulation.ssp"
+    return _shipped("paper-simulation.ssp")
+
+
+def _shipped(file: str) -> Path:
+    """`file` in `default_fmu_dir()`; FileNotFoundError saying where that directory came from if absent."""
+    path = default_fmu_dir() / file
     missing = _native.missing_fmus([str(path)])
     if missing:
         raise FileNotFoundError(missing)

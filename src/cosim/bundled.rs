@@ -73,12 +73,12 @@ impl FmuDir {
             return Ok(());
         };
         let why = match self.from {
-            FmuDirFrom::Given => "the directory given".to_owned(),
-            FmuDirFrom::Environment => "$QUADROTOR_FMU_DIR".to_owned(),
-            FmuDirFrom::Distribution => "the installed package's FMUs".to_owned(),
-            FmuDirFrom::Checkout => "the checkout's dist/: run `cargo build-fmu`, \
-                 or give the directory (--fmu-dir, $QUADROTOR_FMU_DIR)"
-                .to_owned(),
+            FmuDirFrom::Given => "the directory given",
+            FmuDirFrom::Environment => "$QUADROTOR_FMU_DIR",
+            FmuDirFrom::Distribution => "the installed package's FMUs",
+            FmuDirFrom::Checkout => {
+                "the checkout's dist/: run `cargo build-fmu`, or give the directory (--fmu-dir, $QUADROTOR_FMU_DIR)"
+            }
         };
         Err(format!("{} is missing ({why})", missing.display()))
     }
