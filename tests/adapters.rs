@@ -1,10 +1,10 @@
 //! The FMU adapters driven through the `CoSimModel` trait (no FFI): start values from the tables,
 //! the canonical master step of design.md §3, and bit-for-bit agreement with the library closed loop.
 
-use quadrotor_fmu::fmi2::contract::{Access, CoSimModel, Environment};
-use quadrotor_fmu::fmi2::fmu_state::Snapshot;
-use quadrotor_fmu::fmi2::instance::{fresh_model, RuntimeState};
-use quadrotor_fmu::fmi2::rules::is_settable;
+use quadrotor_fmu::fmi::contract::{Access, CoSimModel, Environment};
+use quadrotor_fmu::fmi::instance::{fresh_model, Progress};
+use quadrotor_fmu::fmi::rules::is_settable;
+use quadrotor_fmu::fmi::snapshot::Snapshot;
 use quadrotor_fmu::fmus::{QuadrotorAttitude, UsdeSmcController};
 use quadrotor_fmu::model::closed_loop::{run, GainSwitch, Scenario, Trace};
 use quadrotor_fmu::model::reaching_law::ReachingLaw;
@@ -250,7 +250,7 @@ fn plant_reports_gimbal_lock_as_discard() {
     plant.exit_initialization(&Environment::default()).unwrap();
     let err = plant.do_step(0.0, 0.1).unwrap_err();
     assert!(
-        matches!(err, quadrotor_fmu::fmi2::contract::ModelError::Discard(_)),
+        matches!(err, quadrotor_fmu::fmi::contract::ModelError::Discard(_)),
         "{err:?}"
     );
     assert!(err.to_string().contains("gimbal lock"));
@@ -258,7 +258,12 @@ fn plant_reports_gimbal_lock_as_discard() {
 
 /// The model value's bytes (the FMU-state encoding), to compare whole models.
 fn bytes<M: CoSimModel>(m: &M) -> Vec<u8> {
-    Snapshot::new(RuntimeState::new(), m.clone()).encode().unwrap()
+    let rules = &<quadrotor_fmu::fmi2::Fmi2 as quadrotor_fmu::fmi::face::Face>::RULES;
+    let snapshot = Snapshot {
+        progress: Progress::new(),
+        model: m.clone(),
+    };
+    snapshot.encode(rules).unwrap()
 }
 
 /// `CoSimModel::update_outputs` must leave the model as it was when it fails: the runtime relies on
@@ -318,7 +323,7 @@ fn attitude_errors_are_taken_the_shortest_way_round() {
 /// `ControllerKind::gains_read` (the source the tuning warnings use too).
 #[test]
 fn gain_descriptions_name_the_controller_modes_that_read_them() {
-    use quadrotor_fmu::fmi2::contract::Variability;
+    use quadrotor_fmu::fmi::contract::Variability;
     use quadrotor_fmu::model::controller::ControllerKind;
     let mut tunable = 0;
     for v in UsdeSmcController::variables()
@@ -347,7 +352,7 @@ fn gain_descriptions_name_the_controller_modes_that_read_them() {
 /// start value the table declares (the defaults are written once, in src/model/paper/defaults.rs).
 #[test]
 fn descriptions_quote_the_declared_defaults() {
-    use quadrotor_fmu::fmi2::contract::Start;
+    use quadrotor_fmu::fmi::contract::Start;
     fn check<M: CoSimModel>() -> usize {
         let mut quoted = 0;
         for v in M::variables() {

@@ -17,7 +17,7 @@ mod common;
 use std::ptr::{null, null_mut};
 
 use common::*;
-use quadrotor_fmu::fmi2::contract::MAX_STRING_LEN;
+use quadrotor_fmu::fmi::contract::MAX_STRING_LEN;
 
 /// The state a case starts from.
 #[derive(Clone, Copy, PartialEq, Eq)]

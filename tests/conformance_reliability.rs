@@ -42,9 +42,9 @@ fn running_plant() -> Fmu {
 /// handed out, and the instance unchanged (it still steps).
 fn assert_crafted_rejected(i: &Fmu, edit: impl FnOnce(&mut Value), needles: &[&str]) {
     let before = i.blob();
-    let mut tree = to_tree(i.api.name, &before);
+    let mut tree = to_tree(i.api, &before);
     edit(&mut tree);
-    let crafted = from_tree(i.api.name, &tree).expect("the edit keeps the types");
+    let crafted = from_tree(i.api, &tree).expect("the edit keeps the types");
     assert_ne!(crafted, before, "the edit changed nothing");
     let (status, state) = i.deserialize(&crafted);
     assert_eq!(status, ERROR, "{}: crafted state accepted", i.name);
@@ -244,8 +244,8 @@ fn crafted_runtime_states_are_rejected() {
         );
         assert_crafted_rejected(
             &i,
-            |t| *at(t, &["0", "last_step_status"]) = Value::Integer(9.into()),
-            &["last fmi2DoStep status 9 is not one fmi2DoStep returns"],
+            |t| *at(t, &["0", "last_step_status"]) = Value::Text("Fatal".into()),
+            &["last step status fmi2Fatal is not one a step returns"],
         );
     }
 }
@@ -278,7 +278,7 @@ fn a_valid_state_re_encoded_through_the_tree_is_accepted_unchanged() {
     // FMU accepts them (so the rejections above are the edits', not the tree's).
     for i in [running_plant(), running_controller(3), running_controller(4)] {
         let b = i.blob();
-        let again = from_tree(i.api.name, &to_tree(i.api.name, &b)).expect("round trip");
+        let again = from_tree(i.api, &to_tree(i.api, &b)).expect("round trip");
         assert_eq!(again, b);
         let (s, st) = i.deserialize(&again);
         assert_eq!(s, OK, "{:?}", i.errors());

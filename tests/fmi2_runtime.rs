@@ -12,12 +12,13 @@ use std::ptr::{null, null_mut};
 
 use serde::{Deserialize, Serialize};
 
-use quadrotor_fmu::fmi2::contract::{
-    file_uri_path, Access, Causality, CoSimModel, Environment, Initial, ModelError, Place, Restored, Start, Text, Unit,
-    Variability, Variable, Warnings, MAX_STRING_LEN,
+use quadrotor_fmu::fmi::contract::{
+    Access, Causality, CoSimModel, Environment, Initial, ModelError, Place, Restored, Start, Text, Unit, Variability,
+    Variable, Warnings, MAX_STRING_LEN,
 };
+use quadrotor_fmu::fmi::{validate_model, validate_variables};
 use quadrotor_fmu::fmi2::ffi::sys::*;
-use quadrotor_fmu::fmi2::{model_description, validate_model, validate_variables};
+use quadrotor_fmu::fmi2::{file_uri_path, model_description};
 use quadrotor_fmu::place;
 
 /// The master-side log capture of the conformance harness (the rest of it is unused here).
@@ -349,7 +350,7 @@ impl CoSimModel for Toy {
     }
 
     /// Everything of the toy is a table variable (checked by the runtime) except the step count.
-    fn validate_state(&self, _restored: Restored) -> Result<(), String> {
+    fn validate_snapshot(&self, _restored: Restored) -> Result<(), String> {
         if self.steps < 0 {
             return Err(format!("steps = {} is negative", self.steps));
         }
@@ -1563,7 +1564,7 @@ fn xml_generation_panics_on_an_invalid_table() {
         fn do_step(&mut self, _: f64, _: f64) -> Result<(), ModelError> {
             Ok(())
         }
-        fn validate_state(&self, _: Restored) -> Result<(), String> {
+        fn validate_snapshot(&self, _: Restored) -> Result<(), String> {
             Ok(())
         }
     }

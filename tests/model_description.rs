@@ -7,7 +7,7 @@ use std::path::Path;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
-use quadrotor_fmu::fmi2::contract::CoSimModel;
+use quadrotor_fmu::fmi::contract::CoSimModel;
 use quadrotor_fmu::fmi2::model_description;
 use quadrotor_fmu::fmus::{AttitudeReference, QuadrotorAttitude, UsdeSmcController, WindDisturbance};
 

@@ -2,10 +2,10 @@
 //! with the gain table's "read by" column and the step-size table generated from the adapters' data),
 //! the reference result with its plot, and the variable table generated from the adapter's table.
 
-use quadrotor_fmu::fmi2::contract::{CoSimModel, Start};
-use quadrotor_fmu::fmi2::description::unit_label;
-use quadrotor_fmu::fmi2::rules::{causality_name, variability_name};
-use quadrotor_fmu::fmi2::values::VarType;
+use quadrotor_fmu::fmi::contract::{CoSimModel, Start};
+use quadrotor_fmu::fmi::description::unit_label;
+use quadrotor_fmu::fmi::rules::{causality_name, variability_name};
+use quadrotor_fmu::fmi::table::VarType;
 use quadrotor_fmu::fmus::usde_smc_controller::{LoopBehaviour, STEP_LIMITS};
 use quadrotor_fmu::model::closed_loop::Scenario;
 use quadrotor_fmu::model::controller::ControllerKind;
@@ -197,7 +197,7 @@ pub fn index_html<M: CoSimModel>(reference: Option<&reference::Files>) -> String
             v.value_reference,
             causality_name(v.causality),
             variability_name(v.variability),
-            VarType::of(&v.access).name(),
+            VarType::of(&v.access).label(),
             unit_cell(VarType::of(&v.access), v.unit.map(unit_label).or_else(|| M::unit_note(v.name))),
             escape(&start_text(v.start)),
             escape(v.description)

@@ -1,4 +1,4 @@
-//! The FMI 2.0 platforms an FMU carries binaries for, and how their names are spelled.
+//! The platforms an FMU carries binaries for, and how each FMI version spells their folders.
 
 /// One `binaries/<platform>/` directory of an FMU.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -23,7 +23,17 @@ impl Platform {
         }
     }
 
-    /// The shared library's file name inside `binaries/<dir>/` (FMI 2.0: the modelIdentifier).
+    /// FMI 3.0's platform tuples of this platform's libraries (darwin64's universal library is two
+    /// thin ones there).
+    pub fn fmi3_dirs(self) -> &'static [&'static str] {
+        match self {
+            Platform::Linux64 => &["x86_64-linux"],
+            Platform::Win64 => &["x86_64-windows"],
+            Platform::Darwin64 => &["x86_64-darwin", "aarch64-darwin"],
+        }
+    }
+
+    /// The shared library's file name inside `binaries/<dir>/` (both versions: the modelIdentifier).
     pub fn library_file(self, model_identifier: &str) -> String {
         let ext = match self {
             Platform::Linux64 => "so",

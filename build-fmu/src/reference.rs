@@ -16,7 +16,7 @@ use std::path::Path;
 use quadrotor_fmu::cosim::output::{plot, Panel, Series, PALETTE};
 use quadrotor_fmu::cosim::scenario::wiring::{COMMAND, DISTURBANCES, MEASUREMENTS, TORQUES};
 use quadrotor_fmu::cosim::slave::Slave;
-use quadrotor_fmu::fmi2::contract::{Causality, CoSimModel};
+use quadrotor_fmu::fmi::contract::{Causality, CoSimModel};
 use quadrotor_fmu::model::closed_loop::{run, Sample, Scenario};
 use quadrotor_fmu::model::smc::GainUnits;
 

@@ -7,7 +7,7 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use quadrotor_fmu::fmi2::contract::{Causality, CoSimModel};
+use quadrotor_fmu::fmi::contract::{Causality, CoSimModel};
 use quick_xml::events::Event;
 use quick_xml::{Reader, XmlVersion};
 

@@ -1,12 +1,14 @@
 //! Validates a packaged FMU by importing it the way a master would: the `fmi` crate's strict
-//! FMI 2.0 schema parser reads modelDescription.xml, the shared library is loaded and one
-//! Co-Simulation instance is created and freed.
+//! schema parser of its version reads modelDescription.xml, the shared library is loaded and one
+//! Co-Simulation instance is created and freed. FMI 2.0 archives only: the `fmi` crate's FMI 3.0
+//! schema (0.8) rejects the `unit` and `displayUnit` of a `<Float64>`, which FMI 3.0 defines; the
+//! FMI 3.0 archives are validated by fmpy (tests/python/test_fmi3.py) and FMI Library 3.0.
 
 use std::path::Path;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::traits::FmiImport;
-use quadrotor_fmu::fmi2::contract::CoSimModel;
+use quadrotor_fmu::fmi::contract::CoSimModel;
 
 pub fn validate<M: CoSimModel>(fmu: &Path) -> Result<(), String> {
     let what = |e: fmi::Error| format!("{}: {e}", fmu.display());

@@ -1,7 +1,7 @@
-//! Hides every dynamic symbol but the `fmi2…` functions (see fmus/fmi2.map).
-#[path = "../fmi2_build.rs"]
-mod fmi2_build;
+//! Hides every dynamic symbol but the `fmi2…` and `fmi3…` functions (see fmus/fmi.map).
+#[path = "../fmi_build.rs"]
+mod fmi_build;
 
 fn main() {
-    fmi2_build::link_version_script();
+    fmi_build::link_version_script();
 }

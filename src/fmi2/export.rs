@@ -1,20 +1,17 @@
-//! [`export_fmi2!`](crate::export_fmi2): the one line an FMU cdylib crate needs.
+//! [`export_fmi2!`](crate::export_fmi2), and [`export_fmu!`](crate::export_fmu): the one line an
+//! FMU cdylib crate needs.
 
 /// Emits the complete FMI 2.0 common + Co-Simulation C API for one model type.
 ///
-/// Invoke it exactly once, at the root of a `cdylib` crate:
-///
-/// ```ignore
-/// quadrotor_fmu::export_fmi2!(quadrotor_fmu::fmus::QuadrotorAttitude);
-/// ```
+/// Invoke it once, at the root of a `cdylib` crate, usually through [`crate::export_fmu!`].
 ///
 /// Each emitted `#[no_mangle] pub unsafe extern "C" fn fmi2…` only forwards to the generic
 /// `quadrotor_fmu::fmi2::ffi::…::<Model>` function, and its signature is checked at compile time
 /// against the `fmi2…TYPE` typedef of `fmi-sys`. Model Exchange functions are not emitted (the FMU
 /// declares only `<CoSimulation>`).
 ///
-/// Link the crate with the version script (see `fmus/fmi2_build.rs`) so that only `fmi2…`
-/// symbols are exported.
+/// Link the crate with the version script (see `fmus/fmi_build.rs`) so that only the `fmi2…` and
+/// `fmi3…` symbols are exported.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
@@ -54,6 +51,20 @@ macro_rules! export_fmi2 {
             fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE = get_boolean_status(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status;
             fmi2GetStringStatus: fmi2GetStringStatusTYPE = get_string_status(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
         }
+    };
+}
+
+/// Exports one model through both faces: every FMI 2.0 and every FMI 3.0 function, from one binary
+/// that serves both archives. The one line an FMU cdylib crate needs:
+///
+/// ```ignore
+/// quadrotor_fmu::export_fmu!(quadrotor_fmu::fmus::QuadrotorAttitude);
+/// ```
+#[macro_export]
+macro_rules! export_fmu {
+    ($model:ty) => {
+        $crate::export_fmi2!($model);
+        $crate::export_fmi3!($model);
     };
 }
 

@@ -1,46 +1,82 @@
-//! The generic FMI 2.0 Co-Simulation export runtime. Knows nothing of quadrotors.
-//!
-//! An FMU adapter implements [`contract::CoSimModel`]; a cdylib crate then exports it with
-//! [`export_fmi2!`](crate::export_fmi2), and the packager writes its XML with
-//! [`description::model_description`].
-//!
-//! | module | job |
-//! |---|---|
-//! | [`contract`] | the model contract: `CoSimModel`, the variable table types |
-//! | [`ffi`] | generic bodies of every `fmi2…` entry point |
-//! | `export` | the `export_fmi2!` macro emitting the `extern "C"` symbols |
-//! | `guard` | instance check, state check, array-argument checks, failure → status + log |
-//! | `panic` | panic containment: a panic hook that prints nothing, its message routed to the logger |
-//! | [`instance`] | one instance: model, logger, runtime state |
-//! | `handle` | the cells behind instance and FMU-state pointers: a cookie check rejects NULL, stale and foreign ones |
-//! | [`state`] | the FMI 2.0 CS state machine (which call is allowed when) |
-//! | [`logger`] | logging through the master's callback, log categories |
-//! | [`values`] | the one value path: each model type's table, built once; every get/set is checked and applied there |
-//! | [`fmu_state`] | FMU state snapshots and their versioned, checksummed byte format |
-//! | [`rules`] | the spec's causality/variability/initial rules |
-//! | [`validate`] | variable table validation |
-//! | [`description`] | `modelDescription.xml` generation |
-//!
-//! Status mapping, in short: bad arguments or call order → `fmi2Error`, logged, instance unchanged;
-//! something the FMU cannot provide (a status kind) → `fmi2Discard`, logged, instance unchanged;
-//! model errors, panics and non-finite outputs → `fmi2Error` and state `Error`; a discarded step →
-//! `fmi2Discard` and state `StepFailed` (recoverable with `fmi2SetFMUstate`).
+//! The FMI 2.0 Co-Simulation face: its rules as data ([`Fmi2`]), its C functions ([`ffi`]: each a
+//! conversion of arguments and one call into [`crate::fmi::calls`]), the `export_fmi2!` macro and
+//! its `modelDescription.xml` ([`xml`]). No rule is enforced here: the core enforces this table.
 
-pub mod contract;
-
-pub mod description;
 mod export;
 pub mod ffi;
-pub mod fmu_state;
-mod guard;
-mod handle;
-pub mod instance;
-pub mod logger;
-mod panic;
-pub mod rules;
-pub mod state;
-pub mod validate;
-pub mod values;
+pub mod xml;
 
-pub use description::{model_description, model_description_at};
-pub use validate::{validate_model, validate_variables};
+pub use xml::{file_uri_path, model_description, model_description_at};
+
+use crate::fmi::face::{Face, Rules};
+use crate::fmi::phase::{mask::*, Func as F};
+
+/// States in which values may be read.
+const READABLE: u16 = INIT | STEP | FAILED | TERMINATED | ERROR;
+/// States in which values may be written (which variables depends on the state).
+const WRITABLE: u16 = INST | INIT | STEP;
+/// States in which the status of the last step may be asked.
+const AFTER_STEP: u16 = STEP | FAILED | TERMINATED;
+
+/// The FMI 2.0 face.
+pub struct Fmi2;
+
+impl Face for Fmi2 {
+    /// Spec 4.2.4's table (`stepInProgress` and `StepCanceled` are never reached: no asynchronous
+    /// steps). One deliberate deviation: `fmi2FreeInstance` is accepted in every state, `Fatal`
+    /// included, because releasing the instance's own memory is always safe and masters call it on
+    /// every path.
+    const RULES: Rules = Rules {
+        version: "FMI 2.0",
+        prefix: "fmi2",
+        instantiate: "fmi2Instantiate",
+        funcs: [
+            (F::SetDebugLogging, "fmi2SetDebugLogging", NOT_FATAL),
+            (F::FreeInstance, "fmi2FreeInstance", NOT_FATAL | FATAL),
+            (F::SetupExperiment, "fmi2SetupExperiment", INST),
+            (F::EnterInitializationMode, "fmi2EnterInitializationMode", INST),
+            (F::ExitInitializationMode, "fmi2ExitInitializationMode", INIT),
+            (F::Terminate, "fmi2Terminate", STEP | FAILED),
+            (F::Reset, "fmi2Reset", NOT_FATAL),
+            (F::GetReal, "fmi2GetReal", READABLE),
+            (F::GetInteger, "fmi2GetInteger", READABLE),
+            (F::GetBoolean, "fmi2GetBoolean", READABLE),
+            (F::GetString, "fmi2GetString", READABLE),
+            (F::SetReal, "fmi2SetReal", WRITABLE),
+            (F::SetInteger, "fmi2SetInteger", WRITABLE),
+            (F::SetBoolean, "fmi2SetBoolean", WRITABLE),
+            (F::SetString, "fmi2SetString", WRITABLE),
+            (F::GetFMUstate, "fmi2GetFMUstate", NOT_FATAL),
+            (F::SetFMUstate, "fmi2SetFMUstate", NOT_FATAL),
+            (F::FreeFMUstate, "fmi2FreeFMUstate", NOT_FATAL),
+            (F::SerializedFMUstateSize, "fmi2SerializedFMUstateSize", NOT_FATAL),
+            (F::SerializeFMUstate, "fmi2SerializeFMUstate", NOT_FATAL),
+            (F::DeSerializeFMUstate, "fmi2DeSerializeFMUstate", NOT_FATAL),
+            (F::DoStep, "fmi2DoStep", STEP),
+            (F::GetStatus, "fmi2GetStatus", AFTER_STEP),
+            (F::GetRealStatus, "fmi2GetRealStatus", AFTER_STEP),
+            (F::GetIntegerStatus, "fmi2GetIntegerStatus", AFTER_STEP),
+            (F::GetBooleanStatus, "fmi2GetBooleanStatus", AFTER_STEP),
+            (F::GetStringStatus, "fmi2GetStringStatus", AFTER_STEP),
+            (F::GetNumberOfVariableDependencies, "", NEVER),
+            (F::GetVariableDependencies, "", NEVER),
+            (F::Unsupported, "", NOT_FATAL),
+        ],
+        phase_names: [
+            "Instantiated",
+            "InitializationMode",
+            "StepComplete",
+            "StepFailed",
+            "Terminated",
+            "Error",
+            "Fatal",
+        ],
+        type_names: ["Real", "Integer", "Boolean", "String"],
+        discard_phase: Some(crate::fmi::phase::Phase::StepFailed),
+        printf_logger: true,
+        warnings_without_logging_on: true,
+        time_value_reference: None,
+        salt: 0,
+    }
+    .checked();
+}

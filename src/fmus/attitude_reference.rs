@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use super::table::{
     identity, variables, ANGLE_RANGE, FREQUENCY_RANGE, POSITIVE_FREQUENCY_RANGE, RAD, RAD_S, RAD_S2, S, TIME_RANGE,
 };
-use crate::fmi2::contract::{CoSimModel, Environment, ModelError, Restored, Warnings};
+use crate::fmi::contract::{CoSimModel, Environment, ModelError, Restored, Warnings};
 use crate::model::command_generator::{CommandAxis, PrefilteredStep};
 use crate::model::defaults;
 use crate::model::reference::Sinusoids;
@@ -120,6 +120,8 @@ impl CoSimModel for AttitudeReference {
         direct_feedthrough: false,
         table: VARIABLES
     );
+    /// The outputs are functions of time (FMI 3.0 lists `time` in their dependencies).
+    const OUTPUTS_DEPEND_ON_TIME: bool = true;
 
     fn exit_initialization(&mut self, _env: &Environment) -> Result<Warnings, ModelError> {
         self.validate()
@@ -149,7 +151,7 @@ impl CoSimModel for AttitudeReference {
     }
 
     /// Past initialisation the parameters are valid: they were checked then and are fixed.
-    fn validate_state(&self, restored: Restored) -> Result<(), String> {
+    fn validate_snapshot(&self, restored: Restored) -> Result<(), String> {
         if restored.initialized {
             self.validate()?;
         }

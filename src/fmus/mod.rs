@@ -1,5 +1,5 @@
 //! FMU adapters: one per FMU, each a variable table and a step joining [`crate::model`] to
-//! [`crate::fmi2`]. The table of each adapter is the single source of truth for its value references,
+//! [`crate::fmi`]. The table of each adapter is the single source of truth for its value references,
 //! names, units, start values and causalities — in the binary and in the generated modelDescription.xml.
 
 pub mod attitude_reference;

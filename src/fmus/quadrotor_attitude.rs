@@ -1,16 +1,16 @@
 //! Adapter of the `QuadrotorAttitude` FMU: the rigid-body attitude plant of eq. (1).
 //!
 //! Inputs M (control torque) and D (disturbance torque) are held over each communication step;
-//! `fmi2DoStep(t, h)` integrates exactly to t + h with RK4 substeps no longer than `h_max`, at most
+//! a step `DoStep(t, h)` integrates exactly to t + h with RK4 substeps no longer than `h_max`, at most
 //! [`MAX_SUBSTEPS`](crate::model::plant::MAX_SUBSTEPS) of them per step (so h ≤ 100 s at the default
-//! h_max = 1 ms; a longer step is refused with fmi2Error before anything changes). Outputs are the
+//! h_max = 1 ms; a longer step is refused with Error before anything changes). Outputs are the
 //! states Θ and Ω: no direct feedthrough.
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::table::{identity, variables, KGM2, NM, POSITIVE, RAD, RAD_S, S, UNBOUNDED};
-use crate::fmi2::contract::{CoSimModel, Environment, ModelError, Restored, Warnings};
+use crate::fmi::contract::{CoSimModel, Environment, ModelError, Restored, Warnings};
 use crate::model::defaults;
 use crate::model::kinematics::THETA_LIMIT;
 use crate::model::params::ParamError;
@@ -177,7 +177,7 @@ impl CoSimModel for QuadrotorAttitude {
         }
     }
 
-    fn validate_state(&self, restored: Restored) -> Result<(), String> {
+    fn validate_snapshot(&self, restored: Restored) -> Result<(), String> {
         match &self.plant {
             Some(plant) => plant
                 .check_restored(self.inertia_matrix(), self.h_max)

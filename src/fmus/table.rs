@@ -5,7 +5,7 @@
 
 use nalgebra::Vector3;
 
-use crate::fmi2::contract::{Access, Causality, Elements, Initial, Place, Start, Unit, Variability, Variable};
+use crate::fmi::contract::{Access, Causality, Elements, Initial, Place, Start, Unit, Variability, Variable};
 use crate::model::external;
 
 // SAFETY: `Vector3<f64>` is a `#[repr(C)]` `Matrix` whose first field, `data`, is a
@@ -133,7 +133,7 @@ pub const DURATION_RANGE: (Option<f64>, Option<f64>) = (Some(0.0), Some(external
 /// - any other expression: a row as it stands.
 macro_rules! variables {
     ($vis:vis static $table:ident: [Variable<$m:ident>; $n:literal] = [$($body:tt)*];) => {
-        $vis static $table: [$crate::fmi2::contract::Variable<$m>; $n] = variables!(@rows $m [] $($body)*);
+        $vis static $table: [$crate::fmi::contract::Variable<$m>; $n] = variables!(@rows $m [] $($body)*);
     };
     (@rows $m:ident [$($done:expr,)*]) => { [$($done,)*] };
     (@rows $m:ident [$($done:expr,)*] $kind:ident([$n0:literal, $n1:literal, $n2:literal], $vr:literal, $start:expr, $unit:expr,
@@ -162,8 +162,8 @@ macro_rules! variables {
         $(, $($rest:tt)*)?) => {
         variables!(@rows $m [$($done,)*
             $crate::fmus::table::row($name, $vr, $desc, $crate::fmus::table::PARAMETER,
-                Some($crate::fmi2::contract::Start::Integer($start)), None,
-                $crate::fmi2::contract::Access::Integer($crate::place!($m, $($f).+))),
+                Some($crate::fmi::contract::Start::Integer($start)), None,
+                $crate::fmi::contract::Access::Integer($crate::place!($m, $($f).+))),
         ] $($($rest)*)?)
     };
     (@rows $m:ident [$($done:expr,)*] $row:expr $(, $($rest:tt)*)?) => {
@@ -174,8 +174,8 @@ macro_rules! variables {
     (@settable tunable, $($args:tt)*) => { variables!(@real $crate::fmus::table::TUNABLE, $($args)*) };
     (@real $triple:expr, $name:expr, $vr:expr, $start:expr, $unit:expr, $bounds:expr, $desc:expr, $at:expr) => {
         $crate::fmus::table::bounded(
-            $crate::fmus::table::row($name, $vr, $desc, $triple, Some($crate::fmi2::contract::Start::Real($start)), $unit,
-                $crate::fmi2::contract::Access::Real($at)),
+            $crate::fmus::table::row($name, $vr, $desc, $triple, Some($crate::fmi::contract::Start::Real($start)), $unit,
+                $crate::fmi::contract::Access::Real($at)),
             $bounds,
         )
     };
@@ -191,7 +191,7 @@ macro_rules! identity {
         const DESCRIPTION: &'static str = $description;
         const DIRECT_FEEDTHROUGH: bool = $ft;
 
-        fn variables() -> &'static [$crate::fmi2::contract::Variable<Self>] {
+        fn variables() -> &'static [$crate::fmi::contract::Variable<Self>] {
             &$table
         }
     };

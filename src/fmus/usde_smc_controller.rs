@@ -2,7 +2,7 @@
 //!
 //! Sampled-data semantics (design.md §3): the torque M is a direct-feedthrough function of the current
 //! inputs (measurement and command at t) and the USDE filter states, so a master reads M right after
-//! setting the inputs, with no extra delay. `fmi2DoStep(t, h)` then advances the USDE filters over
+//! setting the inputs, with no extra delay. a step `DoStep(t, h)` then advances the USDE filters over
 //! [t, t + h) with those inputs and that M. The filters are initialised at the measurement present at
 //! the first communication point (x₂ᶠ(0) = x₂(0)), not at whatever the inputs held during initialisation.
 
@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::table::{identity, row, variables, KGM2, NM, PARAMETER, PER_S, POSITIVE, RAD, RAD_S, RAD_S2, S, UNBOUNDED};
-use crate::fmi2::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Warnings};
+use crate::fmi::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Warnings};
 use crate::model::controller::{Controller, ControllerKind};
 use crate::model::defaults;
 use crate::model::kinematics::wrap_angle;
@@ -52,7 +52,7 @@ pub struct UsdeSmcController {
     out: ControlOutput,
     // The controller, built at the end of initialisation.
     ctrl: Option<Controller>,
-    /// False until the first `fmi2DoStep`: until then the USDE is re-initialised at the current measurement.
+    /// False until the first step: until then the USDE is re-initialised at the current measurement.
     primed: bool,
     /// Whether the attitude errors are taken the shortest way round, in (−π, π].
     wrap_angle_errors: bool,
@@ -370,7 +370,7 @@ impl CoSimModel for UsdeSmcController {
         Ok(warnings)
     }
 
-    fn validate_state(&self, restored: Restored) -> Result<(), String> {
+    fn validate_snapshot(&self, restored: Restored) -> Result<(), String> {
         if restored.outputs_current {
             let out = &self.out;
             for (name, v) in [

@@ -19,7 +19,7 @@
 //! ([`crate::model::external::TIME_DOMAIN`]).
 //!
 //! No inputs; the outputs `D_x`, `D_y`, `D_z` are exactly the plant's disturbance inputs. The outputs
-//! at a communication point t are D(t) (the runtime hands the model its time); `fmi2DoStep(t, h)`
+//! at a communication point t are D(t) (the runtime hands the model its time); a step `DoStep(t, h)`
 //! advances the turbulence by h. The turbulence generator and the played table are part of the FMU
 //! state.
 
@@ -29,7 +29,7 @@ use super::table::{
     identity, row, variables, ANGLE_RANGE, DURATION_RANGE, FREQUENCY_RANGE, NM, PARAMETER, RAD, RAD_S, S, TIME_RANGE,
     TORQUE_RANGE, TORQUE_STD_RANGE,
 };
-use crate::fmi2::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Text, Warnings};
+use crate::fmi::contract::{Access, CoSimModel, Environment, ModelError, Restored, Start, Text, Warnings};
 use crate::model::reference::Sinusoids;
 use crate::model::time_table::TimeTable;
 use crate::model::turbulence::GaussMarkov;
@@ -258,6 +258,8 @@ impl CoSimModel for WindDisturbance {
         direct_feedthrough: false,
         table: VARIABLES
     );
+    /// The outputs are functions of time (FMI 3.0 lists `time` in their dependencies).
+    const OUTPUTS_DEPEND_ON_TIME: bool = true;
 
     fn exit_initialization(&mut self, env: &Environment) -> Result<Warnings, ModelError> {
         let invalid = |e: String| ModelError::Error(format!("invalid parameter: {e}"));
@@ -306,7 +308,7 @@ impl CoSimModel for WindDisturbance {
     /// turbulence exists exactly when a σ is non-zero and the table exactly when `csv_file` is set;
     /// restored turbulence and tables must be what their parameters and the table format allow, and
     /// the parts must sum to a finite D.
-    fn validate_state(&self, restored: Restored) -> Result<(), String> {
+    fn validate_snapshot(&self, restored: Restored) -> Result<(), String> {
         if restored.initialized {
             self.wind().validate().map_err(|e| e.to_string())?;
         }
@@ -368,18 +370,18 @@ mod tests {
     fn a_restored_table_without_its_csv_file_is_refused() {
         let mut wind = initialised_with_table("crafted");
         assert!(wind.table.is_some());
-        assert_eq!(wind.validate_state(INITIALISED), Ok(()));
+        assert_eq!(wind.validate_snapshot(INITIALISED), Ok(()));
         wind.csv_file.clear();
         assert_eq!(
-            wind.validate_state(INITIALISED),
+            wind.validate_snapshot(INITIALISED),
             Err("CSV table: present although csv_file is empty".into())
         );
         wind.table = None;
-        assert_eq!(wind.validate_state(INITIALISED), Ok(()));
+        assert_eq!(wind.validate_snapshot(INITIALISED), Ok(()));
         // The opposite case, refused before too.
         wind.csv_file = "later.csv".into();
         assert_eq!(
-            wind.validate_state(INITIALISED),
+            wind.validate_snapshot(INITIALISED),
             Err("CSV table: missing although csv_file is set".into())
         );
     }

@@ -67,6 +67,8 @@ pub struct Face {
     pub separate_value_count: bool,
     /// The names the runtime gives the phases the suites reach, in the order of [`Phase`].
     pub phase_names: [&'static str; 6],
+    /// The export core's rules of this face (for crafted FMU states).
+    pub rules: &'static quadrotor_fmu::fmi::face::Rules,
 }
 
 impl Face {
@@ -123,6 +125,7 @@ pub static FMI2: Face = Face {
         "Terminated",
         "Error",
     ],
+    rules: &<quadrotor_fmu::fmi2::Fmi2 as quadrotor_fmu::fmi::face::Face>::RULES,
 };
 
 /// Every face the FMUs export; the suites run over each.

@@ -230,7 +230,7 @@ impl Driver for Fmi2Fns {
             let (vr, order) = (0u32, 1);
             let (mut out, seed) = (0.0, 1.0);
             match which % self.unsupported_count() {
-                0 => ("fmi2CancelStep", "not allowed", st((self.cancel_step)(c))),
+                0 => ("fmi2CancelStep", "asynchronous", st((self.cancel_step)(c))),
                 1 => (
                     "fmi2SetRealInputDerivatives",
                     "canInterpolateInputs",

@@ -582,12 +582,12 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
                 } else {
                     inst.serialize(saved[*slot as usize % saved.len()].0)
                 };
-                let mut tree = state_tree::to_tree(api.name, &base);
+                let mut tree = state_tree::to_tree(api, &base);
                 let mut mix = state_tree::Mix(*seed);
                 for _ in 0..1 + mix.below(3) {
                     state_tree::mutate(&mut tree, &mut mix, 3000);
                 }
-                let Some(blob) = state_tree::from_tree(api.name, &tree) else {
+                let Some(blob) = state_tree::from_tree(api, &tree) else {
                     continue; // the mutation changed a type: nothing to deserialize
                 };
                 let (s, crafted) = inst.deserialize(&blob);

@@ -5,18 +5,19 @@
 //! grid sizes, substep lengths, phases) instead of stopping at the CRC, which random bit flips
 //! never get past.
 
-use super::subject;
+use super::{subject, Api};
 use ciborium::Value;
-use quadrotor_fmu::fmi2::contract::CoSimModel;
-use quadrotor_fmu::fmi2::fmu_state::Snapshot;
-use quadrotor_fmu::fmi2::instance::RuntimeState;
+use quadrotor_fmu::fmi::contract::CoSimModel;
+use quadrotor_fmu::fmi::face::Rules;
+use quadrotor_fmu::fmi::instance::Progress;
+use quadrotor_fmu::fmi::snapshot::Snapshot;
 
 /// How one FMU's serialized state is turned into a tree and back: the model type's own decoder
 /// and encoder (one [`Codec::of`] per FMU, in its [`super::Subject`] line).
 #[derive(Debug, Clone, Copy)]
 pub struct Codec {
-    pub to_tree: fn(&[u8]) -> Result<Value, String>,
-    pub from_tree: fn(&Value) -> Option<Vec<u8>>,
+    pub to_tree: fn(&Rules, &[u8]) -> Result<Value, String>,
+    pub from_tree: fn(&Rules, &Value) -> Option<Vec<u8>>,
 }
 
 impl Codec {
@@ -28,25 +29,27 @@ impl Codec {
     }
 }
 
-fn to_tree_of<M: CoSimModel>(blob: &[u8]) -> Result<Value, String> {
-    let snap = Snapshot::<M>::decode(blob)?;
-    Value::serialized(&(&snap.rt, &snap.model)).map_err(|e| e.to_string())
+fn to_tree_of<M: CoSimModel>(rules: &Rules, blob: &[u8]) -> Result<Value, String> {
+    let snap = Snapshot::<M>::decode(blob, rules)?;
+    Value::serialized(&(&snap.progress, &snap.model)).map_err(|e| e.to_string())
 }
 
-fn from_tree_of<M: CoSimModel>(tree: &Value) -> Option<Vec<u8>> {
-    let (rt, model): (RuntimeState, M) = tree.deserialized().ok()?;
-    Snapshot::new(rt, model).encode().ok()
+fn from_tree_of<M: CoSimModel>(rules: &Rules, tree: &Value) -> Option<Vec<u8>> {
+    let (progress, model): (Progress, M) = tree.deserialized().ok()?;
+    Snapshot { progress, model }.encode(rules).ok()
 }
 
-/// The tree `[runtime state, model]` of a blob serialized by FMU `fmu`.
-pub fn to_tree(fmu: &str, blob: &[u8]) -> Value {
-    (subject(fmu).codec.to_tree)(blob).unwrap_or_else(|e| panic!("{fmu}: cannot decode its own FMU state: {e}"))
+/// The tree `[progress, model]` of a blob serialized by `api`'s FMU through its face.
+pub fn to_tree(api: &Api, blob: &[u8]) -> Value {
+    let name = api.name;
+    (subject(name).codec.to_tree)(api.face().rules, blob)
+        .unwrap_or_else(|e| panic!("{name}: cannot decode its own FMU state: {e}"))
 }
 
 /// A blob with a valid header and checksum for `tree`, or `None` if the tree no longer fits the
 /// model's types (a mutation that changed a type, not a value).
-pub fn from_tree(fmu: &str, tree: &Value) -> Option<Vec<u8>> {
-    (subject(fmu).codec.from_tree)(tree)
+pub fn from_tree(api: &Api, tree: &Value) -> Option<Vec<u8>> {
+    (subject(api.name).codec.from_tree)(api.face().rules, tree)
 }
 
 /// The value at `path` (map keys or array indices as text), e.g. `["1", "plant", "max_substep"]`.
@@ -114,12 +117,11 @@ fn node_mut<'a>(tree: &'a mut Value, path: &[usize]) -> &'a mut Value {
 }
 
 /// Variant names that occur in the models' trees (phases, controller kinds, gain units, laws).
-const NAMES: [&str; 14] = [
+const NAMES: [&str; 13] = [
     "Instantiated",
     "InitializationMode",
     "StepComplete",
     "StepFailed",
-    "StepCanceled",
     "Terminated",
     "Error",
     "Fatal",

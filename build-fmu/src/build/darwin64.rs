@@ -2,7 +2,7 @@
 //!
 //! cargo-zigbuild provides the C side (bindgen's headers), but zig's Mach-O linker ignores
 //! `-exported_symbols_list`, so the slices are linked by rust-lld (shipped with rustup) in ld64 mode,
-//! which honours it (fmus/fmi2_build.rs passes the list and `-install_name @rpath/<id>.dylib`) and
+//! which honours it (fmus/fmi_build.rs passes the list and `-install_name @rpath/<id>.dylib`) and
 //! ad-hoc signs the arm64 slice as macOS requires. It links against zig's `libSystem.tbd`, whose arm64
 //! entries are tagged `arm64e.x1`, which rust-lld does not take for arm64: [`sdk`] writes a copy with
 //! that tag renamed (the same library; plain arm64 code runs on arm64e systems). llvm-lipo joins the slices.
@@ -48,6 +48,17 @@ pub fn build(cx: &Context) -> Result<(), String> {
         run(cmd, &format!("llvm-lipo -create {}", out.display()))?;
     }
     Ok(())
+}
+
+/// The thin library of FMU `name` for FMI 3.0's platform tuple `dir` (`x86_64-darwin`,
+/// `aarch64-darwin`): the slice llvm-lipo joins into the universal one.
+pub fn slice(cx: &Context, name: &str, dir: &str) -> PathBuf {
+    let arch = dir.split('-').next().unwrap_or(dir);
+    let (target, _) = SLICES
+        .into_iter()
+        .find(|(target, _)| target.starts_with(arch))
+        .expect("an FMI 3.0 darwin tuple of one of the slices");
+    cx.release_dir(target).join(format!("lib{name}.dylib"))
 }
 
 /// The universal library of FMU `name`.

@@ -74,6 +74,15 @@ pub fn build(cx: &Context, platform: Platform) -> Result<(), String> {
 }
 
 /// The built library of FMU `name` for `platform` (what goes into `binaries/<platform>/`).
+/// The library of FMU `name` for FMI 3.0's platform tuple `dir` of `platform`: the same file as
+/// [`library`], except darwin's thin slices.
+pub fn fmi3_library(cx: &Context, platform: Platform, name: &str, dir: &str) -> PathBuf {
+    match platform {
+        Platform::Darwin64 => darwin64::slice(cx, name, dir),
+        _ => library(cx, platform, name),
+    }
+}
+
 pub fn library(cx: &Context, platform: Platform, name: &str) -> PathBuf {
     match platform {
         Platform::Linux64 => linux64::library(cx, name),

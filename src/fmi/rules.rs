@@ -1,16 +1,101 @@
-//! Validation of a model's variable table and constants against the FMI 2.0 rules.
+//! The rules of causality, variability and `initial` (FMI 2.0 spec 2.2.7; FMI 3.0 2.4.7.4 states the
+//! same for the types and causalities our tables use), and the validation of a model's variable
+//! table and constants against them.
 //!
-//! Run by `fmi2Instantiate` (an invalid table yields NULL with the reasons logged), by
-//! [`super::description::model_description`] (which panics with the reasons, so an invalid table fails
-//! the build-time packager and the tests) and directly by tests.
+//! Validation runs at instantiation (an invalid table yields NULL with the reasons logged), in every
+//! face's XML writer (which panics with the reasons, so an invalid table fails the build-time
+//! packager and the tests) and directly in tests.
 
 use std::collections::{HashMap, HashSet};
 
-use super::contract::{Access, CoSimModel, Start, Unit, Variable};
-use super::rules::{
-    allowed_initials, causality_name, initial_name, is_settable, requires_start, start_type_name, variability_name,
-};
-use super::values::VarType;
+use super::contract::{Access, Causality, CoSimModel, Initial, Start, Unit, Variability, Variable};
+use super::table::VarType;
+
+/// The value reference of the independent variable `time` that FMI 3.0 requires: no adapter's row
+/// may use it (validation refuses one that does).
+pub const TIME_VALUE_REFERENCE: u32 = 1_000_000;
+
+/// The XML spelling of a causality.
+pub const fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+    }
+}
+
+/// The XML spelling of a variability.
+pub const fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+/// The XML spelling of an `initial` value.
+pub const fn initial_name(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+/// The `initial` values the spec allows for a (causality, variability) pair, default first.
+///
+/// `None`: the combination itself is illegal. `Some(&[])`: legal, but `initial` must be omitted
+/// (inputs). Cases (A)–(E) of the spec table.
+pub const fn allowed_initials(c: Causality, v: Variability) -> Option<&'static [Initial]> {
+    use Causality as C;
+    use Variability as V;
+    match (c, v) {
+        // (A) constants
+        (C::Output | C::Local, V::Constant) => Some(&[Initial::Exact]),
+        // (B) parameters
+        (C::Parameter, V::Fixed | V::Tunable) => Some(&[Initial::Exact]),
+        // (C) calculated parameters and parameter-like locals
+        (C::CalculatedParameter | C::Local, V::Fixed | V::Tunable) => Some(&[Initial::Calculated, Initial::Approx]),
+        // (D) inputs: no initial attribute
+        (C::Input, V::Discrete | V::Continuous) => Some(&[]),
+        // (E) outputs and locals that change over time
+        (C::Output | C::Local, V::Discrete | V::Continuous) => {
+            Some(&[Initial::Calculated, Initial::Exact, Initial::Approx])
+        }
+        _ => None,
+    }
+}
+
+/// The `initial` that applies to `var` (its own, or the spec default); `None` for inputs.
+pub fn effective_initial<M>(var: &Variable<M>) -> Option<Initial> {
+    var.initial
+        .or_else(|| allowed_initials(var.causality, var.variability).and_then(|a| a.first().copied()))
+}
+
+/// Whether the spec requires a start value for `var` (inputs, and `initial` exact or approx).
+pub fn requires_start<M>(var: &Variable<M>) -> bool {
+    var.causality == Causality::Input || matches!(effective_initial(var), Some(Initial::Exact | Initial::Approx))
+}
+
+/// Whether a master may ever set `var` (and so whether a String row must have a setter):
+/// parameters and inputs.
+pub fn is_settable<M>(var: &Variable<M>) -> bool {
+    matches!(var.causality, Causality::Parameter | Causality::Input) && var.variability != Variability::Constant
+}
+
+/// The FMI type name of a start value.
+pub const fn start_type_name(start: &Start) -> &'static str {
+    match start {
+        Start::Real(_) => "Real",
+        Start::Integer(_) => "Integer",
+        Start::Boolean(_) => "Boolean",
+        Start::String(_) => "String",
+    }
+}
 
 /// Checks the whole model: its constants and its variable table.
 ///
@@ -60,7 +145,12 @@ pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
         if !names.insert(var.name) {
             err("duplicate name".into());
         }
-        let ty = VarType::of(&var.access).name();
+        let ty = VarType::of(&var.access).label();
+        if var.value_reference == TIME_VALUE_REFERENCE {
+            err(format!(
+                "value reference {TIME_VALUE_REFERENCE} is reserved for the independent variable 'time'"
+            ));
+        }
         if let Some(other) = refs.insert((ty, var.value_reference), var.name) {
             err(format!(
                 "value reference {} is already used by {ty} variable '{other}'",
@@ -98,7 +188,7 @@ pub fn validate_variables<M>(vars: &[Variable<M>]) -> Result<(), Vec<String>> {
 fn check_combination<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
     let (c, v) = (causality_name(var.causality), variability_name(var.variability));
     match allowed_initials(var.causality, var.variability) {
-        None => err(format!("causality {c} with variability {v} is not allowed by FMI 2.0")),
+        None => err(format!("causality {c} with variability {v} is not allowed by FMI")),
         Some(allowed) => {
             if let Some(initial) = var.initial {
                 if !allowed.contains(&initial) {
@@ -126,7 +216,7 @@ fn check_start<M>(var: &Variable<M>, err: &mut impl FnMut(String)) {
         _ => {}
     }
     let Some(start) = var.start else { return };
-    let ty = VarType::of(&var.access).name();
+    let ty = VarType::of(&var.access).label();
     if start_type_name(&start) != ty {
         err(format!(
             "start value is {}, but the variable is {ty}",
@@ -204,6 +294,25 @@ fn is_subscripts(mut s: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn spec_table_cases() {
+        use Causality as C;
+        use Variability as V;
+        assert_eq!(allowed_initials(C::Parameter, V::Fixed), Some(&[Initial::Exact][..]));
+        assert_eq!(allowed_initials(C::Input, V::Continuous), Some(&[][..]));
+        assert_eq!(allowed_initials(C::Input, V::Fixed), None);
+        assert_eq!(allowed_initials(C::Parameter, V::Constant), None);
+        assert_eq!(allowed_initials(C::Output, V::Tunable), None);
+        assert_eq!(
+            allowed_initials(C::Output, V::Continuous).map(|a| a[0]),
+            Some(Initial::Calculated)
+        );
+        assert_eq!(
+            allowed_initials(C::CalculatedParameter, V::Fixed).map(|a| a[0]),
+            Some(Initial::Calculated)
+        );
+    }
 
     #[test]
     fn structured_names() {

@@ -83,7 +83,7 @@ mod tests {
     fn a_contained_panic_reports_message_and_location() {
         let err = contain(|| -> u32 { panic!("boom {}", 7) }).unwrap_err();
         assert!(err.starts_with("boom 7 at "), "{err}");
-        assert!(err.contains("src/fmi2/panic.rs:"), "{err}");
+        assert!(err.contains("src/fmi/panic.rs:"), "{err}");
         assert_eq!(contain(|| 3), Ok(3));
         // The depth counter is back to zero: later panics are not ours.
         assert_eq!(IN_CALL.with(Cell::get), 0);

@@ -1,7 +1,7 @@
 //! The one place a value is checked and applied: the value table of a model type, built once from its
 //! (validated) variable table and shared by every instance ([`table`]).
 //!
-//! Every `fmi2Get*`/`fmi2Set*` resolves its value references through the [`Index`] of its type (a
+//! Every get and set resolves its value references through the [`Index`] of its type (a
 //! direct index for value references below [`DENSE_LIMIT`], a binary search above) and checks each
 //! value against the precomputed [`Slot`] of its variable: settable in the current state (one mask
 //! test), and for Reals finite and within `[min, max]` (two compares). The value itself is then one
@@ -16,12 +16,13 @@ use std::fmt::{Debug, Display};
 use std::sync::Mutex;
 
 use super::contract::{Access, Causality, CoSimModel, Place, Text, Unit, Variable, MAX_STRING_LEN};
-use super::rules::{causality_name, is_settable, variability_name};
-use super::state::Phase;
-use super::validate::validate_model;
+use super::face::Rules;
+use super::phase::{Func, Phase};
+use super::rules::{causality_name, is_settable, validate_model, variability_name};
 use crate::text::number;
 
-/// The four FMI scalar types as they appear in the `fmi2Get*`/`fmi2Set*` names.
+/// The four value types of a table (FMI 2.0's Real, Integer, Boolean, String; FMI 3.0's Float64,
+/// Int32, Boolean, String: a face's [`Rules::type_names`] says which).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum VarType {
     Real,
@@ -31,14 +32,14 @@ pub enum VarType {
 }
 
 impl VarType {
-    /// The type name used in messages.
-    pub const fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-        }
+    /// The neutral name (FMI 2.0's), for table validation.
+    pub const fn label(self) -> &'static str {
+        ["Real", "Integer", "Boolean", "String"][self as usize]
+    }
+
+    /// The type's name in `rules`' version.
+    pub const fn name(self, rules: &Rules) -> &'static str {
+        rules.type_names[self as usize]
     }
 
     /// The type of a table row.
@@ -145,7 +146,7 @@ pub struct Table<M: 'static> {
 }
 
 /// The states in which a master may set `var`, as a mask of [`Phase::bit`]s (spec 4.2.4 and the
-/// causality/variability of `var`): inputs and parameters before `fmi2ExitInitializationMode`;
+/// causality/variability of `var`): inputs and parameters before initialization mode is exited;
 /// inputs and tunable parameters also in `StepComplete`.
 pub fn settable_phases<M>(var: &Variable<M>) -> u16 {
     if !is_settable(var) {
@@ -215,7 +216,7 @@ impl<M: 'static> Table<M> {
 
     /// Whether `vr` is a `ty` variable.
     #[inline]
-    fn known(&self, ty: VarType, vr: u32) -> bool {
+    pub fn known(&self, ty: VarType, vr: u32) -> bool {
         match ty {
             VarType::Real => self.reals.find(vr).is_some(),
             VarType::Integer => self.integers.find(vr).is_some(),
@@ -247,11 +248,11 @@ impl<M: 'static> Table<M> {
     /// `Err` naming every value reference of `vrs` that is not a `K` variable, and why. Nothing is
     /// computed or written by it, so gets report bad value references before anything happens.
     #[inline]
-    pub fn check_known(&self, ty: VarType, vrs: &[u32]) -> Result<(), String> {
+    pub fn check_known(&self, rules: &Rules, ty: VarType, vrs: &[u32]) -> Result<(), String> {
         if vrs.iter().all(|&vr| self.known(ty, vr)) {
             return Ok(());
         }
-        Err(self.unknown(ty, vrs))
+        Err(self.unknown(rules, ty, vrs))
     }
 
     /// Reads the values of `vrs` into `out`. Call [`Table::check_known`] first: unknown value
@@ -271,13 +272,13 @@ impl<M: 'static> Table<M> {
     /// `Ok` says whether a parameter is among them; `Err` names every offending pair. Sets are
     /// all-or-nothing: a master's call applies ([`Table::apply`]) only what passed this check.
     #[inline]
-    pub fn check<K: Kind>(&self, phase: Phase, vrs: &[u32], values: &[K::C]) -> Result<bool, String> {
+    pub fn check<K: Kind>(&self, rules: &Rules, phase: Phase, vrs: &[u32], values: &[K::C]) -> Result<bool, String> {
         let (index, bit) = (K::index(self), phase.bit());
         let mut parameter = false;
         for (&vr, &x) in vrs.iter().zip(values) {
             match index.find(vr) {
                 Some(s) if s.settable & bit != 0 && K::accepts(s, x) => parameter |= s.parameter,
-                _ => return Err(self.rejected::<K>(phase, vrs, values)),
+                _ => return Err(self.rejected::<K>(rules, phase, vrs, values)),
             }
         }
         Ok(parameter)
@@ -296,51 +297,62 @@ impl<M: 'static> Table<M> {
 
     /// Resolves `vr` as a String variable settable in `phase`, or explains why it is not one
     /// (the String setter's first check, per value).
-    pub fn settable_string(&self, vr: u32, phase: Phase) -> Result<&'static Variable<M>, String> {
+    pub fn settable_string(&self, rules: &Rules, vr: u32, phase: Phase) -> Result<&'static Variable<M>, String> {
         let slot = self
             .strings
             .find(vr)
-            .ok_or_else(|| self.unresolved(VarType::String, vr))?;
+            .ok_or_else(|| self.unresolved(rules, VarType::String, vr))?;
         if slot.settable & phase.bit() != 0 {
             return Ok(self.var(slot));
         }
-        Err(self.not_settable(slot, phase))
+        Err(self.not_settable(rules, slot, phase))
     }
 
     /// Why `vr` is not a `ty` variable: unknown, or a variable of another type.
     #[cold]
-    fn unresolved(&self, ty: VarType, vr: u32) -> String {
-        let mut others: Vec<&Variable<M>> = self
-            .vars
-            .iter()
-            .filter(|v| VarType::of(&v.access) != ty && v.value_reference == vr)
-            .collect();
-        others.sort_by_key(|v| VarType::of(&v.access));
-        let others: Vec<String> = others
-            .iter()
-            .map(|var| format!("{} variable '{}'", VarType::of(&var.access).name(), var.name))
-            .collect();
+    pub fn unresolved(&self, rules: &Rules, ty: VarType, vr: u32) -> String {
+        let name = ty.name(rules);
+        if rules.time_value_reference == Some(vr) && ty == VarType::Real {
+            return format!("value reference {vr} is the independent variable 'time', which only a step advances");
+        }
         let has_strings = self.vars.iter().any(|v| VarType::of(&v.access) == VarType::String);
         let none = if ty == VarType::String && !has_strings {
             " (this FMU has no String variables)"
         } else {
             ""
         };
-        if others.is_empty() {
-            format!("unknown {} value reference {vr}{none}", ty.name())
-        } else {
-            format!(
-                "value reference {vr} is not {} {} variable: it is the {}{none}",
-                if ty == VarType::Integer { "an" } else { "a" },
-                ty.name(),
-                others.join(" and the ")
-            )
+        match self.what_is(rules, Some(ty), vr) {
+            None => format!("unknown {name} value reference {vr}{none}"),
+            Some(what) => format!(
+                "value reference {vr} is not {} {name} variable: it is {what}{none}",
+                article(name)
+            ),
         }
+    }
+
+    /// What `vr` names other than a `ty` variable (any variable for `None`): "the Float64 variable
+    /// 'phi'" (several joined with "and"), or `None`.
+    #[cold]
+    pub fn what_is(&self, rules: &Rules, ty: Option<VarType>, vr: u32) -> Option<String> {
+        let mut others: Vec<&Variable<M>> = self
+            .vars
+            .iter()
+            .filter(|v| Some(VarType::of(&v.access)) != ty && v.value_reference == vr)
+            .collect();
+        others.sort_by_key(|v| VarType::of(&v.access));
+        let mut others: Vec<String> = others
+            .iter()
+            .map(|var| format!("the {} variable '{}'", VarType::of(&var.access).name(rules), var.name))
+            .collect();
+        if rules.time_value_reference == Some(vr) && ty != Some(VarType::Real) {
+            others.push(format!("the independent {} variable 'time'", VarType::Real.name(rules)));
+        }
+        (!others.is_empty()).then(|| others.join(" and "))
     }
 
     /// Why the variable of `slot` cannot be set in `phase`.
     #[cold]
-    fn not_settable<A>(&self, slot: &Slot<A>, phase: Phase) -> String {
+    fn not_settable<A>(&self, rules: &Rules, slot: &Slot<A>, phase: Phase) -> String {
         let var = self.var(slot);
         let what = format!(
             "variable '{}' (causality {}, variability {})",
@@ -351,26 +363,31 @@ impl<M: 'static> Table<M> {
         if slot.settable == 0 {
             format!("{what} cannot be set by a master")
         } else {
-            format!("{what} cannot be set in state {phase:?} (fixed parameters only before fmi2ExitInitializationMode)")
+            format!(
+                "{what} cannot be set in state {} (fixed parameters only before {})",
+                rules.phase_name(phase),
+                rules.name(Func::ExitInitializationMode)
+            )
         }
     }
 
     /// The message of a get with unknown value references.
     #[cold]
-    fn unknown(&self, ty: VarType, vrs: &[u32]) -> String {
+    pub fn unknown(&self, rules: &Rules, ty: VarType, vrs: &[u32]) -> String {
         let problems = vrs.iter().enumerate().filter(|&(_, &vr)| !self.known(ty, vr));
-        let (_, text) = list_bounded(problems.map(|(k, &vr)| format!("vr[{k}] = {vr}: {}", self.unresolved(ty, vr))));
+        let (_, text) =
+            list_bounded(problems.map(|(k, &vr)| format!("vr[{k}] = {vr}: {}", self.unresolved(rules, ty, vr))));
         text
     }
 
     /// The message of a rejected set: the offending (value reference, value) pairs and why.
     #[cold]
-    fn rejected<K: Kind>(&self, phase: Phase, vrs: &[u32], values: &[K::C]) -> String {
+    fn rejected<K: Kind>(&self, rules: &Rules, phase: Phase, vrs: &[u32], values: &[K::C]) -> String {
         let index = K::index(self);
         let (count, text) = list_bounded(vrs.iter().zip(values).enumerate().filter_map(|(k, (&vr, &x))| {
             let why = match index.find(vr) {
-                None => self.unresolved(K::TYPE, vr),
-                Some(slot) if slot.settable & phase.bit() == 0 => self.not_settable(slot, phase),
+                None => self.unresolved(rules, K::TYPE, vr),
+                Some(slot) if slot.settable & phase.bit() == 0 => self.not_settable(rules, slot, phase),
                 Some(slot) => K::check(slot, x).err()?.message(self.var(slot)),
             };
             Some(format!("vr[{k}] = {vr}, value {x:?}: {why}"))
@@ -406,7 +423,8 @@ pub fn table<M: CoSimModel>() -> Result<&'static Table<M>, &'static [String]> {
 /// One numeric FMI type as the value path sees it: the C type of its arrays, the Rust type of its
 /// places, and which values a master may set.
 pub trait Kind {
-    /// The element type of the C arrays (`fmi2Real`, `fmi2Integer`, `fmi2Boolean`).
+    /// The element type of the C arrays (`double`, `int32_t`, FMI 2.0's `int` or FMI 3.0's `bool`
+    /// Boolean).
     type C: Copy + Debug + Display;
     /// The type of the model's field.
     type T: Copy;
@@ -419,6 +437,10 @@ pub trait Kind {
     fn check<A>(_slot: &Slot<A>, _x: Self::C) -> Result<(), Rejection> {
         Ok(())
     }
+    /// The face's `time` as a value of this type (Real only).
+    fn time(_t: f64) -> Option<Self::C> {
+        None
+    }
     /// [`Kind::check`] without the reason: the per-value test of the common, valid case.
     #[inline]
     fn accepts<A>(slot: &Slot<A>, x: Self::C) -> bool {
@@ -426,12 +448,15 @@ pub trait Kind {
     }
 }
 
-/// `fmi2Real`: finite and within the declared bounds.
+/// Real (FMI 3.0: Float64): finite and within the declared bounds.
 pub struct Real;
-/// `fmi2Integer`.
+/// Integer (FMI 3.0: Int32).
 pub struct Integer;
-/// `fmi2Boolean`: any non-zero value is true; gets write `fmi2True`/`fmi2False`.
+/// FMI 2.0's Boolean, a C `int`: any non-zero value is true; gets write 1 or 0.
 pub struct Boolean;
+/// FMI 3.0's Boolean, a C `bool`, read as a byte (a master's byte other than 0 or 1 is no valid
+/// Rust `bool`): any non-zero value is true; gets write 1 or 0.
+pub struct Boolean8;
 
 impl Kind for Real {
     type C = f64;
@@ -460,6 +485,9 @@ impl Kind for Real {
     #[inline]
     fn accepts<A>(slot: &Slot<A>, x: f64) -> bool {
         x >= slot.lo && x <= slot.hi
+    }
+    fn time(t: f64) -> Option<f64> {
+        Some(t)
     }
 }
 
@@ -496,6 +524,33 @@ impl Kind for Boolean {
     #[inline]
     fn from_c(x: i32) -> bool {
         x != 0
+    }
+}
+
+impl Kind for Boolean8 {
+    type C = u8;
+    type T = bool;
+    const TYPE: VarType = VarType::Boolean;
+    #[inline]
+    fn index<M>(table: &Table<M>) -> &Index<Place<M, bool>> {
+        &table.booleans
+    }
+    #[inline]
+    fn to_c(x: bool) -> u8 {
+        u8::from(x)
+    }
+    #[inline]
+    fn from_c(x: u8) -> bool {
+        x != 0
+    }
+}
+
+/// "a" or "an" before a type name.
+fn article(name: &str) -> &'static str {
+    if name.starts_with(['I', 'U']) {
+        "an"
+    } else {
+        "a"
     }
 }
 
@@ -589,9 +644,9 @@ pub fn list_bounded(items: impl Iterator<Item = String>) -> (usize, String) {
     (count, text)
 }
 
-/// `Err` naming the variables of `model` that no accepted `fmi2Set*` and no successful update can
-/// leave behind — Reals not finite or outside their declared bounds, Strings longer than
-/// [`MAX_STRING_LEN`] — checked on a model value decoded from outside (`fmi2DeSerializeFMUstate`).
+/// `Err` naming the variables of `model` that no accepted set and no successful update can leave
+/// behind — Reals not finite or outside their declared bounds, Strings longer than
+/// [`MAX_STRING_LEN`] — checked on a model value decoded from outside (a deserialized FMU state).
 /// Outputs are checked only if `outputs` (they are current and would be handed out as they are).
 pub fn check_values<M: CoSimModel>(model: &M, outputs: bool) -> Result<(), String> {
     let checked = |var: &&Variable<M>| outputs || var.causality != Causality::Output;
@@ -639,7 +694,10 @@ pub fn non_finite_outputs<M: CoSimModel>(model: &M) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::contract::{Initial, Start, Variability};
+    use crate::fmi::contract::{Initial, Start, Variability};
+    use crate::fmi::face::Face;
+
+    const RULES: &Rules = &crate::fmi2::Fmi2::RULES;
 
     #[derive(Default)]
     struct Toy {
@@ -764,7 +822,7 @@ mod tests {
         let t = Table::build(&VARS);
         let mut m = Toy::default();
         let mut set = |phase, vrs: &[u32], values: &[f64]| {
-            let parameter = t.check::<Real>(phase, vrs, values)?;
+            let parameter = t.check::<Real>(RULES, phase, vrs, values)?;
             t.apply::<Real>(&mut m, vrs, values);
             Ok::<bool, String>(parameter)
         };
@@ -788,10 +846,10 @@ mod tests {
             "refused sets changed nothing"
         );
         let mut out = [0.0; 2];
-        assert!(t.check_known(VarType::Real, &[7, 0]).is_ok());
+        assert!(t.check_known(RULES, VarType::Real, &[7, 0]).is_ok());
         t.get::<Real>(&m, &[7, 0], &mut out);
         assert_eq!(out, [5.0, 6.0]);
-        let err = t.check_known(VarType::Real, &[0, DENSE_LIMIT + 5]).unwrap_err();
+        let err = t.check_known(RULES, VarType::Real, &[0, DENSE_LIMIT + 5]).unwrap_err();
         assert!(
             err.contains("is not a Real variable: it is the Integer variable 'far'"),
             "{err}"

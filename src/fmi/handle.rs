@@ -1,5 +1,5 @@
-//! The pointers this FMU hands to a master — instances (`fmi2Component`) and FMU states
-//! (`fmi2FMUstate`) — and how they are checked when they come back.
+//! The pointers this FMU hands to a master — instances (`fmi2Component`, `fmi3Instance`) and FMU
+//! states — and how they are checked when they come back.
 //!
 //! Each object lives in a [`Cell`]: a cookie word followed by the object. A live cell's cookie is
 //! its type's tag (derived from the model's GUID). Freeing an object drops it — every byte it owns
@@ -20,7 +20,7 @@
 //! instance: "Invalid read of size 8"); without the cookie, the stale- and foreign-pointer rows of
 //! `tests/conformance_bad_input.rs` fail.
 //!
-//! FMU states also record the instance that made them ([`adopt`]), so that `fmi2FreeInstance`
+//! FMU states also record the instance that made them ([`adopt`]), so that freeing the instance
 //! frees those the master did not free (spec 2.1.6: it frees "all the allocated memory").
 
 use std::any::TypeId;

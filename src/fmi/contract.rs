@@ -1,18 +1,19 @@
-//! The contract between the generic FMI 2.0 Co-Simulation runtime and one FMU adapter.
+//! The contract between the version-neutral export core and one FMU adapter.
 //!
 //! An adapter implements [`CoSimModel`]: a plain Rust value holding parameters, inputs, states and
 //! outputs, plus one static [`Variable`] table. The table is the single source of truth: it names
 //! where each value lives in the model value (a [`Place`], made by [`place!`](crate::place)), and the
-//! runtime reads and writes `fmi2Get*`/`fmi2Set*` values there, applies the start values on
-//! instantiation and reset, and generates `modelDescription.xml` from it. Nothing here knows what the
-//! model computes.
+//! core reads and writes the getters' and setters' values there, applies the start values on
+//! instantiation and reset, and every face generates its `modelDescription.xml` from it. Nothing here
+//! knows what the model computes, nor which FMI version a master speaks.
 
 use std::marker::PhantomData;
 use std::path::PathBuf;
 
 use serde::{de::DeserializeOwned, Serialize};
 
-/// FMI 2.0 causality of a variable (spec 2.2.7).
+/// Causality of a variable (FMI 2.0 spec 2.2.7, FMI 3.0 2.4.7.4; FMI 3.0's `independent` is the
+/// face's own `time`, never a table row).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
     Parameter,
@@ -22,7 +23,7 @@ pub enum Causality {
     Local,
 }
 
-/// FMI 2.0 variability of a variable (spec 2.2.7).
+/// Variability of a variable (the same five values in both versions).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Variability {
     Constant,
@@ -32,7 +33,7 @@ pub enum Variability {
     Continuous,
 }
 
-/// FMI 2.0 `initial` attribute (spec 2.2.7). `None` in the table means "omit the attribute".
+/// The `initial` attribute (the same three values in both versions). `None` in the table means "omit the attribute".
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Initial {
     Exact,
@@ -49,7 +50,7 @@ pub enum Initial {
 pub enum Access<M> {
     Real(Place<M, f64>),
     Integer(Place<M, i32>),
-    /// Any non-zero `fmi2Boolean` a master sets is stored as `true`.
+    /// Any non-zero Boolean a master sets is stored as `true`.
     Boolean(Place<M, bool>),
     /// A String variable (e.g. a file name). Values a master sets are valid UTF-8 of at most
     /// [`MAX_STRING_LEN`] bytes; the getter's text is handed out as a C string that stays valid
@@ -195,32 +196,32 @@ pub const fn proof<M, T>(f: fn(&M) -> &T) -> fn(&M) -> &T {
 /// ```compile_fail,E0308
 /// struct Model { n: i32 }
 /// // `n` is not an f64:
-/// static P: quadrotor_fmu::fmi2::contract::Place<Model, f64> = quadrotor_fmu::place!(Model, n);
+/// static P: quadrotor_fmu::fmi::contract::Place<Model, f64> = quadrotor_fmu::place!(Model, n);
 /// ```
 ///
 /// ```compile_fail,E0080
 /// struct Model { a: [f64; 3] }
 /// // `a` has three elements:
-/// static P: quadrotor_fmu::fmi2::contract::Place<Model, f64> = quadrotor_fmu::place!(Model, a[3]);
+/// static P: quadrotor_fmu::fmi::contract::Place<Model, f64> = quadrotor_fmu::place!(Model, a[3]);
 /// ```
 #[macro_export]
 macro_rules! place {
     ($model:ty, $($f:ident).+ [$i:expr]) => {{
-        let proof = $crate::fmi2::contract::proof::<$model, _>(|m| &m.$($f).+);
+        let proof = $crate::fmi::contract::proof::<$model, _>(|m| &m.$($f).+);
         let (offset, index) = (::core::mem::offset_of!($model, $($f).+), $i);
         // SAFETY: `offset_of!` and the proof name the same field path, reached through struct fields
         // (`offset_of!` accepts nothing else).
-        unsafe { $crate::fmi2::contract::element(proof, offset, index) }
+        unsafe { $crate::fmi::contract::element(proof, offset, index) }
     }};
     ($model:ty, $($f:ident).+) => {{
-        let proof = $crate::fmi2::contract::proof::<$model, _>(|m| &m.$($f).+);
+        let proof = $crate::fmi::contract::proof::<$model, _>(|m| &m.$($f).+);
         let offset = ::core::mem::offset_of!($model, $($f).+);
         // SAFETY: as above.
-        unsafe { $crate::fmi2::contract::field(proof, offset) }
+        unsafe { $crate::fmi::contract::field(proof, offset) }
     }};
 }
 
-/// The longest String value `fmi2SetString` accepts, in bytes (bounds what one call can allocate).
+/// The longest String value a String setter accepts, in bytes (bounds what one call can allocate).
 pub const MAX_STRING_LEN: usize = 4096;
 
 /// A start value, typed like the variable.
@@ -263,11 +264,12 @@ pub struct Variable<M> {
     pub access: Access<M>,
 }
 
-/// Why a model refused an operation. `Discard` and `Error` map to `fmi2Discard` / `fmi2Error`.
+/// Why a model refused an operation. `Discard` and `Error` map to the Discard / Error status.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ModelError {
     /// The step could not be completed, but the instance is intact (e.g. gimbal lock reached):
-    /// the master may retry with a smaller step or restore an earlier state.
+    /// the master may retry with a smaller step or restore an earlier state. A model that discards
+    /// a step leaves its value as it was before the step.
     Discard(String),
     /// The request is invalid (e.g. a parameter outside its valid set).
     Error(String),
@@ -284,9 +286,11 @@ impl std::fmt::Display for ModelError {
 /// What the master told the instance that a model's initialisation may need.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Environment {
-    /// `startTime` of `fmi2SetupExperiment` (0 if it was not called): the first communication point.
+    /// The start time the master gave (0 if it gave none): the first communication point.
     pub start_time: f64,
-    /// The FMU's resources folder, from `fmuResourceLocation` (a `file:` URI), if one was given.
+    /// The FMU's resources folder, if the master named one (FMI 2.0's `fmuResourceLocation` URI,
+    /// FMI 3.0's `resourcePath`). Without one, relative file names are relative to the process's
+    /// working directory.
     pub resources: Option<PathBuf>,
 }
 
@@ -302,40 +306,8 @@ impl Environment {
     }
 }
 
-/// The local path of a `file:` URI (`file:///C:/x`, `file:///home/x`, `file://localhost/x`,
-/// `file:/x`), percent-decoded; `None` for other schemes or invalid escapes.
-pub fn file_uri_path(uri: &str) -> Option<PathBuf> {
-    let rest = uri.strip_prefix("file:")?;
-    let rest = match rest.strip_prefix("//") {
-        Some(r) => r.strip_prefix("localhost").unwrap_or(r),
-        None => rest,
-    };
-    if !rest.starts_with('/') {
-        return None;
-    }
-    let bytes = rest.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' {
-            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
-            out.push(u8::from_str_radix(hex, 16).ok()?);
-            i += 3;
-        } else {
-            out.push(bytes[i]);
-            i += 1;
-        }
-    }
-    let mut path = String::from_utf8(out).ok()?;
-    // `/C:/dir` is a Windows drive path.
-    if path.len() > 2 && path.as_bytes()[2] == b':' {
-        path.remove(0);
-    }
-    Some(PathBuf::from(path))
-}
-
 /// What the runtime part of a decoded FMU state implies for the model value beside it
-/// ([`CoSimModel::validate_state`]).
+/// ([`CoSimModel::validate_snapshot`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Restored {
     /// The state is past initialisation: the model's internal states must exist.
@@ -347,7 +319,7 @@ pub struct Restored {
 }
 
 /// What a model reports back besides success: warnings the runtime forwards to the master's logger
-/// with status `fmi2Warning` (e.g. "k3_1 = 0.4 violates Theorem 3's k3_i > 0.5").
+/// with status Warning (e.g. "k3_1 = 0.4 violates Theorem 3's k3_i > 0.5").
 pub type Warnings = Vec<String>;
 
 /// One FMU's model, seen by the generic runtime.
@@ -358,21 +330,24 @@ pub type Warnings = Vec<String>;
 /// 2. Masters set parameters/inputs; `exit_initialization` validates parameters and initialises states.
 /// 3. Whenever the outputs are stale — after initialisation, after a step, after setting a parameter,
 ///    or an input if the model has direct feedthrough — the runtime calls `update_outputs` before the
-///    next `fmi2Get*` or `fmi2DoStep`, and checks that every Real output is finite.
+///    next get or step, and checks that every Real output is finite.
 /// 4. `check_step(t, h)` may refuse a step up front; `do_step(t, h)` advances the model over `[t, t+h)`,
 ///    with the outputs current when it is called.
 ///
-/// The whole value is the FMU state: `fmi2GetFMUstate` clones it, `fmi2SerializeFMUstate` serialises it,
-/// and `fmi2DeSerializeFMUstate` accepts a decoded one only after `validate_state`.
+/// The whole value is the FMU state: getting an FMU state clones it, serializing one serialises it,
+/// and a deserialized one is accepted only after `validate_snapshot`.
 pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 'static {
     /// `modelIdentifier`: the shared library's name and the FMU's name.
     const MODEL_IDENTIFIER: &'static str;
-    /// `guid` checked by `fmi2Instantiate`; change it whenever the variable table changes.
+    /// FMI 2.0's `guid` and FMI 3.0's `instantiationToken`, checked at instantiation; change it whenever the variable table changes.
     const GUID: &'static str;
     /// One-line `description` attribute of the FMU.
     const DESCRIPTION: &'static str;
     /// Whether outputs depend directly on inputs (ModelStructure `dependencies`).
     const DIRECT_FEEDTHROUGH: bool;
+    /// Whether outputs are functions of time itself (a signal generator): FMI 3.0 lists its `time`
+    /// in their dependencies.
+    const OUTPUTS_DEPEND_ON_TIME: bool = false;
     /// DefaultExperiment.
     const DEFAULT_START_TIME: f64 = 0.0;
     const DEFAULT_STOP_TIME: f64 = 60.0;
@@ -404,8 +379,8 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     /// Recompute the outputs at communication point `t` (the FMU's current time) from the current
     /// inputs and states (direct feedthrough, if any); `t` serves models whose outputs are functions
     /// of time (a signal generator keeps no clock of its own).
-    /// An error (e.g. a measurement outside the model's domain) is reported on the `fmi2Get*` call that
-    /// triggered the update (and on the next `fmi2DoStep`), so no stale or garbage output is returned.
+    /// An error (e.g. a measurement outside the model's domain) is reported on the get that
+    /// triggered the update (and on the next step), so no stale or garbage output is returned.
     ///
     /// Contract: write nothing but the [`CoSimModel::Outputs`]; the runtime restores them after a
     /// failure, which then has no side effect at all (tests/conformance_fuzz.rs compares the whole
@@ -420,8 +395,8 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     /// Called after a master set tunable parameters while the model runs (state `StepComplete`,
     /// the values already written): validate them and apply them — rebuild whatever is derived from
     /// them — so that they act from the next step on. `Err` rejects the call: the runtime puts the
-    /// previous values back (`fmi2Error`, instance unchanged). `Ok` may carry warnings, logged and
-    /// returned as `fmi2Warning`. Default: accepted as set, nothing derived.
+    /// previous values back (Error, instance unchanged). `Ok` may carry warnings, logged and
+    /// returned as Warning. Default: accepted as set, nothing derived.
     fn tuned(&mut self) -> Result<Warnings, String> {
         Ok(Vec::new())
     }
@@ -436,21 +411,21 @@ pub trait CoSimModel: Default + Clone + Serialize + DeserializeOwned + Send + 's
     }
 
     /// Checks the step `[t, t + h)` before anything is computed. `Err` rejects it as a usage error
-    /// (`fmi2Error`, instance unchanged): e.g. a step that would need more internal work than the
-    /// model's documented cap, so that no `fmi2DoStep` runs unboundedly long. `Ok` may carry advice
+    /// (Error, instance unchanged): e.g. a step that would need more internal work than the
+    /// model's documented cap, so that no step runs unboundedly long. `Ok` may carry advice
     /// (e.g. a step size the model handles only with reduced accuracy): each warning is logged and
-    /// the step, if it succeeds, returns `fmi2Warning`. Keep warnings rare (say, once per run):
+    /// the step, if it succeeds, returns Warning. Keep warnings rare (say, once per run):
     /// masters log every one. Default: every step accepted, no advice.
     fn check_step(&self, _t: f64, _h: f64) -> Result<Warnings, String> {
         Ok(Vec::new())
     }
 
     /// Checks a model value that did not come from this process — decoded by
-    /// `fmi2DeSerializeFMUstate` — before it may replace anything: every invariant the model's own
+    /// deserializing an FMU state — before it may replace anything: every invariant the model's own
     /// construction guarantees (internal states finite and in range, every size and derived
     /// quantity exactly what the parameters imply); `restored` says what the runtime part of the
     /// state implies for it. The runtime has
     /// already checked every variable of the table (Reals finite and within bounds, Strings not too long).
     /// `Err` names the offending field; the blob is then rejected and nothing changes.
-    fn validate_state(&self, restored: Restored) -> Result<(), String>;
+    fn validate_snapshot(&self, restored: Restored) -> Result<(), String>;
 }

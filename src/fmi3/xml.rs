@@ -1,0 +1,167 @@
+//! `modelDescription.xml` of FMI 3.0 Co-Simulation, from a model's variable table and constants
+//! (the neutral half in [`crate::fmi::description`]): the same variables, value references, units,
+//! starts and bounds as FMI 2.0, plus the independent variable `time`; dependencies by value
+//! reference.
+
+use crate::fmi::contract::{Access, CoSimModel, Start, Variable};
+use crate::fmi::description::{
+    generation_tool, initial_unknowns, output_dependencies, outputs, real, root_attributes, write_default_experiment,
+    write_log_categories, write_unit_definitions, Known, Xml,
+};
+use crate::fmi::face::Face;
+use crate::fmi::rules::{causality_name, initial_name, variability_name, TIME_VALUE_REFERENCE};
+
+use super::Fmi3;
+
+/// The complete FMI 3.0 `modelDescription.xml` for `M`, without `generationDateAndTime` (the
+/// committed copy).
+///
+/// # Panics
+/// As [`model_description_at`].
+pub fn model_description<M: CoSimModel>() -> String {
+    model_description_at::<M>(None)
+}
+
+/// [`model_description`] with `generationDateAndTime` when given: what the packager zips.
+///
+/// # Panics
+/// If the model's table or constants are invalid ([`crate::fmi::validate_model`]).
+pub fn model_description_at<M: CoSimModel>(generation_date_and_time: Option<&str>) -> String {
+    let mut x = Xml::document::<M>();
+    let vars = M::variables();
+    let tool = generation_tool(&Fmi3::RULES);
+    let first = [
+        ("fmiVersion", "3.0"),
+        ("modelName", M::MODEL_IDENTIFIER),
+        ("instantiationToken", M::GUID),
+    ];
+    x.open(
+        "fmiModelDescription",
+        &root_attributes::<M>(&first, &tool, generation_date_and_time),
+    );
+    x.empty(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", M::MODEL_IDENTIFIER),
+            ("needsExecutionTool", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canGetAndSetFMUState", "true"),
+            ("canSerializeFMUState", "true"),
+            ("providesDirectionalDerivatives", "false"),
+            ("providesAdjointDerivatives", "false"),
+            ("providesPerElementDependencies", "true"),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("maxOutputDerivativeOrder", "0"),
+            ("providesIntermediateUpdate", "false"),
+            ("mightReturnEarlyFromDoStep", "false"),
+            ("canReturnEarlyAfterIntermediateUpdate", "false"),
+            ("hasEventMode", "false"),
+            ("providesEvaluateDiscreteStates", "false"),
+        ],
+    );
+    write_unit_definitions(&mut x, vars);
+    write_log_categories(&mut x, &Fmi3::RULES);
+    write_default_experiment::<M>(&mut x);
+    x.open("ModelVariables", &[]);
+    let time_vr = TIME_VALUE_REFERENCE.to_string();
+    x.empty(
+        "Float64",
+        &[
+            ("name", "time"),
+            ("valueReference", &time_vr),
+            (
+                "description",
+                "Simulation time: the independent variable (a get returns the current time)",
+            ),
+            ("causality", "independent"),
+            ("variability", "continuous"),
+            ("unit", "s"),
+        ],
+    );
+    for v in vars {
+        write_variable(&mut x, v);
+    }
+    x.close("ModelVariables");
+    write_model_structure::<M>(&mut x);
+    x.close("fmiModelDescription");
+    x.finish()
+}
+
+/// One `<Float64>`/`<Int32>`/`<Boolean>`/`<String>` variable.
+fn write_variable<M>(x: &mut Xml, v: &Variable<M>) {
+    let vr = v.value_reference.to_string();
+    let mut owned: Vec<(&str, String)> = vec![("name", v.name.to_owned()), ("valueReference", vr)];
+    if !v.description.is_empty() {
+        owned.push(("description", v.description.to_owned()));
+    }
+    owned.push(("causality", causality_name(v.causality).to_owned()));
+    owned.push(("variability", variability_name(v.variability).to_owned()));
+    owned.extend(v.initial.map(|i| ("initial", initial_name(i).to_owned())));
+    let tag = match v.access {
+        Access::Real(_) => {
+            if let Some(u) = v.unit {
+                owned.push(("unit", u.name.to_owned()));
+                owned.extend(u.display.map(|(display, _)| ("displayUnit", display.to_owned())));
+            }
+            owned.extend(v.min.map(|m| ("min", real(m))));
+            owned.extend(v.max.map(|m| ("max", real(m))));
+            "Float64"
+        }
+        Access::Integer(_) => "Int32",
+        Access::Boolean(_) => "Boolean",
+        Access::String(_) => "String",
+    };
+    match v.start {
+        // FMI 3.0 writes a String's start as a child element.
+        Some(Start::String(s)) => {
+            let attrs: Vec<(&str, &str)> = owned.iter().map(|(k, s)| (*k, s.as_str())).collect();
+            x.open(tag, &attrs);
+            x.empty("Start", &[("value", s)]);
+            x.close(tag);
+            return;
+        }
+        Some(start) => owned.push(("start", super::super::fmi2::xml::start_text(start))),
+        None => {}
+    }
+    let attrs: Vec<(&str, &str)> = owned.iter().map(|(k, s)| (*k, s.as_str())).collect();
+    x.empty(tag, &attrs);
+}
+
+/// `<ModelStructure>` (spec 2.4.8), dependencies by value reference.
+fn write_model_structure<M: CoSimModel>(x: &mut Xml) {
+    let vars = M::variables();
+    let vr_of = |k: Known| match k {
+        Known::Row(i) => vars[i].value_reference.to_string(),
+        Known::Time => TIME_VALUE_REFERENCE.to_string(),
+    };
+    let unknown = |x: &mut Xml, tag: &str, row: usize, deps: Option<Vec<Known>>| {
+        let vr = vars[row].value_reference.to_string();
+        match deps {
+            None => x.empty(tag, &[("valueReference", &vr)]),
+            Some(deps) => {
+                let kinds = vec!["dependent"; deps.len()].join(" ");
+                let deps: Vec<String> = deps.into_iter().map(vr_of).collect();
+                let deps = deps.join(" ");
+                let mut attrs = vec![("valueReference", vr.as_str()), ("dependencies", deps.as_str())];
+                if !kinds.is_empty() {
+                    attrs.push(("dependenciesKind", kinds.as_str()));
+                }
+                x.empty(tag, &attrs);
+            }
+        }
+    };
+    x.open("ModelStructure", &[]);
+    let deps = output_dependencies::<M>(&Fmi3::RULES);
+    for row in outputs(vars) {
+        unknown(x, "Output", row, Some(deps.clone()));
+    }
+    for (row, deps) in initial_unknowns::<M>() {
+        unknown(
+            x,
+            "InitialUnknown",
+            row,
+            deps.map(|d| d.into_iter().map(Known::Row).collect()),
+        );
+    }
+    x.close("ModelStructure");
+}
