@@ -7,7 +7,6 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use fmi::traits::FmiImport;
 use quadrotor_fmu::cosim::library::{load, root, unload_all};
 use quadrotor_fmu::cosim::slave::Slave;
 
@@ -50,7 +49,7 @@ fn archives_load_once_unpack_little_and_leave_nothing() {
     std::fs::remove_file(&copy).unwrap();
 
     // Only the model description and this platform's binary.
-    let unpacked = first.import.archive_path().to_path_buf();
+    let unpacked = first.archive_path().to_path_buf();
     let platform = if cfg!(windows) {
         "win64"
     } else if cfg!(target_os = "macos") {

@@ -8,67 +8,56 @@
 //! (Rust statics are never dropped at exit: the main command, `batch` and the bindings call it); a
 //! folder whose lock nobody holds belongs to a process that died, and the next process to load an
 //! FMU sweeps it.
+//!
+//! The model description's `fmiVersion` says how the archive is loaded: by [`super::fmi2`] ("2.0")
+//! or [`super::fmi3`] ("3.0"); each reads its variables into the same [`VarInfo`]s.
 
 use std::collections::HashMap;
-use std::ffi::CString;
 use std::fs::File;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::SystemTime;
 
-use fmi::fmi2::binding::{self, fmi2Component, fmi2Status, Fmi2Binding};
-use fmi::fmi2::import::Fmi2Import;
-use fmi::schema::fmi2::{Causality, ScalarVariableElement};
-use fmi::traits::FmiImport;
+use fmi::schema::minimal::MinModelDescription;
 use sha2::{Digest, Sha256};
 
-use super::structure::output_dependencies;
-use super::CosimError;
+use super::variable::VarInfo;
+use super::{fmi2, fmi3, CosimError, FmiVersion};
 
-/// The type of a scalar variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    Real,
-    Integer,
-    Boolean,
-    String,
-    Other,
-}
-
-/// What the master needs to know of one variable.
-#[derive(Debug, Clone)]
-pub struct VarInfo {
-    pub value_reference: u32,
-    pub kind: Kind,
-    pub causality: Causality,
-    /// Declared start value of a Real variable.
-    pub start: Option<f64>,
-    /// Position in `<ModelVariables>`, 1-based (the `index` of `<ModelStructure>`).
-    pub index: usize,
-}
-
-/// `fmi2SetReal` / `fmi2GetReal` / `fmi2DoStep` of a loaded library.
-pub type SetReal = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status;
-pub type GetReal = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status;
-pub type DoStep = unsafe extern "C" fn(fmi2Component, f64, f64, binding::fmi2Boolean) -> fmi2Status;
-
-/// One unpacked and loaded FMU archive, shared by every instance made from it. Dropping the last
-/// reference unloads the library, then deletes the unpacked files (field order).
+/// One unpacked and loaded FMU archive, shared by every instance made from it. The library is
+/// unloaded, then its unpacked files deleted, when the last of this and of the instances made from
+/// it is dropped.
 pub struct Loaded {
-    pub binding: Fmi2Binding,
-    /// The per-step calls, resolved once from `binding`'s library.
-    pub set_real: SetReal,
-    pub get_real: GetReal,
-    pub do_step: DoStep,
-    pub import: Fmi2Import,
+    pub library: Library,
     pub vars: HashMap<String, VarInfo>,
     /// Output value reference → the value references of the inputs it depends on (`None`: every
-    /// input), from `<ModelStructure><Outputs>` ([`super::structure`]).
+    /// input), from `<ModelStructure>`.
     pub output_dependencies: HashMap<u32, Option<Vec<u32>>>,
-    /// `fmi2Instantiate`'s GUID and resource location.
-    pub guid: CString,
-    pub resources: CString,
+}
+
+/// A loaded library of either FMI version; each instance holds its own reference to it.
+pub enum Library {
+    Fmi2(Arc<fmi2::Library>),
+    Fmi3(Arc<fmi3::Library>),
+}
+
+impl Loaded {
+    /// The FMI version the archive was loaded as.
+    pub fn version(&self) -> FmiVersion {
+        match self.library {
+            Library::Fmi2(_) => FmiVersion::V2,
+            Library::Fmi3(_) => FmiVersion::V3,
+        }
+    }
+
+    /// Where the archive was unpacked.
+    pub fn archive_path(&self) -> &Path {
+        match &self.library {
+            Library::Fmi2(l) => l.archive_path(),
+            Library::Fmi3(l) => l.archive_path(),
+        }
+    }
 }
 
 /// The archive `path` loaded, from this process's cache if its content was loaded before.
@@ -224,141 +213,129 @@ fn within(name: &str, folder: &str) -> bool {
     name.strip_prefix(folder).is_some_and(|rest| rest.starts_with('/'))
 }
 
-/// Extracts the files of the archive at `path` whose names `keep` into `dir`; an entry that would
-/// leave `dir` is an error.
-fn extract(
-    archive: &mut zip::ZipArchive<File>,
-    path: &Path,
-    dir: &Path,
-    keep: impl Fn(&str) -> bool,
-) -> Result<(), CosimError> {
-    let shown = || path.display().to_string();
-    let io = |source| CosimError::Io { path: shown(), source };
-    for k in 0..archive.len() {
-        let mut entry = archive.by_index(k).map_err(|e| CosimError::Load {
-            path: shown(),
-            source: fmi::Error::from(e),
-        })?;
-        let Some(relative) = entry.enclosed_name() else {
-            return Err(CosimError::Description {
-                path: shown(),
-                message: format!("archive entry {:?} leaves the archive", entry.name()),
-            });
-        };
-        if entry.is_dir() || !keep(&relative.to_string_lossy().replace('\\', "/")) {
-            continue;
-        }
-        let target = dir.join(&relative);
-        if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent).map_err(io)?;
-        }
-        let mut out = File::create(&target).map_err(io)?;
-        std::io::copy(&mut entry, &mut out).map_err(io)?;
+/// An FMU archive being unpacked, and the errors that name it.
+pub(super) struct Archive<'a> {
+    zip: zip::ZipArchive<File>,
+    path: &'a Path,
+}
+
+impl Archive<'_> {
+    fn shown(&self) -> String {
+        self.path.display().to_string()
     }
-    Ok(())
+
+    /// The `fmi` crate could not read or load the archive.
+    pub(super) fn load_error(&self, source: fmi::Error) -> CosimError {
+        CosimError::Load {
+            path: self.shown(),
+            source,
+        }
+    }
+
+    /// The archive's content is wrong (`message` says how).
+    pub(super) fn description_error(&self, message: impl Into<String>) -> CosimError {
+        CosimError::Description {
+            path: self.shown(),
+            message: message.into(),
+        }
+    }
+
+    fn io_error(&self, source: std::io::Error) -> CosimError {
+        CosimError::Io {
+            path: self.shown(),
+            source,
+        }
+    }
+
+    /// Extracts the files whose names `keep` into `dir`; an entry that would leave `dir` is an error.
+    fn extract(&mut self, dir: &Path, keep: impl Fn(&str) -> bool) -> Result<(), CosimError> {
+        for k in 0..self.zip.len() {
+            let mut entry = self.zip.by_index(k).map_err(|e| CosimError::Load {
+                path: self.path.display().to_string(),
+                source: fmi::Error::from(e),
+            })?;
+            let Some(relative) = entry.enclosed_name() else {
+                let message = format!("archive entry {:?} leaves the archive", entry.name());
+                return Err(CosimError::Description {
+                    path: self.path.display().to_string(),
+                    message,
+                });
+            };
+            if entry.is_dir() || !keep(&relative.to_string_lossy().replace('\\', "/")) {
+                continue;
+            }
+            let io = |source| CosimError::Io {
+                path: self.path.display().to_string(),
+                source,
+            };
+            let target = dir.join(&relative);
+            if let Some(parent) = target.parent() {
+                std::fs::create_dir_all(parent).map_err(io)?;
+            }
+            let mut out = File::create(&target).map_err(io)?;
+            std::io::copy(&mut entry, &mut out).map_err(io)?;
+        }
+        Ok(())
+    }
+
+    /// Extracts into `dir` the folder of this platform's binaries that holds `library` (a path
+    /// inside the archive, e.g. `binaries/x86_64-linux/Plant.so`); an archive without that file is
+    /// an error naming it.
+    pub(super) fn extract_binaries(&mut self, dir: &Path, library: &Path) -> Result<(), CosimError> {
+        let folder = library
+            .parent()
+            .map(|p| p.to_string_lossy().replace('\\', "/"))
+            .unwrap_or_default();
+        self.extract(dir, |name| within(name, &folder))?;
+        if dir.join(library).is_file() {
+            Ok(())
+        } else {
+            Err(self.description_error(format!(
+                "no binary for this platform: {} is not in the archive",
+                library.display()
+            )))
+        }
+    }
 }
 
 fn unpack_and_load(path: &Path, digest: &Sha, cache: &mut Cache) -> Result<Loaded, CosimError> {
-    let shown = || path.display().to_string();
-    let load_err = |source| CosimError::Load { path: shown(), source };
-    let io = |source| CosimError::Io { path: shown(), source };
-    let description = |message| CosimError::Description { path: shown(), message };
+    let io = |source| CosimError::Io {
+        path: path.display().to_string(),
+        source,
+    };
     let folder = process_folder(cache).map_err(io)?;
     let hex: String = digest[..8].iter().map(|b| format!("{b:02x}")).collect();
     let dir = tempfile::Builder::new()
         .prefix(&format!("{hex}-"))
         .tempdir_in(&folder)
         .map_err(io)?;
-    let mut archive = zip::ZipArchive::new(File::open(path).map_err(io)?).map_err(|e| load_err(fmi::Error::from(e)))?;
-    extract(&mut archive, path, dir.path(), described)?;
-    let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml")).map_err(io)?;
-    let import = Fmi2Import::new(dir, &xml).map_err(load_err)?;
-    let vars = variables(&import);
-    let output_dependencies = dependencies_by_vr(&import, &xml).map_err(description)?;
-    let model_identifier = match &import.model_description().co_simulation {
-        Some(cs) => cs.model_identifier.clone(),
-        None => return Err(load_err(fmi::Error::UnsupportedFmuType("CoSimulation".to_owned()))),
-    };
-    // This platform's binaries: the folder the `fmi` crate loads the library from.
-    let library = import.shared_lib_path(&model_identifier).map_err(load_err)?;
-    let binaries = library
-        .parent()
-        .map(|p| p.to_string_lossy().replace('\\', "/"))
-        .unwrap_or_default();
-    extract(&mut archive, path, import.archive_path(), |name| {
-        within(name, &binaries)
+    let zip = zip::ZipArchive::new(File::open(path).map_err(io)?).map_err(|e| CosimError::Load {
+        path: path.display().to_string(),
+        source: fmi::Error::from(e),
     })?;
-    let binding = import.binding(&model_identifier).map_err(load_err)?;
-    let set_real = symbol(&binding.fmi2SetReal, "fmi2SetReal").map_err(description)?;
-    let get_real = symbol(&binding.fmi2GetReal, "fmi2GetReal").map_err(description)?;
-    let do_step = symbol(&binding.fmi2DoStep, "fmi2DoStep").map_err(description)?;
-    let c_string =
-        |s: String| CString::new(s).map_err(|_| description("a NUL byte in the GUID or resource path".into()));
-    let guid = c_string(import.model_description().guid.clone())?;
-    let resources = c_string(import.canonical_resource_path_string())?;
-    Ok(Loaded {
-        binding,
-        set_real,
-        get_real,
-        do_step,
-        import,
-        vars,
-        output_dependencies,
-        guid,
-        resources,
+    let mut archive = Archive { zip, path };
+    archive.extract(dir.path(), described)?;
+    let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml")).map_err(|e| archive.io_error(e))?;
+    match version(&xml).map_err(|m| archive.description_error(m))? {
+        FmiVersion::V2 => fmi2::load(dir, &xml, &mut archive),
+        FmiVersion::V3 => fmi3::load(dir, &xml, &mut archive),
+    }
+}
+
+/// The FMI version the model description `xml` names, or why the master cannot load it.
+fn version(xml: &str) -> Result<FmiVersion, String> {
+    let md: MinModelDescription = fmi::schema::deserialize(xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
+    FmiVersion::of_description(&md.fmi_version).ok_or_else(|| {
+        format!(
+            "fmiVersion {:?}: this master runs FMI 2.0 and FMI 3.0 archives",
+            md.fmi_version
+        )
     })
 }
 
-/// The variables of `import`'s model description by name.
-fn variables(import: &Fmi2Import) -> HashMap<String, VarInfo> {
-    import
-        .model_description()
-        .model_variables
-        .variables
-        .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            let (kind, start) = match &v.elem {
-                ScalarVariableElement::Real(r) => (Kind::Real, r.start),
-                ScalarVariableElement::Integer(_) => (Kind::Integer, None),
-                ScalarVariableElement::Boolean(_) => (Kind::Boolean, None),
-                ScalarVariableElement::String => (Kind::String, None),
-                _ => (Kind::Other, None),
-            };
-            let info = VarInfo {
-                value_reference: v.value_reference,
-                kind,
-                causality: v.causality.clone(),
-                start,
-                index: i + 1,
-            };
-            (v.name.clone(), info)
-        })
-        .collect()
-}
-
 /// The function pointer `name` of a loaded library, or why it is missing.
-fn symbol<F: Copy, E: std::fmt::Display>(loaded: &Result<F, E>, name: &str) -> Result<F, String> {
+pub(super) fn symbol<F: Copy, E: std::fmt::Display>(loaded: &Result<F, E>, name: &str) -> Result<F, String> {
     loaded.as_ref().copied().map_err(|e| format!("{name}: {e}"))
-}
-
-/// [`output_dependencies`] of the model description `xml`, by value reference.
-fn dependencies_by_vr(import: &Fmi2Import, xml: &str) -> Result<HashMap<u32, Option<Vec<u32>>>, String> {
-    let vars = &import.model_description().model_variables.variables;
-    let vr = |index: usize| {
-        vars.get(index - 1)
-            .map(|v| v.value_reference)
-            .ok_or_else(|| format!("ModelStructure names variable {index}, but there are {}", vars.len()))
-    };
-    output_dependencies(xml)?
-        .into_iter()
-        .map(|(output, deps)| {
-            let deps = deps
-                .map(|d| d.into_iter().map(vr).collect::<Result<Vec<_>, _>>())
-                .transpose()?;
-            Ok((vr(output)?, deps))
-        })
-        .collect()
 }
 
 #[cfg(test)]
@@ -366,11 +343,24 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_description_names_the_version() {
+        let md = |v: &str| format!(r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="{v}" modelName="m"/>"#);
+        assert_eq!(version(&md("2.0")), Ok(FmiVersion::V2));
+        assert_eq!(version(&md("3.0")), Ok(FmiVersion::V3));
+        assert_eq!(
+            version(&md("1.0")).unwrap_err(),
+            "fmiVersion \"1.0\": this master runs FMI 2.0 and FMI 3.0 archives"
+        );
+        assert!(version("<nope").unwrap_err().starts_with("modelDescription.xml: "));
+    }
+
+    #[test]
     fn only_the_description_this_platforms_binaries_and_resources_are_unpacked() {
         for (name, described_, in_linux64) in [
             ("modelDescription.xml", true, false),
             ("resources/table.csv", true, false),
             ("binaries/linux64/Plant.so", false, true),
+            ("binaries/x86_64-linux/Plant.so", false, false),
             ("binaries/linux64x/Plant.so", false, false),
             ("binaries/win64/Plant.dll", false, false),
             ("documentation/index.html", false, false),

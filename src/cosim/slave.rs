@@ -1,25 +1,22 @@
-//! One FMI 2.0 Co-Simulation instance of a loaded `.fmu` archive, with name → value-reference lookup.
+//! One Co-Simulation instance of a loaded `.fmu` archive, FMI 2.0 or FMI 3.0 as the archive says,
+//! with name → value-reference lookup.
 //!
 //! The archive is unpacked and its library loaded once per process ([`super::library`]); each
-//! [`Slave`] is a fresh `fmi2Instantiate` of it, called through the library's function pointers: the
-//! three calls of every step (`fmi2SetReal`, `fmi2GetReal`, `fmi2DoStep`) cost a length check, an
-//! indirect call and a status compare, with no symbol re-check or status conversion on the way
-//! (issue 16). A status other than `fmi2OK` goes through the `fmi` crate's conversion
-//! ([`Fmi2Status`]), so a warning passes and anything worse is a [`CosimError::Fmi`] (with the FMU's
-//! logged messages when run under [`super::fmu_log::capture`]), as before.
+//! [`Slave`] is a fresh instance of it ([`super::fmi2::Instance`] or [`super::fmi3::Instance`]).
+//! The three calls of every step (set inputs, get outputs, do the step) cost a match on the version,
+//! a length check, an indirect call and a status compare, with no symbol re-check, allocation or
+//! conversion on the way (issue 16). A status other than OK goes to [`super::Status::of`] on the cold
+//! path, so a warning passes and anything worse is a [`CosimError::Fmi`] (with the FMU's logged
+//! messages when run under [`super::fmu_log::capture`]).
 
 use std::collections::HashMap;
+use std::ffi::CString;
 use std::path::Path;
 use std::sync::Arc;
 
-use fmi::fmi2::binding::{self, fmi2Component, fmi2Status};
-use fmi::fmi2::{CallbackFunctions, Fmi2Status};
-use fmi::schema::fmi2::Causality;
-use fmi::traits::FmiStatus;
-
-use super::library::{self as library, DoStep, GetReal, Loaded, SetReal};
-pub use super::library::{Kind, VarInfo};
-use super::CosimError;
+use super::library::{self as library, Loaded};
+pub use super::variable::{Causality, Kind, VarInfo};
+use super::{fmi2, fmi3, CallFailed, CosimError, FmiVersion};
 
 /// A parameter value as a scenario or campaign gives it, set by [`Slave::set_value`].
 #[derive(Debug, Clone, PartialEq)]
@@ -54,39 +51,48 @@ impl std::fmt::Display for ParamValue {
     }
 }
 
-/// A loaded FMU instance. Dropping it frees the instance (`fmi2FreeInstance`); the library stays
+/// A loaded FMU instance of either version. Dropping it frees the instance; the library stays
 /// loaded for the next instance until [`library::unload_all`].
 pub struct Slave {
-    /// The instance, valid from `fmi2Instantiate` until [`Slave`]'s drop frees it.
-    component: fmi2Component,
-    /// The per-step calls, copied from `loaded` (whose library outlives them: `loaded` is held here).
-    set_real: SetReal,
-    get_real: GetReal,
-    do_step: DoStep,
+    instance: Instance,
     loaded: Arc<Loaded>,
-    /// What `fmi2Instantiate` was given; the FMU may keep the pointer, so it lives as long as the instance.
-    _callbacks: Box<CallbackFunctions>,
     name: String,
+}
+
+/// The instance, by FMI version.
+enum Instance {
+    Fmi2(fmi2::Instance),
+    Fmi3(fmi3::Instance),
 }
 
 impl Slave {
     /// A new Co-Simulation instance of the archive `path` (unpacked and loaded on its first use in
-    /// this process).
+    /// this process), of the FMI version its model description names.
     pub fn load(path: &Path, instance_name: &str) -> Result<Self, CosimError> {
         let loaded = library::load(path)?;
-        let (component, callbacks) = instantiate(&loaded, instance_name).map_err(|source| CosimError::Load {
+        let load_error = |source| CosimError::Load {
             path: path.display().to_string(),
             source,
-        })?;
-        Ok(Self {
-            component,
-            set_real: loaded.set_real,
-            get_real: loaded.get_real,
-            do_step: loaded.do_step,
+        };
+        let instance = match &loaded.library {
+            library::Library::Fmi2(lib) => Instance::Fmi2(fmi2::Instance::new(lib, instance_name).map_err(load_error)?),
+            library::Library::Fmi3(lib) => Instance::Fmi3(fmi3::Instance::new(lib, instance_name).map_err(load_error)?),
+        };
+        let mut slave = Self {
+            instance,
             loaded,
-            _callbacks: callbacks,
             name: instance_name.to_owned(),
-        })
+        };
+        if let Instance::Fmi3(i) = &mut slave.instance {
+            let logging = i.set_debug_logging();
+            slave.fmi(logging, 0.0)?;
+        }
+        Ok(slave)
+    }
+
+    /// The FMI version of the archive this is an instance of.
+    pub fn version(&self) -> FmiVersion {
+        self.loaded.version()
     }
 
     fn vars(&self) -> &HashMap<String, VarInfo> {
@@ -127,7 +133,7 @@ impl Slave {
         })
     }
 
-    /// The value reference of the Real variable `name`.
+    /// The value reference of the Real (FMI 3.0: Float64) variable `name`.
     pub fn real_vr(&self, name: &str) -> Result<u32, CosimError> {
         let v = self.var(name)?;
         if v.kind != Kind::Real {
@@ -141,27 +147,25 @@ impl Slave {
         Ok(v.value_reference)
     }
 
-    /// `Ok` for `fmi2OK`; any other status of `call` at `t` goes to [`Slave::status_error`].
+    /// A call's outcome as the master's error: a failed call becomes a [`CosimError::Fmi`] naming
+    /// this instance and `t`.
     #[inline(always)]
-    fn check(&self, status: fmi2Status, call: &'static str, t: f64) -> Result<(), CosimError> {
-        if status == binding::fmi2Status_fmi2OK {
-            Ok(())
-        } else {
-            self.status_error(status, call, t)
+    fn fmi(&self, outcome: Result<(), CallFailed>, t: f64) -> Result<(), CosimError> {
+        match outcome {
+            Ok(()) => Ok(()),
+            Err(failed) => Err(self.failed(failed, t)),
         }
     }
 
-    /// A status other than `fmi2OK`, converted by the `fmi` crate: `fmi2Warning` passes, anything
-    /// worse is a [`CosimError::Fmi`].
     #[cold]
     #[inline(never)]
-    fn status_error(&self, status: fmi2Status, call: &'static str, t: f64) -> Result<(), CosimError> {
-        Fmi2Status::from(status).ok().map(|_| ()).map_err(|e| CosimError::Fmi {
+    fn failed(&self, CallFailed { call, status }: CallFailed, t: f64) -> CosimError {
+        CosimError::Fmi {
             fmu: self.name.clone(),
             call,
             t,
-            status: e.into(),
-        })
+            status,
+        }
     }
 
     /// Sets a parameter (or input start value) by name; `value` is converted to the variable's type
@@ -174,32 +178,23 @@ impl Slave {
             actual: format!("{:?} given {value}", v.kind),
             expected,
         };
-        let vr = [v.value_reference];
-        match v.kind {
-            Kind::Real => self.set_real(&vr, &[value], 0.0),
-            Kind::Integer if value.fract() == 0.0 && value.abs() <= i32::MAX as f64 => {
-                // SAFETY: a live instance of this library; one value reference, one value.
-                let status = unsafe {
-                    self.loaded
-                        .binding
-                        .fmi2SetInteger(self.component, vr.as_ptr(), 1, &(value as i32))
-                };
-                self.check(status, "fmi2SetInteger", 0.0)
-            }
-            Kind::Integer => Err(bad("a whole number")),
-            Kind::Boolean if value == 0.0 || value == 1.0 => {
-                // SAFETY: as for fmi2SetInteger.
-                let status = unsafe {
-                    self.loaded
-                        .binding
-                        .fmi2SetBoolean(self.component, vr.as_ptr(), 1, &(value as i32))
-                };
-                self.check(status, "fmi2SetBoolean", 0.0)
-            }
-            Kind::Boolean => Err(bad("0 or 1")),
-            Kind::String => Err(bad("a string")),
-            Kind::Other => Err(bad("Real, Integer or Boolean")),
-        }
+        let vr = v.value_reference;
+        let outcome = match (v.kind, &mut self.instance) {
+            (Kind::Real, _) => return self.set_real(&[vr], &[value], 0.0),
+            (Kind::Integer, i) if ParamValue::Number(value).fits(Kind::Integer) => match i {
+                Instance::Fmi2(i) => i.set_integer(vr, value as i32),
+                Instance::Fmi3(i) => i.set_int32(vr, value as i32),
+            },
+            (Kind::Integer, _) => return Err(bad("a whole number")),
+            (Kind::Boolean, i) if ParamValue::Number(value).fits(Kind::Boolean) => match i {
+                Instance::Fmi2(i) => i.set_boolean(vr, value == 1.0),
+                Instance::Fmi3(i) => i.set_boolean(vr, value == 1.0),
+            },
+            (Kind::Boolean, _) => return Err(bad("0 or 1")),
+            (Kind::String, _) => return Err(bad("a string")),
+            (Kind::Other, _) => return Err(bad("Real, Integer or Boolean")),
+        };
+        self.fmi(outcome, 0.0)
     }
 
     /// Sets a parameter by name to `value`, which must fit the variable's declared type
@@ -225,118 +220,78 @@ impl Slave {
             ParamValue::Number(x) => self.set_by_name(name, *x),
             ParamValue::Boolean(b) => self.set_by_name(name, f64::from(u8::from(*b))),
             ParamValue::String(text) => {
-                let text = std::ffi::CString::new(text.as_str()).map_err(|_| wrong("text without NUL"))?;
-                let vr = [v.value_reference];
-                // SAFETY: a live instance of this library; one value reference, one NUL-terminated string.
-                let status = unsafe {
-                    self.loaded
-                        .binding
-                        .fmi2SetString(self.component, vr.as_ptr(), 1, &text.as_ptr())
+                let text = CString::new(text.as_str()).map_err(|_| wrong("text without NUL"))?;
+                let vr = v.value_reference;
+                let outcome = match &mut self.instance {
+                    Instance::Fmi2(i) => i.set_string(vr, &text),
+                    Instance::Fmi3(i) => i.set_string(vr, &text),
                 };
-                self.check(status, "fmi2SetString", 0.0)
+                self.fmi(outcome, 0.0)
             }
         }
     }
 
-    /// `fmi2SetupExperiment` (start time `t0`, stop time `t_end`, no tolerance) and
-    /// `fmi2EnterInitializationMode`.
+    /// Enters initialization mode with start time `t0` and stop time `t_end`, no tolerance (FMI 2.0:
+    /// `fmi2SetupExperiment` and `fmi2EnterInitializationMode`).
     pub fn enter_initialization(&mut self, t0: f64, t_end: f64) -> Result<(), CosimError> {
-        // SAFETY: a live instance of this library.
-        let status = unsafe {
-            self.loaded
-                .binding
-                .fmi2SetupExperiment(self.component, 0, 0.0, t0, 1, t_end)
+        let outcome = match &mut self.instance {
+            Instance::Fmi2(i) => i.enter_initialization(t0, t_end),
+            Instance::Fmi3(i) => i.enter_initialization(t0, t_end),
         };
-        self.check(status, "fmi2SetupExperiment", t0)?;
-        // SAFETY: as above.
-        let status = unsafe { self.loaded.binding.fmi2EnterInitializationMode(self.component) };
-        self.check(status, "fmi2EnterInitializationMode", t0)
+        self.fmi(outcome, t0)
     }
 
-    /// `fmi2ExitInitializationMode`.
+    /// Exits initialization mode.
     pub fn exit_initialization(&mut self, t0: f64) -> Result<(), CosimError> {
-        // SAFETY: a live instance of this library.
-        let status = unsafe { self.loaded.binding.fmi2ExitInitializationMode(self.component) };
-        self.check(status, "fmi2ExitInitializationMode", t0)
+        let outcome = match &mut self.instance {
+            Instance::Fmi2(i) => i.exit_initialization(),
+            Instance::Fmi3(i) => i.exit_initialization(),
+        };
+        self.fmi(outcome, t0)
     }
 
-    /// `fmi2SetReal` of `values` to `vrs` (`t`: the time the error names).
+    /// Sets the Real variables `vrs` to `values` (`t`: the time the error names).
     ///
     /// # Panics
     /// If `vrs` and `values` differ in length.
     #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64], t: f64) -> Result<(), CosimError> {
-        assert_eq!(
-            vrs.len(),
-            values.len(),
-            "fmi2SetReal: value references and values differ in length"
-        );
-        // SAFETY: a live instance of the library `set_real` comes from; both arrays hold `vrs.len()` elements.
-        let status = unsafe { (self.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
-        self.check(status, "fmi2SetReal", t)
+        let outcome = match &mut self.instance {
+            Instance::Fmi2(i) => i.set_real(vrs, values),
+            Instance::Fmi3(i) => i.set_float64(vrs, values),
+        };
+        self.fmi(outcome, t)
     }
 
-    /// `fmi2GetReal` of `vrs` into `values` (`t`: the time the error names).
+    /// Reads the Real variables `vrs` into `values` (`t`: the time the error names).
     ///
     /// # Panics
     /// If `vrs` and `values` differ in length.
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64], t: f64) -> Result<(), CosimError> {
-        assert_eq!(
-            vrs.len(),
-            values.len(),
-            "fmi2GetReal: value references and values differ in length"
-        );
-        // SAFETY: as for set_real; `values` is writable for `vrs.len()` elements.
-        let status = unsafe { (self.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
-        self.check(status, "fmi2GetReal", t)
+        let outcome = match &mut self.instance {
+            Instance::Fmi2(i) => i.get_real(vrs, values),
+            Instance::Fmi3(i) => i.get_float64(vrs, values),
+        };
+        self.fmi(outcome, t)
     }
 
-    /// `fmi2DoStep(t, h)`, with `noSetFMUStatePriorToCurrentPoint` true.
+    /// Steps from `t` over `h`, with `noSetFMUStatePriorToCurrentPoint` true.
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CosimError> {
-        // SAFETY: a live instance of the library `do_step` comes from.
-        let status = unsafe { (self.do_step)(self.component, t, h, 1) };
-        self.check(status, "fmi2DoStep", t)
+        let outcome = match &mut self.instance {
+            Instance::Fmi2(i) => i.do_step(t, h),
+            Instance::Fmi3(i) => i.do_step(t, h),
+        };
+        self.fmi(outcome, t)
     }
 
-    /// `fmi2Terminate`.
+    /// Terminates the simulation of this instance.
     pub fn terminate(&mut self) -> Result<(), CosimError> {
-        // SAFETY: a live instance of this library.
-        let status = unsafe { self.loaded.binding.fmi2Terminate(self.component) };
-        self.check(status, "fmi2Terminate", f64::NAN)
+        let outcome = match &mut self.instance {
+            Instance::Fmi2(i) => i.terminate(),
+            Instance::Fmi3(i) => i.terminate(),
+        };
+        self.fmi(outcome, f64::NAN)
     }
-}
-
-impl Drop for Slave {
-    fn drop(&mut self) {
-        // SAFETY: `component` came from this library's fmi2Instantiate and is freed only here; the
-        // library itself is unloaded after this, when `binding` drops.
-        unsafe { self.loaded.binding.fmi2FreeInstance(self.component) };
-    }
-}
-
-/// `fmi2Instantiate` for Co-Simulation, as the `fmi` crate's `instantiate_cs(name, false, false)`:
-/// invisible, logging off, the `fmi` crate's callbacks (its logger hands the FMU's messages to the
-/// `log` crate, [`super::fmu_log`]).
-fn instantiate(loaded: &Loaded, instance_name: &str) -> Result<(fmi2Component, Box<CallbackFunctions>), fmi::Error> {
-    let callbacks = Box::<CallbackFunctions>::default();
-    let name = std::ffi::CString::new(instance_name).map_err(|_| fmi::Error::Instantiation)?;
-    // SAFETY: every string is NUL-terminated and outlives the call; `callbacks` is a
-    // `fmi2CallbackFunctions` (`#[repr(C)]`) kept alive by the caller as long as the instance.
-    let component = unsafe {
-        loaded.binding.fmi2Instantiate(
-            name.as_ptr(),
-            binding::fmi2Type_fmi2CoSimulation,
-            loaded.guid.as_ptr(),
-            loaded.resources.as_ptr(),
-            &*callbacks as *const CallbackFunctions as *const binding::fmi2CallbackFunctions,
-            0,
-            0,
-        )
-    };
-    if component.is_null() {
-        return Err(fmi::Error::Instantiation);
-    }
-    Ok((component, callbacks))
 }

@@ -28,14 +28,13 @@ use super::scenario::validate::{from_toml, line_of, parse_with, Files};
 use super::scenario::{
     FmuParameter, FmuSet, Origin, ParamValue, Record, ScenarioFile, CONTROLLER, PLANT, REFERENCE, WIND,
 };
-use super::slave::Slave;
+use super::slave::{Causality, Slave};
 use super::CosimError;
 use crate::model::controller::ControllerKind;
 use crate::model::metrics::STEADY_STATE_FROM;
 use crate::model::scenario::Scenario;
 use crate::model::smc::GainUnits;
 use crate::text::number;
-use fmi::schema::fmi2::Causality;
 use sample::Dist;
 use spec::{CampaignSpec, NoiseMode};
 
