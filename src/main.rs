@@ -16,7 +16,7 @@ use quadrotor_fmu::cosim::bundled::{self, FmuDirFrom};
 use quadrotor_fmu::cosim::output::{plot, write_csv, Panel, Series, BLUE, GREEN, RED};
 use quadrotor_fmu::cosim::run::{exit_code, run, RunResult};
 use quadrotor_fmu::cosim::scenario::{Record, ScenarioFile};
-use quadrotor_fmu::cosim::{fmu_log, CosimError};
+use quadrotor_fmu::cosim::{fmu_log, CosimError, FmiVersion};
 use quadrotor_fmu::model::metrics::format_table2;
 use quadrotor_fmu::model::smc::GainUnits;
 
@@ -33,6 +33,11 @@ struct Cli {
     /// when missing or older than the sources).
     #[arg(long)]
     fmu_dir: Option<PathBuf>,
+    /// FMI version of the FMUs taken from the FMU directory, overriding the scenario's `fmi_version`:
+    /// 2 (<Name>.fmu) or 3 (fmi3/<Name>.fmu). FMUs the scenario names by path run as the version
+    /// their archives are.
+    #[arg(long = "fmi", value_name = "VERSION", value_parser = FmiVersion::parse)]
+    fmi_version: Option<FmiVersion>,
     /// Output directory; results go to <out>/<scenario name>/.
     #[arg(long, default_value = "out")]
     out: PathBuf,
@@ -76,16 +81,25 @@ fn newest_source(root: &Path) -> Option<SystemTime> {
         }
     }
     let mut newest = None;
-    for dir in ["src/model", "src/fmi2", "src/fmus", "fmus", "Cargo.toml"] {
+    for dir in [
+        "src/model",
+        "src/fmi",
+        "src/fmi2",
+        "src/fmi3",
+        "src/fmus",
+        "fmus",
+        "Cargo.toml",
+    ] {
         walk(&root.join(dir), &mut newest);
     }
     newest
 }
 
-/// Runs `cargo build-fmu` when an FMU of the checkout's `dist/` is missing or older than its sources.
-fn ensure_fmus(fmu_dir: &Path) -> Result<(), String> {
+/// Runs `cargo build-fmu` when an FMU of the checkout's `dist/` of FMI `version` is missing or
+/// older than its sources.
+fn ensure_fmus(fmu_dir: &Path, version: FmiVersion) -> Result<(), String> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let fmus = ["QuadrotorAttitude.fmu", "UsdeSmcController.fmu"].map(|f| fmu_dir.join(f));
+    let fmus = ["QuadrotorAttitude", "UsdeSmcController"].map(|m| bundled::fmu_file(fmu_dir, m, version));
     let oldest_fmu = fmus
         .iter()
         .map(|f| std::fs::metadata(f).and_then(|m| m.modified()).ok())
@@ -215,10 +229,13 @@ fn main_inner(cli: Cli) -> Result<(), String> {
     if let Some(record) = cli.record {
         file.record = record;
     }
+    if let Some(version) = cli.fmi_version {
+        file.fmi_version = version;
+    }
     let scn = &file.scenario;
     let fmu_dir = bundled::fmu_dir(cli.fmu_dir.as_deref());
     if !cli.no_build && fmu_dir.from == FmuDirFrom::Checkout {
-        ensure_fmus(&fmu_dir.path)?;
+        ensure_fmus(&fmu_dir.path, file.fmi_version)?;
     }
     let fmus = file.fmu_paths(&fmu_dir.path);
     fmu_dir.check(fmus.files())?;

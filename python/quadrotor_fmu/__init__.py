@@ -14,7 +14,9 @@ recorded up to the last complete step, or None); a bad scenario raises `Scenario
 file, line and field.
 
 The wheel carries the four FMUs, the SSP and the scenario files: `fmu_path("QuadrotorAttitude")` is
-the bundled `.fmu` (for fmpy or any other importer), `ssp_path()` the SSP.
+the bundled `.fmu` (for fmpy or any other importer), `ssp_path()` the SSP. `simulate(...,
+fmi_version="3.0")` runs the FMI 3.0 archives (`fmi3/<Name>.fmu` of the FMU directory) instead of the
+FMI 2.0 ones, as a scenario's `fmi_version` or the main command's `--fmi 3` do.
 
 Campaigns (many runs, on Dask): `python -m quadrotor_fmu.campaign campaign.toml`, see
 `quadrotor_fmu.campaign`.
@@ -64,12 +66,14 @@ def default_fmu_dir() -> Path:
 
 def fmu_path(name: str, fmi_version: str = "2.0") -> Path:
     """The `.fmu` file of FMU `name` (one of `FMUS`) in `default_fmu_dir()`, for fmpy or any other
-    importer. fmi_version: "2.0" (the only version the FMUs are exported as today)."""
+    importer. fmi_version: "2.0" (`<name>.fmu`) or "3.0" (`fmi3/<name>.fmu`)."""
     if name not in FMUS:
         raise ValueError(f"unknown FMU {name!r}: the FMUs are {', '.join(FMUS)}")
-    if fmi_version != "2.0":
-        raise ValueError(f"fmi_version {fmi_version!r}: the FMUs are exported as FMI 2.0 only")
-    return _shipped(f"{name}.fmu")
+    try:
+        file = _native.fmu_file_name(name, str(fmi_version))
+    except ScenarioError as e:
+        raise ValueError(str(e)) from None
+    return _shipped(file)
 
 
 def ssp_path() -> Path:
@@ -129,17 +133,19 @@ class Simulation:
 
 
 def simulate(scenario: Scenario, *, gain_units: str | None = None, noise: bool = False,
-             fmu_dir: str | os.PathLike | None = None) -> Simulation:
+             fmu_dir: str | os.PathLike | None = None, fmi_version: str | None = None) -> Simulation:
     """Runs `scenario` through the FMUs with the Rust master (GIL released while it runs).
 
     gain_units: "rad" or "deg" (default: the scenario's first); noise: turn on the scenario's
     [noise] section, like the main command's --noise; fmu_dir: where the .fmu files are
-    (default: `default_fmu_dir()`).
+    (default: `default_fmu_dir()`); fmi_version: "2.0" or "3.0", which of the FMU directory's
+    archives to run (default: the scenario's `fmi_version`, else 2.0), like the main command's --fmi.
     """
     text, path = scenario_source(scenario)
     fmu_dir = Path(_native.fmu_dir(None if fmu_dir is None else str(fmu_dir)))
+    version = None if fmi_version is None else str(fmi_version)
     try:
-        raw = _native.simulate(text, str(path), str(fmu_dir), gain_units, noise)
+        raw = _native.simulate(text, str(path), str(fmu_dir), gain_units, noise, version)
     except FmuError as e:
         columns = getattr(e, "partial_columns", None)
         e.partial = None if columns is None else dict(zip(columns, e.partial_series))

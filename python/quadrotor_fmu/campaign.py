@@ -41,12 +41,12 @@ __all__ = ["run", "main", "ResumeError", "FmuBundle"]
 
 
 def fmu_guid(data: bytes) -> str:
-    """The `guid` attribute of an FMU's modelDescription.xml."""
+    """The `guid` (FMI 2.0) or `instantiationToken` (FMI 3.0) attribute of an FMU's modelDescription.xml."""
     import io
 
     with zipfile.ZipFile(io.BytesIO(data)) as z:
         xml = z.read("modelDescription.xml").decode("utf-8", "replace")
-    m = re.search(r'\bguid\s*=\s*"([^"]*)"', xml)
+    m = re.search(r'\b(?:guid|instantiationToken)\s*=\s*"([^"]*)"', xml)
     return m.group(1) if m else ""
 
 
@@ -89,13 +89,15 @@ def auto_chunk(runs: int, threads: int) -> int:
 
 def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, scheduler: str | None = None,
         client=None, n_workers: int = 2, fmu_dir: str | os.PathLike | None = None, chunk: int | None = None,
-        progress: bool = True, on_result: Callable | None = None, print_summary: bool = True) -> dict:
+        progress: bool = True, on_result: Callable | None = None, print_summary: bool = True,
+        fmi_version: str | None = None) -> dict:
     """Runs every run of `campaign` not yet in `out` and returns the summary (see `summary.summarize`,
     plus "out", "new_runs", "duplicates", "wall_s").
 
     client: an existing `distributed.Client` (else one on `scheduler`, else a new LocalCluster of
     `n_workers` processes); on_result(done, client): called after each completed task (tests use it
-    to kill a worker or interrupt).
+    to kill a worker or interrupt); fmi_version: "2.0" or "3.0", which of the FMU directory's archives
+    the runs take (default: the base scenario's `fmi_version`, else 2.0).
     """
     from distributed import Client, LocalCluster, as_completed
 
@@ -103,7 +105,8 @@ def run(campaign: str | os.PathLike, out: str | os.PathLike | None = None, *, sc
     path = Path(campaign)
     text = path.read_text()
     given = None if fmu_dir is None else str(fmu_dir)
-    info = _native.campaign_info(text, str(path), str(_native.fmu_dir(given)))
+    version = None if fmi_version is None else str(fmi_version)
+    info = _native.campaign_info(text, str(path), str(_native.fmu_dir(given)), None, version)
     missing = _native.missing_fmus(list(info["fmus"].values()), given)
     if missing:
         raise FileNotFoundError(missing)
@@ -191,13 +194,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
     p.add_argument("--fmu-dir", help="directory of the .fmu files (default: $QUADROTOR_FMU_DIR, else the "
                    "package's own, else the checkout's dist/)")
+    p.add_argument("--fmi", dest="fmi_version", choices=["2", "3", "2.0", "3.0"],
+                   help="FMI version of the FMUs taken from the FMU directory (default: the scenario's, else 2)")
     p.add_argument("--chunk", type=int, help=f"runs per Dask task (default: about {TASKS_PER_WORKER} tasks per "
                    f"worker, 1 to {MAX_AUTO_CHUNK} runs each)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     a = p.parse_args(argv)
     try:
         s = run(a.campaign, a.out, scheduler=a.scheduler, n_workers=a.workers, fmu_dir=a.fmu_dir,
-                chunk=a.chunk, progress=not a.no_progress)
+                chunk=a.chunk, progress=not a.no_progress, fmi_version=a.fmi_version)
     except (ResumeError, _native.ScenarioError, FileNotFoundError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -20,7 +20,7 @@ use quadrotor_fmu::cosim::master::Recording;
 use quadrotor_fmu::cosim::run::{metric_names, metric_values, run};
 use quadrotor_fmu::cosim::scenario::validate::parse;
 use quadrotor_fmu::cosim::scenario::FmuSet;
-use quadrotor_fmu::cosim::CosimError;
+use quadrotor_fmu::cosim::{CosimError, FmiVersion};
 use quadrotor_fmu::model::smc::GainUnits;
 
 create_exception!(
@@ -132,10 +132,14 @@ fn simulate_inner(
     fmu_dir: &Path,
     units: Option<GainUnits>,
     noise: bool,
+    fmi_version: Option<FmiVersion>,
 ) -> Result<Simulated, Failure> {
     let mut file = parse(text, path).map_err(|e| Failure::new(e, &[]))?;
     if noise {
         file.enable_noise().map_err(|e| Failure::new(e, &[]))?;
+    }
+    if let Some(version) = fmi_version {
+        file.fmi_version = version;
     }
     let units = units.unwrap_or(file.gain_units[0]);
     let (result, messages) = fmu_log::capture(|| run(&file, fmu_dir, units, |_| {}));
@@ -158,11 +162,20 @@ fn simulate_inner(
     })
 }
 
+/// `"2.0"` / `"3.0"` (or `"2"`, `"3"`) → the version; a bad one is a `ScenarioError`.
+fn parse_fmi_version(given: Option<&str>) -> PyResult<Option<FmiVersion>> {
+    given
+        .map(FmiVersion::parse)
+        .transpose()
+        .map_err(|e| ScenarioError::new_err(format!("fmi_version: {e}")))
+}
+
 /// Runs a scenario (TOML `text`; `path` names it in errors and anchors its relative paths) through
-/// the FMUs in `fmu_dir`. Returns a dict: `name`, `gain_units`, `columns` (the main command's CSV
-/// header), `series` (one float64 array per column) and `metrics` (name → value or None).
+/// the FMUs in `fmu_dir` (as FMI `fmi_version`, default the scenario's). Returns a dict: `name`,
+/// `gain_units`, `columns` (the main command's CSV header), `series` (one float64 array per column)
+/// and `metrics` (name → value or None).
 #[pyfunction]
-#[pyo3(signature = (text, path, fmu_dir, gain_units=None, noise=false))]
+#[pyo3(signature = (text, path, fmu_dir, gain_units=None, noise=false, fmi_version=None))]
 fn simulate<'py>(
     py: Python<'py>,
     text: &str,
@@ -170,13 +183,15 @@ fn simulate<'py>(
     fmu_dir: PathBuf,
     gain_units: Option<&str>,
     noise: bool,
+    fmi_version: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let units = gain_units
         .map(GainUnits::parse)
         .transpose()
         .map_err(|e| ScenarioError::new_err(format!("gain_units: {e}")))?;
+    let version = parse_fmi_version(fmi_version)?;
     let text = text.to_owned();
-    let sim = py.detach(move || simulate_inner(&text, &path, &fmu_dir, units, noise))?;
+    let sim = py.detach(move || simulate_inner(&text, &path, &fmu_dir, units, noise, version))?;
     let out = PyDict::new(py);
     out.set_item("name", sim.name)?;
     out.set_item("gain_units", sim.units.label())?;
@@ -219,17 +234,21 @@ fn fmu_files(set: &FmuSet) -> Vec<(&'static str, PathBuf)> {
 /// A campaign's shape: `name`, `runs`, `inputs`, `metrics`, `undefined_metrics` (those no run defines)
 /// and `undefined_note` (what to say about them, or None), `seed`, `scenario_texts` (the base
 /// scenario and the scenarios it stands on, as (path, text) pairs, for workers without the files) and
-/// `fmus` (standard file name → path under `fmu_dir`).
+/// `fmus` (standard file name → path under `fmu_dir`, of FMI `fmi_version`, default the scenario's).
 #[pyfunction]
-#[pyo3(signature = (text, path, fmu_dir, scenario_texts=None))]
+#[pyo3(signature = (text, path, fmu_dir, scenario_texts=None, fmi_version=None))]
 fn campaign_info<'py>(
     py: Python<'py>,
     text: &str,
     path: PathBuf,
     fmu_dir: PathBuf,
     scenario_texts: Option<Vec<(PathBuf, String)>>,
+    fmi_version: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let c = load_campaign(text, &path, scenario_texts.as_deref())?;
+    let mut c = load_campaign(text, &path, scenario_texts.as_deref())?;
+    if let Some(version) = parse_fmi_version(fmi_version)? {
+        c.base.fmi_version = version;
+    }
     let fmus = c.fmu_files(&fmu_dir);
     if fmus.plant.is_file() && fmus.controller.is_file() {
         // The parameters it sets on the FMUs by name, checked before any run is scheduled.
@@ -319,6 +338,15 @@ fn fmu_dir(given: Option<PathBuf>) -> PathBuf {
     bundled::fmu_dir(given.as_deref()).path
 }
 
+/// The file of FMU `model` as FMI `fmi_version` in an FMU directory, relative to it:
+/// `<model>.fmu` or `fmi3/<model>.fmu`.
+#[pyfunction]
+#[pyo3(signature = (model, fmi_version="2.0"))]
+fn fmu_file_name(model: &str, fmi_version: &str) -> PyResult<String> {
+    let version = parse_fmi_version(Some(fmi_version))?.unwrap_or_default();
+    Ok(bundled::fmu_file_name(model, version).to_string_lossy().into_owned())
+}
+
 /// None if every one of `files` exists, else what is missing, where the directory came from and the fix.
 #[pyfunction]
 #[pyo3(signature = (files, given=None))]
@@ -353,6 +381,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(set_scenario_dir, m)?)?;
     m.add_function(wrap_pyfunction!(set_fmu_dir, m)?)?;
     m.add_function(wrap_pyfunction!(fmu_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(fmu_file_name, m)?)?;
     m.add_function(wrap_pyfunction!(missing_fmus, m)?)?;
     m.add_function(wrap_pyfunction!(resolve_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_names, m)?)?;

@@ -14,6 +14,9 @@
 //! keep: [`quadrotor_fmu::cosim::campaign`]), the same file `python -m quadrotor_fmu.campaign` runs on
 //! Dask; the row of each run is the same from both. The scenario, gain-unit and duration options are
 //! the campaign file's then.
+//!
+//! `--fmi 3` takes the FMI 3.0 archives of the FMU directory (`fmi3/<Name>.fmu`) instead of the FMI
+//! 2.0 ones, for every design (a scenario's `fmi_version` otherwise).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -27,6 +30,7 @@ use quadrotor_fmu::cosim::bundled::{self, FmuDir};
 use quadrotor_fmu::cosim::campaign::{undefined_note, Campaign};
 use quadrotor_fmu::cosim::run::exit_code;
 use quadrotor_fmu::cosim::scenario::ScenarioFile;
+use quadrotor_fmu::cosim::FmiVersion;
 use quadrotor_fmu::model::smc::GainUnits;
 
 #[derive(Parser)]
@@ -37,6 +41,10 @@ struct Cli {
     /// Directory of the .fmu files (default: $QUADROTOR_FMU_DIR, else the checkout's dist/).
     #[arg(long, global = true)]
     fmu_dir: Option<PathBuf>,
+    /// FMI version of the FMUs taken from the FMU directory, overriding the scenario's `fmi_version`:
+    /// 2 (<Name>.fmu) or 3 (fmi3/<Name>.fmu).
+    #[arg(long = "fmi", value_name = "VERSION", global = true, value_parser = FmiVersion::parse)]
+    fmi_version: Option<FmiVersion>,
     /// Output CSV, one row per run.
     #[arg(long, global = true, default_value = "out/batch.csv")]
     out: PathBuf,
@@ -145,9 +153,18 @@ fn create_parent(path: &std::path::Path) -> Result<(), String> {
     Ok(())
 }
 
-/// `batch campaign FILE`.
-fn run_campaign(file: &std::path::Path, fmu_dir: &FmuDir, out: &std::path::Path, quiet: bool) -> Result<(), String> {
-    let campaign = Campaign::load(file).map_err(|e| e.to_string())?;
+/// `batch campaign FILE`, with the FMI version `fmi_version` if given.
+fn run_campaign(
+    file: &std::path::Path,
+    fmu_dir: &FmuDir,
+    fmi_version: Option<FmiVersion>,
+    out: &std::path::Path,
+    quiet: bool,
+) -> Result<(), String> {
+    let mut campaign = Campaign::load(file).map_err(|e| e.to_string())?;
+    if let Some(version) = fmi_version {
+        campaign.base.fmi_version = version;
+    }
     let fmus = campaign.fmu_files(&fmu_dir.path);
     fmu_dir.check(fmus.files())?;
     campaign.check_fmus(&fmus).map_err(|e| e.to_string())?;
@@ -185,7 +202,7 @@ fn run(cli: Cli) -> Result<(), String> {
     }
     let fmu_dir = bundled::fmu_dir(cli.fmu_dir.as_deref());
     let (design, args) = match cli.design {
-        DesignArg::Campaign { file } => return run_campaign(&file, &fmu_dir, &cli.out, cli.quiet),
+        DesignArg::Campaign { file } => return run_campaign(&file, &fmu_dir, cli.fmi_version, &cli.out, cli.quiet),
         DesignArg::Sweep {
             inertia,
             disturbance,
@@ -216,6 +233,9 @@ fn run(cli: Cli) -> Result<(), String> {
     let mut file = ScenarioFile::open(&args.scenario).map_err(|e| e.to_string())?;
     if let Some(d) = args.duration {
         file.scenario.duration = d;
+    }
+    if let Some(version) = cli.fmi_version {
+        file.fmi_version = version;
     }
     let units = match args.gain_units.as_deref() {
         None => file.gain_units[0],

@@ -4,7 +4,8 @@
 //! `fmu_dir=`), else `$QUADROTOR_FMU_DIR`, else the distribution's own (the Python wheel's copy, set
 //! once per process), else the checkout's `dist/` (what `cargo build-fmu` writes). [`FmuDir`] says
 //! which of these it is, so that a missing file is reported as what it is (`cargo build-fmu` is
-//! the fix only for the checkout's `dist/`).
+//! the fix only for the checkout's `dist/`). In that directory FMU `<Name>` is `<Name>.fmu` as FMI
+//! 2.0 and `fmi3/<Name>.fmu` as FMI 3.0 ([`fmu_file`]), as `cargo build-fmu` writes them.
 //!
 //! **Scenarios**: a reference without a folder and without an extension (`"paper-simulation"`) names
 //! a bundled scenario: `<scenario dir>/<name>.toml`. Anything else is a file path, relative to
@@ -15,7 +16,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use super::CosimError;
+use super::{CosimError, FmiVersion};
 
 static SCENARIO_DIR: OnceLock<PathBuf> = OnceLock::new();
 static FMU_DIR: OnceLock<PathBuf> = OnceLock::new();
@@ -57,6 +58,21 @@ pub fn fmu_dir(given: Option<&Path>) -> FmuDir {
 /// The checkout's `dist/`, where `cargo build-fmu` writes the FMUs.
 pub fn checkout_dist() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("dist")
+}
+
+/// The file of FMU `model` (e.g. `QuadrotorAttitude`) as FMI `version` in an FMU directory, relative
+/// to it: `<model>.fmu` (FMI 2.0) or `fmi3/<model>.fmu` (FMI 3.0).
+pub fn fmu_file_name(model: &str, version: FmiVersion) -> PathBuf {
+    let file = PathBuf::from(format!("{model}.fmu"));
+    match version {
+        FmiVersion::V2 => file,
+        FmiVersion::V3 => Path::new("fmi3").join(file),
+    }
+}
+
+/// The file of FMU `model` as FMI `version` in the FMU directory `dir` ([`fmu_file_name`]).
+pub fn fmu_file(dir: &Path, model: &str, version: FmiVersion) -> PathBuf {
+    dir.join(fmu_file_name(model, version))
 }
 
 /// Points the FMUs' default at the distribution's own copy for this process (the Python wheel);
@@ -200,6 +216,19 @@ mod tests {
                 assert!(e.ends_with("(the checkout's dist/: run `cargo build-fmu`, or give the directory (--fmu-dir, $QUADROTOR_FMU_DIR))"), "{e}");
             }
         }
+    }
+
+    #[test]
+    fn fmi3_archives_sit_in_their_own_folder_of_the_fmu_directory() {
+        let dir = Path::new("/d");
+        assert_eq!(
+            fmu_file(dir, "WindDisturbance", FmiVersion::V2),
+            Path::new("/d/WindDisturbance.fmu")
+        );
+        assert_eq!(
+            fmu_file(dir, "WindDisturbance", FmiVersion::V3),
+            Path::new("/d/fmi3/WindDisturbance.fmu")
+        );
     }
 
     #[test]

@@ -14,7 +14,7 @@ pub mod wiring;
 
 use std::path::{Path, PathBuf};
 
-use super::CosimError;
+use super::{bundled, CosimError, FmiVersion};
 use crate::model::noise::MeasurementNoise;
 use crate::model::scenario::Scenario;
 use crate::model::smc::GainUnits;
@@ -31,7 +31,11 @@ pub struct ScenarioFile {
     pub scenario: Scenario,
     /// Unit conventions of the controller gains to run: the scenario runs once per entry.
     pub gain_units: Vec<GainUnits>,
-    /// Where the FMUs are, if not `<fmu_dir>/<Name>.fmu`.
+    /// Which archives of the FMU directory the loop takes (field `fmi_version`, default 2.0):
+    /// `<fmu_dir>/<Name>.fmu` or `<fmu_dir>/fmi3/<Name>.fmu` ([`bundled::fmu_file`]). A path given
+    /// in `[fmus]` is loaded as whichever version its archive is.
+    pub fmi_version: FmiVersion,
+    /// Where the FMUs are, if not the FMU directory's ([`ScenarioFile::fmi_version`]).
     pub plant_fmu: Option<PathBuf>,
     pub controller_fmu: Option<PathBuf>,
     /// `Some` if the command comes from the AttitudeReference FMU (with its path, if not the default).
@@ -88,14 +92,19 @@ impl ScenarioFile {
         scn
     }
 
-    /// Where the loop's FMUs are (default `<fmu_dir>/<Name>.fmu`).
+    /// Where the loop's FMUs are: those `[fmus]` gives, the others in `fmu_dir` as FMI
+    /// [`ScenarioFile::fmi_version`] ([`bundled::fmu_file`]).
     pub fn fmu_paths(&self, fmu_dir: &Path) -> FmuSet {
-        let path = |given: &Option<PathBuf>, name: &str| given.clone().unwrap_or_else(|| fmu_dir.join(name));
+        let path = |given: &Option<PathBuf>, model: &str| {
+            given
+                .clone()
+                .unwrap_or_else(|| bundled::fmu_file(fmu_dir, model, self.fmi_version))
+        };
         FmuSet {
-            plant: path(&self.plant_fmu, "QuadrotorAttitude.fmu"),
-            controller: path(&self.controller_fmu, "UsdeSmcController.fmu"),
-            reference: self.reference_fmu.as_ref().map(|p| path(p, "AttitudeReference.fmu")),
-            wind: self.wind_fmu.as_ref().map(|p| path(p, "WindDisturbance.fmu")),
+            plant: path(&self.plant_fmu, "QuadrotorAttitude"),
+            controller: path(&self.controller_fmu, "UsdeSmcController"),
+            reference: self.reference_fmu.as_ref().map(|p| path(p, "AttitudeReference")),
+            wind: self.wind_fmu.as_ref().map(|p| path(p, "WindDisturbance")),
             parameters: self.fmu_parameters.clone(),
         }
     }

@@ -220,6 +220,9 @@ pub struct FileSpec {
     pub step: Option<Spanned<f64>>,
     /// Unit conventions of the controller gains to run (default: both).
     pub gain_units: Option<Vec<GainUnits>>,
+    /// Which archives of the FMU directory the loop takes: `"2.0"` (default, `<Name>.fmu`) or
+    /// `"3.0"` (`fmi3/<Name>.fmu`); `[fmus]` paths are loaded as whichever version they are.
+    pub fmi_version: Option<Spanned<toml::Value>>,
     pub fmus: Option<FmuPaths>,
     /// Who computes the command and the disturbance (default: the master).
     pub sources: Option<SourcesSpec>,

@@ -12,7 +12,7 @@ use super::schema::{DisturbanceSpec, FileSpec, SourceSpec};
 use super::wiring::{FmuParameter, Origin, ParamValue, CONTROLLER, PLANT, REFERENCE, WIND};
 use super::ScenarioFile;
 use crate::cosim::bundled;
-use crate::cosim::CosimError;
+use crate::cosim::{CosimError, FmiVersion};
 use crate::model::controller::ControllerKind;
 use crate::model::noise::MeasurementNoise;
 use crate::model::reference::Signal;
@@ -256,6 +256,10 @@ fn parse_chain(text: &str, path: &Path, files: Files, chain: &mut Vec<PathBuf>) 
         }
         None => base.as_ref().and_then(|b| b.declared_noise),
     };
+    let fmi_version = match &spec.fmi_version {
+        Some(v) => fmi_version(v.get_ref()).map_err(|m| err(format!("line {}: field `fmi_version` {m}", line(v))))?,
+        None => base.as_ref().map(|b| b.fmi_version).unwrap_or_default(),
+    };
     // FMU paths: each one written here (relative to this file), else the base's.
     let fmus = spec.fmus.clone().unwrap_or_default();
     let from_base = |f: fn(&ScenarioFile) -> Option<PathBuf>| base.as_ref().and_then(f);
@@ -281,6 +285,7 @@ fn parse_chain(text: &str, path: &Path, files: Files, chain: &mut Vec<PathBuf>) 
     Ok(ScenarioFile {
         scenario: scn,
         gain_units,
+        fmi_version,
         plant_fmu,
         controller_fmu,
         reference_fmu: command_fmu.then_some(reference),
@@ -294,6 +299,17 @@ fn parse_chain(text: &str, path: &Path, files: Files, chain: &mut Vec<PathBuf>) 
         bases: base.map(|b| b.bases).unwrap_or_default(),
         fmu_parameters,
     })
+}
+
+/// The value of field `fmi_version`: `"2.0"` or `"3.0"` (also `"2"`, `"3"`, or the numbers).
+fn fmi_version(v: &toml::Value) -> Result<FmiVersion, String> {
+    let text = match v {
+        toml::Value::String(s) => s.clone(),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Float(x) if x.fract() == 0.0 => format!("{x:.1}"),
+        other => other.to_string(),
+    };
+    FmiVersion::parse(&text).map_err(|_| format!("= {v}: expected \"2.0\" or \"3.0\""))
 }
 
 /// A scenario's parameter value: a number (TOML float or integer), a Boolean or a string.
@@ -417,6 +433,43 @@ mod tests {
         );
         let e = in_dir(dir, "base = \"paper-simulaton\"\n").unwrap_err();
         assert!(e.contains("no bundled scenario"), "{e}");
+    }
+
+    #[test]
+    fn fmi_version_picks_the_fmu_directorys_archives_and_is_inherited() {
+        let dir = std::env::temp_dir();
+        let two = in_dir(&dir, "base = \"paper-simulation\"\n").unwrap();
+        assert_eq!(two.fmi_version, FmiVersion::V2);
+        assert_eq!(
+            two.fmu_paths(Path::new("/d")).plant,
+            Path::new("/d/QuadrotorAttitude.fmu")
+        );
+        for written in ["\"3.0\"", "\"3\"", "3", "3.0"] {
+            let three = in_dir(&dir, &format!("base = \"paper-simulation\"\nfmi_version = {written}\n")).unwrap();
+            assert_eq!(three.fmi_version, FmiVersion::V3, "{written}");
+        }
+        let tmp = tempfile::tempdir().unwrap();
+        std::fs::write(
+            tmp.path().join("three.toml"),
+            "base = \"paper-simulation\"\nfmi_version = \"3.0\"\n[sources]\ndisturbance = \"fmu\"\n",
+        )
+        .unwrap();
+        let child = in_dir(
+            tmp.path(),
+            "base = \"three.toml\"\n[fmus]\nplant = \"mine/plant.fmu\"\n",
+        )
+        .unwrap();
+        assert_eq!(child.fmi_version, FmiVersion::V3, "inherited from the base");
+        let set = child.fmu_paths(Path::new("/d"));
+        assert_eq!(set.plant, tmp.path().join("mine/plant.fmu"), "a given path is kept");
+        assert_eq!(set.controller, Path::new("/d/fmi3/UsdeSmcController.fmu"));
+        assert_eq!(set.wind.as_deref(), Some(Path::new("/d/fmi3/WindDisturbance.fmu")));
+        assert_eq!(set.reference, None);
+        let e = in_dir(&dir, "base = \"paper-simulation\"\n\nfmi_version = \"3.1\"\n").unwrap_err();
+        assert!(
+            e.ends_with("child.toml: line 3: field `fmi_version` = \"3.1\": expected \"2.0\" or \"3.0\""),
+            "{e}"
+        );
     }
 
     #[test]
