@@ -170,3 +170,28 @@ def test_the_gil_is_released_while_the_fmus_run():
     t.join()
     assert len(result["sim"]["time"]) == 60_000
     assert max_gap < 0.5 * result["run_s"], f"longest pause {max_gap:.3f} s of a {result['run_s']:.3f} s run"
+
+
+def test_the_fmi3_archives_run_the_fmi2_results_bit_for_bit(tmp_path):
+    """`fmi_version="3.0"` (or the scenario's `fmi_version`) runs dist/fmi3/<Name>.fmu: the same columns
+    and the same bits as the FMI 2.0 run, the same metrics."""
+    text = SCENARIO.read_text().replace("duration = 60.0", "duration = 6.0")
+    two = simulate(text, gain_units="rad", fmu_dir=DIST)
+    three = simulate(text, gain_units="rad", fmu_dir=DIST, fmi_version="3.0")
+    field = simulate(text.replace('record = "all"', 'record = "all"\nfmi_version = "3.0"'), gain_units="rad",
+                     fmu_dir=DIST)
+    assert two.columns == three.columns == field.columns
+    assert len(three["time"]) == 6000 and "G_hat_1" in three.columns
+    assert three.to_array().tobytes() == two.to_array().tobytes()
+    assert field.to_array().tobytes() == two.to_array().tobytes()
+    assert three.metrics == two.metrics
+    assert three.metrics["iau_1"] > 5.0
+    # The one FMU-directory rule: FMI 3.0 archives are in its fmi3/ folder.
+    assert quadrotor_fmu.fmu_path("QuadrotorAttitude", "3.0").relative_to(quadrotor_fmu.default_fmu_dir()).as_posix() \
+        == "fmi3/QuadrotorAttitude.fmu"
+    with pytest.raises(ValueError, match="expected 2 or 3"):
+        quadrotor_fmu.fmu_path("QuadrotorAttitude", "4.0")
+    with pytest.raises(ScenarioError, match=r"fmi_version: FMI version \"4.0\""):
+        simulate(text, fmu_dir=DIST, fmi_version="4.0")
+    with pytest.raises(ScenarioError, match=r"fmi3/QuadrotorAttitude\.fmu"):
+        simulate(text, fmu_dir=tmp_path, fmi_version="3.0")
