@@ -1,5 +1,5 @@
 //! The Rust master on the FMI 3.0 archives (`dist/fmi3/<Name>.fmu`): the same loops as on the FMI
-//! 2.0 ones give the same numbers bit for bit, the FMUs say the same when a run fails, and an archive
+//! 2.0 ones give the same numbers bit for bit, a failed run names the FMU's cause alike, and an archive
 //! the master cannot run is refused with a clear error.
 //! Needs `cargo build-fmu` first (the README's test command does it; `--platform linux64` is enough).
 
@@ -124,6 +124,26 @@ fn four_fmu_loop_through_fmi3_equals_fmi2_bit_for_bit() {
     }
 }
 
+/// A loop may mix versions: the FMI 2.0 plant named in `[fmus]` with the FMI 3.0 controller of the
+/// directory gives the same bits again.
+#[test]
+fn a_loop_of_both_versions_runs_the_same() {
+    let dir = fmu_dir();
+    let plant = dir.join("QuadrotorAttitude.fmu");
+    let mixed_text = format!("[fmus]\nplant = {:?}\n", plant.to_str().unwrap());
+    let (mut two, mut mixed) = (paper("", FmiVersion::V2), paper(&mixed_text, FmiVersion::V3));
+    let set = mixed.fmu_paths(&dir);
+    assert_eq!(
+        (set.plant, set.controller),
+        (plant, dir.join("fmi3/UsdeSmcController.fmu"))
+    );
+    two.scenario.duration = 5.0;
+    mixed.scenario.duration = 5.0;
+    let a = run(&two, &dir, GainUnits::Deg, |_| {}).expect("FMI 2.0 run");
+    let b = run(&mixed, &dir, GainUnits::Deg, |_| {}).expect("mixed run");
+    assert_bit_identical("FMI 2.0 plant, FMI 3.0 controller", &a, &b);
+}
+
 /// A run that pitches past 89° stops at the same step with the same status through both versions,
 /// and the FMI 3.0 plant's message reaches the error under the instance's name as the FMI 2.0 one's.
 #[test]
@@ -157,8 +177,14 @@ fn a_gimbal_lock_stops_both_versions_alike_with_the_fmus_message() {
         "{:?}",
         three.4
     );
-    assert!(three.4.iter().any(|m| m.contains("89")), "{:?}", three.4);
-    assert_eq!(two.4, three.4, "the FMUs say the same");
+    // The cause as the FMI 2.0 plant words it (its call names and hints are its version's).
+    let cause = |messages: &[String]| {
+        let m = messages.iter().find_map(|m| m.find("gimbal lock").map(|at| &m[at..]))?;
+        Some(m[..m.find(" [").unwrap_or(m.len())].to_owned())
+    };
+    let said = cause(&two.4).expect("the FMI 2.0 plant names the cause");
+    assert!(said.contains("theta = 89.050 deg"), "{said}");
+    assert_eq!(cause(&three.4).as_deref(), Some(said.as_str()), "{:?}", three.4);
 }
 
 /// A zip archive at `path` holding `files` (name, content).
