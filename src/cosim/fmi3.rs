@@ -17,7 +17,7 @@ use fmi::fmi3::binding::{
     fmi3Instance, fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3ValueReference, Fmi3Binding,
 };
 use fmi::fmi3::import::Fmi3Import;
-use fmi::schema::fmi3::{AbstractVariableTrait, Causality as Fmi3Causality, Variable};
+use fmi::schema::fmi3::{AbstractVariableTrait, Causality as Fmi3Causality, Fmi3ModelDescription, Variable};
 use fmi::traits::FmiImport;
 use tempfile::TempDir;
 
@@ -98,11 +98,7 @@ pub(super) fn load(dir: TempDir, xml: &str, archive: &mut Archive) -> Result<Loa
         .map(|c| c_string(c.to_owned()))
         .collect::<Result<_, _>>()?;
     let vars = variables(&md.model_variables.variables);
-    let output_dependencies = md
-        .model_structure
-        .outputs()
-        .map(|o| (o.value_reference, o.dependencies.as_ref().map(|d| d.0.clone())))
-        .collect();
+    let output_dependencies = output_dependencies(md);
     Ok(Loaded {
         library: library::Library::Fmi3(Arc::new(Library {
             binding,
@@ -173,6 +169,15 @@ fn variables(variables: &[Variable]) -> HashMap<String, VarInfo> {
             };
             (v.name().to_owned(), info)
         })
+        .collect()
+}
+
+/// `<ModelStructure><Output>`: output value reference → the value references it depends on (`None`:
+/// no `dependencies` attribute, every input; FMI 3.0 names variables by value reference here).
+fn output_dependencies(md: &Fmi3ModelDescription) -> HashMap<u32, Option<Vec<u32>>> {
+    md.model_structure
+        .outputs()
+        .map(|o| (o.value_reference, o.dependencies.as_ref().map(|d| d.0.clone())))
         .collect()
 }
 
@@ -436,5 +441,57 @@ impl Drop for Instance {
         // SAFETY: `instance` came from this library's fmi3InstantiateCoSimulation and is freed only
         // here; the library itself is unloaded after this, when the last reference to it drops.
         unsafe { self.library.binding.fmi3FreeInstance(self.instance) };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi::schema::traits::FmiModelDescription;
+
+    #[test]
+    fn variables_and_dependencies_of_a_model_description() {
+        let xml = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="Toy" instantiationToken="{0}">
+  <CoSimulation modelIdentifier="Toy"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="1000000" causality="independent" variability="continuous"/>
+    <Float64 name="u" valueReference="1" causality="input" start="0.5"/>
+    <Int32 name="seed" valueReference="2" causality="parameter" variability="fixed" start="3"/>
+    <Boolean name="on" valueReference="3" causality="parameter" variability="fixed" start="true"/>
+    <String name="file" valueReference="4" causality="parameter" variability="fixed"><Start value=""/></String>
+    <Float64 name="table" valueReference="5" causality="parameter" variability="fixed" start="1 2"><Dimension start="2"/></Float64>
+    <UInt8 name="byte" valueReference="6" causality="structuralParameter" variability="fixed" start="1"/>
+    <Float64 name="y_all" valueReference="7" causality="output"/>
+    <Float64 name="y_none" valueReference="8" causality="output"/>
+    <Float64 name="y_u" valueReference="9" causality="output"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="7"/>
+    <Output valueReference="8" dependencies=""/>
+    <Output valueReference="9" dependencies="1"/>
+  </ModelStructure>
+</fmiModelDescription>"#;
+        let md = Fmi3ModelDescription::deserialize(xml).unwrap();
+        let vars = variables(&md.model_variables.variables);
+        let of = |name: &str| {
+            let v = &vars[name];
+            (v.value_reference, v.kind, v.causality, v.start, v.index)
+        };
+        assert_eq!(of("time"), (1_000_000, Kind::Real, Causality::Independent, None, 1));
+        assert_eq!(of("u"), (1, Kind::Real, Causality::Input, Some(0.5), 2));
+        assert_eq!(of("seed"), (2, Kind::Integer, Causality::Parameter, None, 3));
+        assert_eq!(of("on").1, Kind::Boolean);
+        assert_eq!(of("file").1, Kind::String);
+        assert_eq!(of("table").1, Kind::Other, "an array");
+        assert_eq!(
+            (of("byte").1, of("byte").2),
+            (Kind::Other, Causality::StructuralParameter)
+        );
+        let deps = output_dependencies(&md);
+        assert_eq!(deps.len(), 3);
+        assert_eq!(deps[&7], None, "no attribute: every input");
+        assert_eq!(deps[&8], Some(vec![]), "empty: no input");
+        assert_eq!(deps[&9], Some(vec![1]));
     }
 }

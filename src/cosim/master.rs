@@ -4,7 +4,8 @@
 //! At each communication point t_n = t0 + n·h the slaves are visited in the order they were added.
 //! For each slave: set its inputs whose source is an external signal or an *earlier* slave (already
 //! evaluated at t_n), then read its outputs. Inputs fed by the same or a *later* slave are set once
-//! every slave has been read. Then every slave does `fmi2DoStep(t_n, h)`. With the order
+//! every slave has been read. Then every slave does its step over [t_n, t_n + h) (`fmi2DoStep`,
+//! `fmi3DoStep`: the calls below are named as FMI 2.0's, FMI 3.0's are the same). With the order
 //! [plant, controller] this is exactly: get plant outputs → set controller inputs → get M → set plant
 //! M and D(t_n) → step both — correct because the plant has no direct feedthrough.
 //!

@@ -1,6 +1,8 @@
-//! What an FMU's outputs depend on, from `<ModelStructure><Outputs>` of its modelDescription.xml,
+//! What an FMI 2.0 FMU's outputs depend on, from `<ModelStructure><Outputs>` of its modelDescription.xml,
 //! read here because the `fmi` crate's schema turns an absent `dependencies` attribute ("depends on
 //! every input", FMI 2.0 §2.2.8) and an empty one ("depends on no input") into the same empty list.
+//! (Its FMI 3.0 schema keeps them apart, and names variables by value reference: [`super::fmi3`]
+//! reads `<Output>` from it.)
 //! The master uses it to set, in one `fmi2SetReal` after every slave has been read, the inputs that
 //! no output it reads depends on.
 
