@@ -249,25 +249,24 @@ impl Archive<'_> {
 
     /// Extracts the files whose names `keep` into `dir`; an entry that would leave `dir` is an error.
     fn extract(&mut self, dir: &Path, keep: impl Fn(&str) -> bool) -> Result<(), CosimError> {
-        for k in 0..self.zip.len() {
-            let mut entry = self.zip.by_index(k).map_err(|e| CosimError::Load {
-                path: self.path.display().to_string(),
+        // The entries borrow the zip: the errors name the path from a copy of its reference.
+        let (zip, path) = (&mut self.zip, self.path);
+        let shown = || path.display().to_string();
+        let io = |source| CosimError::Io { path: shown(), source };
+        for k in 0..zip.len() {
+            let mut entry = zip.by_index(k).map_err(|e| CosimError::Load {
+                path: shown(),
                 source: fmi::Error::from(e),
             })?;
             let Some(relative) = entry.enclosed_name() else {
-                let message = format!("archive entry {:?} leaves the archive", entry.name());
                 return Err(CosimError::Description {
-                    path: self.path.display().to_string(),
-                    message,
+                    path: shown(),
+                    message: format!("archive entry {:?} leaves the archive", entry.name()),
                 });
             };
             if entry.is_dir() || !keep(&relative.to_string_lossy().replace('\\', "/")) {
                 continue;
             }
-            let io = |source| CosimError::Io {
-                path: self.path.display().to_string(),
-                source,
-            };
             let target = dir.join(&relative);
             if let Some(parent) = target.parent() {
                 std::fs::create_dir_all(parent).map_err(io)?;
