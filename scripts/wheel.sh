@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the quadrotor_fmu wheel into target/wheels/ and prints its path: one abi3 wheel (CPython >= 3.10)
-# that carries the four FMUs, the SSP and the scenario files of dist/ and scenarios/ (run
+# that carries the four FMUs (FMI 2.0 and, in fmi3/, FMI 3.0), the SSP and the scenario files of dist/ and scenarios/ (run
 # `cargo build-fmu` first). Used by scripts/test.sh; `pip install target/wheels/quadrotor_fmu-*.whl`
 # installs it anywhere.
 #
@@ -13,13 +13,16 @@ cd "$(dirname "$0")/.."
 maturin="${MATURIN:-.venv/bin/maturin}"
 data=python/quadrotor_fmu/data
 for f in QuadrotorAttitude UsdeSmcController AttitudeReference WindDisturbance; do
-    [ -f "dist/$f.fmu" ] || { echo "dist/$f.fmu is missing: run cargo build-fmu" >&2; exit 1; }
+    for fmu in "dist/$f.fmu" "dist/fmi3/$f.fmu"; do
+        [ -f "$fmu" ] || { echo "$fmu is missing: run cargo build-fmu" >&2; exit 1; }
+    done
 done
 
 # Staged afresh every time (git-ignored; pyproject.toml's `include` puts it in the wheel).
 rm -rf "$data"
-mkdir -p "$data/scenarios"
+mkdir -p "$data/scenarios" "$data/fmi3"
 cp dist/*.fmu dist/*.ssp "$data/"
+cp dist/fmi3/*.fmu "$data/fmi3/"
 cp scenarios/*.toml "$data/scenarios/"
 commit="$(git rev-parse HEAD 2>/dev/null || echo unknown)"
 if [ "$commit" != unknown ] && [ -n "$(git status --porcelain --untracked-files=no 2>/dev/null)" ]; then

@@ -220,7 +220,10 @@ struct Environment {
     instance: String,
 }
 
-/// `fmi3LogMessageCallback`: hands the message to [`fmu_log`] under the instance's name.
+/// `fmi3LogMessageCallback`: hands the message to [`fmu_log`] under the instance's name. Call
+/// traces (category `logCalls`) are dropped: FMI 3.0 lets an FMU warn only when instantiated with
+/// `loggingOn`, which also switches its call trace on until `fmi3SetDebugLogging` picks the four
+/// status categories, and this master reports what the FMU says about failures, not its calls.
 ///
 /// # Safety
 /// `environment` is NULL or the [`Environment`] of a live [`Instance`]; `message` is NULL or a
@@ -228,9 +231,13 @@ struct Environment {
 unsafe extern "C" fn log_message(
     environment: fmi3InstanceEnvironment,
     status: fmi3Status,
-    _category: fmi3String,
+    category: fmi3String,
     message: fmi3String,
 ) {
+    // SAFETY: a NULL or NUL-terminated string, valid during the call.
+    if !category.is_null() && unsafe { CStr::from_ptr(category) } == c"logCalls" {
+        return;
+    }
     // SAFETY: the instance passed its boxed Environment, which outlives it (see the function's contract).
     let environment = unsafe { environment.cast::<Environment>().as_ref() };
     let instance = environment.map_or("?", |e| e.instance.as_str());
