@@ -59,6 +59,21 @@ impl Catalogue {
         self.face.func(f)
     }
 
+    /// How the discard message words where the step left the instance: FMI 2.0's transition to
+    /// StepFailed, FMI 3.0's unchanged Step Mode.
+    fn discard_transition(&self) -> &'static str {
+        if self.face.after_discard == Phase::StepFailed {
+            "StepComplete -> StepFailed"
+        } else {
+            "StepMode and time 0 as before the step"
+        }
+    }
+
+    /// The face's name of a value type ("Real" → "Float64").
+    fn t(&self, ty: &str) -> &'static str {
+        self.face.type_name(ty)
+    }
+
     /// Runs `act` on a fresh instance of `fmu` prepared as `prep`; checks the status, that the new
     /// message (at the status's level) contains every needle, and for usage errors that the
     /// instance is unchanged.
@@ -242,7 +257,7 @@ fn arguments(c: &mut Catalogue, fmu: &'static str) {
         Prep::Ready,
         &format!("{get_real} unknown vr {unknown}"),
         ERROR,
-        &[&format!("unknown Real value reference {unknown}")],
+        &[&format!("unknown {} value reference {unknown}", c.t("Real"))],
         true,
         |i| i.get_reals(&[unknown]).0,
     );
@@ -251,7 +266,10 @@ fn arguments(c: &mut Catalogue, fmu: &'static str) {
         prep,
         &format!("{set_real} unknown vr {unknown}"),
         ERROR,
-        &[&format!("unknown Real value reference {unknown}"), "none applied"],
+        &[
+            &format!("unknown {} value reference {unknown}", c.t("Real")),
+            "none applied",
+        ],
         true,
         |i| i.set_reals(&[unknown], &[1.0]),
     );
@@ -260,7 +278,7 @@ fn arguments(c: &mut Catalogue, fmu: &'static str) {
         Prep::Ready,
         &format!("{} on Real vr of '{output}'", c.f("GetInteger")),
         ERROR,
-        &["is not an Integer variable", output],
+        &[&format!("is not an {} variable", c.t("Integer")), output],
         true,
         |i| i.get_ints(&[output_vr]).0,
     );
@@ -403,6 +421,147 @@ fn arguments(c: &mut Catalogue, fmu: &'static str) {
     if std::ptr::eq(c.face, &FMI2) {
         instantiate_arguments(c, fmu);
     }
+    if std::ptr::eq(c.face, &FMI3) {
+        fmi3_arguments(c, fmu);
+    }
+}
+
+/// What only FMI 3.0's functions take: a value count beside the value-reference count, the
+/// independent variable `time`, types without variables, the step's out-arguments, dependencies.
+fn fmi3_arguments(c: &mut Catalogue, fmu: &'static str) {
+    let api = api_on(c.face, fmu);
+    let (prep, input) = settable(api);
+    let input_vr = input.vr;
+    let output_vr = api.real_output().vr;
+    let output = api.real_output().name.clone();
+    let time = quadrotor_fmu::fmi::rules::TIME_VALUE_REFERENCE;
+    let fns = |i: &Fmu| i.api.fmi3.expect("loaded through the FMI 3.0 face");
+    c.case(
+        fmu,
+        Prep::Ready,
+        "fmi3GetFloat64 nValueReferences = 1, nValues = 2",
+        ERROR,
+        &["fmi3GetFloat64", "nValues = 2 does not match nValueReferences = 1"],
+        true,
+        |i| {
+            let mut v = [0.0; 2];
+            // SAFETY: two writable values; the FMU must refuse the count before writing.
+            unsafe { i.driver().get_f64(i.c, &output_vr, 1, v.as_mut_ptr(), 2) }
+        },
+    );
+    c.case(
+        fmu,
+        prep,
+        "fmi3SetFloat64 nValueReferences = 1, nValues = 0",
+        ERROR,
+        &["fmi3SetFloat64", "nValues = 0 does not match nValueReferences = 1"],
+        true,
+        |i| {
+            let v = [0.0];
+            // SAFETY: one readable value.
+            unsafe { i.driver().set_f64(i.c, &input_vr, 1, v.as_ptr(), 0) }
+        },
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        "fmi3GetFloat64 of 'time' and an output",
+        OK,
+        &[],
+        true,
+        |i| {
+            let (s, v) = i.get_reals(&[time, output_vr]);
+            assert_eq!(v[0], 0.0, "time after initialisation");
+            s
+        },
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        "fmi3SetFloat64 of 'time'",
+        ERROR,
+        &[
+            "value reference 1000000 is the independent variable 'time', which only a step advances",
+            "none applied",
+        ],
+        true,
+        |i| i.set_reals(&[time], &[1.0]),
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        "fmi3GetInt32 of 'time'",
+        ERROR,
+        &["is not an Int32 variable: it is the independent Float64 variable 'time'"],
+        true,
+        |i| i.get_ints(&[time]).0,
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("fmi3GetFloat32 of '{output}'"),
+        ERROR,
+        &[
+            "this FMU has no Float32 variables",
+            &format!("is the Float64 variable '{output}'"),
+        ],
+        true,
+        |i| {
+            let mut v = 0.0f32;
+            // SAFETY: one writable value.
+            FMI3.status(unsafe { (fns(i).get_float32)(i.c, &output_vr, 1, &mut v, 1) })
+        },
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        "fmi3DoStep lastSuccessfulTime = NULL",
+        ERROR,
+        &["fmi3DoStep", "output pointer lastSuccessfulTime is NULL"],
+        true,
+        |i| {
+            let (mut e, mut t, mut r) = (false, false, false);
+            // SAFETY: the FMU must refuse the NULL out-argument before stepping.
+            FMI3.status(unsafe { (fns(i).do_step)(i.c, 0.0, 1e-3, false, &mut e, &mut t, &mut r, null_mut()) })
+        },
+    );
+    let param = api.fixed_real_parameter().clone();
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("fmi3GetNumberOfVariableDependencies of the parameter '{}'", param.name),
+        ERROR,
+        &["is no unknown: only outputs have dependencies here", &param.name],
+        true,
+        |i| {
+            let mut n = 0;
+            // SAFETY: one writable count.
+            FMI3.status(unsafe { (fns(i).get_number_of_variable_dependencies)(i.c, param.vr, &mut n) })
+        },
+    );
+    c.case(
+        fmu,
+        Prep::Ready,
+        &format!("fmi3GetVariableDependencies of '{output}' with nDependencies = 99"),
+        ERROR,
+        &["nDependencies = 99", "fmi3GetNumberOfVariableDependencies"],
+        true,
+        |i| {
+            let (mut a, mut b, mut d, mut k) = ([0usize; 99], [0u32; 99], [0usize; 99], [0u32; 99]);
+            // SAFETY: 99 writable elements each; the FMU refuses the count before writing.
+            FMI3.status(unsafe {
+                (fns(i).get_variable_dependencies)(
+                    i.c,
+                    output_vr,
+                    a.as_mut_ptr(),
+                    b.as_mut_ptr(),
+                    d.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    99,
+                )
+            })
+        },
+    );
 }
 
 /// FMI 2.0's status queries: a NULL out pointer, a kind it does not provide.
@@ -1013,9 +1172,7 @@ fn values(c: &mut Catalogue, fmu: &'static str) {
             i.set_reals(&[vr, vr], &[x, f64::NAN])
         },
     );
-    if std::ptr::eq(c.face, &FMI2) {
-        experiment_values(c, fmu);
-    }
+    experiment_values(c, fmu);
     let step = c.f("DoStep");
     for (label, h) in [("0", 0.0), ("-1e-3", -1e-3), ("NaN", f64::NAN), ("+Inf", f64::INFINITY)] {
         let needles: &[&str] = &[
@@ -1094,34 +1251,43 @@ fn values(c: &mut Catalogue, fmu: &'static str) {
     );
 }
 
-/// FMI 2.0's fmi2SetupExperiment arguments.
+/// Sets up the experiment and enters initialization mode: the status of the call that checks the
+/// experiment (FMI 2.0's fmi2SetupExperiment, FMI 3.0's fmi3EnterInitializationMode).
+fn experiment(i: &Fmu, t0: f64, stop: Option<f64>) -> Status {
+    match i.setup(t0, stop) {
+        OK => i.enter_init(),
+        refused => refused,
+    }
+}
+
+/// The experiment's arguments (FMI 2.0's fmi2SetupExperiment, FMI 3.0's fmi3EnterInitializationMode).
 fn experiment_values(c: &mut Catalogue, fmu: &'static str) {
     c.case(
         fmu,
         Prep::Instantiated,
-        "fmi2SetupExperiment startTime = NaN",
+        &format!("{} startTime = NaN", c.f("SetupExperiment")),
         ERROR,
         &["startTime = NaN is not finite"],
         true,
-        |i| i.setup(f64::NAN, None),
+        |i| experiment(i, f64::NAN, None),
     );
     c.case(
         fmu,
         Prep::Instantiated,
-        "fmi2SetupExperiment stopTime = Inf (defined)",
+        &format!("{} stopTime = Inf (defined)", c.f("SetupExperiment")),
         ERROR,
         &["stopTime = inf must be finite"],
         true,
-        |i| i.setup(0.0, Some(f64::INFINITY)),
+        |i| experiment(i, 0.0, Some(f64::INFINITY)),
     );
     c.case(
         fmu,
         Prep::Instantiated,
-        "fmi2SetupExperiment stopTime 0.5 < startTime 1",
+        &format!("{} stopTime 0.5 < startTime 1", c.f("SetupExperiment")),
         ERROR,
         &["stopTime = 0.5 must be finite and >= startTime = 1"],
         true,
-        |i| i.setup(1.0, Some(0.5)),
+        |i| experiment(i, 1.0, Some(0.5)),
     );
 }
 
@@ -1130,7 +1296,7 @@ fn plant_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Instantiated,
-        "fmi2SetReal I_xx = -0.1 (declared min 0)",
+        &format!("{} I_xx = -0.1 (declared min 0)", c.f("SetReal")),
         ERROR,
         &["'I_xx' = -0.1 rejected: below min 0"],
         true,
@@ -1139,7 +1305,7 @@ fn plant_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Instantiated,
-        "fmi2SetReal theta_0 = 89.5 deg (declared max 89 deg)",
+        &format!("{} theta_0 = 89.5 deg (declared max 89 deg)", c.f("SetReal")),
         ERROR,
         &["'theta_0' = 1.562", "rejected: above max 1.5533430342749535 rad (89°)"],
         true,
@@ -1148,10 +1314,10 @@ fn plant_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Init,
-        "I_xx = 0 at fmi2ExitInitializationMode",
+        &format!("I_xx = 0 at {}", c.f("ExitInitializationMode")),
         ERROR,
         &[
-            "fmi2ExitInitializationMode",
+            &c.f("ExitInitializationMode"),
             "invalid parameter",
             "the inertia tensor of I_xx = 0, I_yy = 0.178, I_zz = 0.486, I_xy = 0, I_xz = 0, I_yz = 0 is not positive definite",
             "-> Error",
@@ -1165,7 +1331,7 @@ fn plant_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Init,
-        "I_xy = 1 (indefinite inertia) at fmi2ExitInitializationMode",
+        &format!("I_xy = 1 (indefinite inertia) at {}", c.f("ExitInitializationMode")),
         ERROR,
         &["I_xy = 1, I_xz = 0, I_yz = 0 is not positive definite"],
         false,
@@ -1186,13 +1352,16 @@ fn plant_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Instantiated,
-        "gimbal lock: theta_0 = 88.5 deg, q_0 = 2 rad/s, fmi2DoStep h = 0.01",
+        &format!(
+            "gimbal lock: theta_0 = 88.5 deg, q_0 = 2 rad/s, {} h = 0.01",
+            c.f("DoStep")
+        ),
         DISCARD,
         &[
             "gimbal lock",
             "pitch angle theta",
-            "StepComplete -> StepFailed",
-            "fmi2SetFMUstate",
+            c.discard_transition(),
+            &c.f("SetFMUstate"),
         ],
         false,
         |i| {
@@ -1208,7 +1377,7 @@ fn plant_values(c: &mut Catalogue) {
         Prep::Ready,
         "torque M_x = 1e308 (the state overflows in one step)",
         ERROR,
-        &["fmi2DoStep", "non-finite", "-> Error"],
+        &[&c.f("DoStep"), "non-finite", "-> Error"],
         false,
         |i| {
             assert_eq!(i.set_real("M_x", 1e308), OK);
@@ -1228,9 +1397,9 @@ fn controller_values(c: &mut Catalogue) {
         c.case(
             fmu,
             Prep::Init,
-            &format!("{p} = {v} at fmi2ExitInitializationMode"),
+            &format!("{p} = {v} at {}", c.f("ExitInitializationMode")),
             ERROR,
-            &["fmi2ExitInitializationMode", needle, "-> Error"],
+            &[&c.f("ExitInitializationMode"), needle, "-> Error"],
             false,
             |i| {
                 assert_eq!(i.set_real(p, v), OK);
@@ -1241,7 +1410,7 @@ fn controller_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Instantiated,
-        "fmi2SetReal k = -0.05 (declared min 0)",
+        &format!("{} k = -0.05 (declared min 0)", c.f("SetReal")),
         ERROR,
         &["'k' = -0.05 rejected: below min 0"],
         true,
@@ -1250,7 +1419,7 @@ fn controller_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Init,
-        "gain_units = 7 at fmi2ExitInitializationMode",
+        &format!("gain_units = 7 at {}", c.f("ExitInitializationMode")),
         ERROR,
         &["gain_units = 7 must be 0", "or 1"],
         false,
@@ -1288,7 +1457,7 @@ fn controller_values(c: &mut Catalogue) {
         Prep::Init,
         "k = 0.002 with communication step h = 0.01 (h > k)",
         WARNING,
-        &["fmi2DoStep", "h = 0.01", "k = 0.002"],
+        &[&c.f("DoStep"), "h = 0.01", "k = 0.002"],
         false,
         |i| {
             assert_eq!(i.set_real("k", 0.002), OK);
@@ -1299,10 +1468,10 @@ fn controller_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Ready,
-        "measured theta = 90 deg, then fmi2GetReal M_x",
+        &format!("measured theta = 90 deg, then {} M_x", c.f("GetReal")),
         ERROR,
         &[
-            "fmi2GetReal",
+            &c.f("GetReal"),
             "theta = 90.000 deg is at or beyond the gimbal limit |theta| < 89 deg",
             "instance unchanged",
         ],
@@ -1315,9 +1484,9 @@ fn controller_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Ready,
-        "measured theta = 90 deg, then fmi2DoStep",
+        &format!("measured theta = 90 deg, then {}", c.f("DoStep")),
         ERROR,
-        &["fmi2DoStep", "Assumption 1", "-> Error"],
+        &[&c.f("DoStep"), "Assumption 1", "-> Error"],
         false,
         |i| {
             assert_eq!(i.set_real("theta", 90f64.to_radians()), OK);
@@ -1327,9 +1496,9 @@ fn controller_values(c: &mut Catalogue) {
     c.case(
         fmu,
         Prep::Ready,
-        "measured rates p = q = r = 1e308, then fmi2GetReal outputs",
+        &format!("measured rates p = q = r = 1e308, then {} outputs", c.f("GetReal")),
         ERROR,
-        &["fmi2GetReal", "non-finite outputs"],
+        &[&c.f("GetReal"), "non-finite outputs"],
         false,
         |i| {
             let vrs = [i.vr("p"), i.vr("q"), i.vr("r")];

@@ -75,7 +75,7 @@ fn state_restores_the_state_machine_state_and_time() {
         let j = Fmu::on(face, fmu);
         let s0 = j.state();
         assert_eq!(i.set_state(s0), OK);
-        assert_eq!(i.try_real(&i.api.real_output().name).0, ERROR);
+        assert_eq!(i.step(0.0, 1e-3), ERROR);
         i.assert_error(&["not allowed in state Instantiated"]);
         i.init();
         j.free_state(s0);

@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::{decode_ops, run_ops, Op, CONTROLLER, PLANT, REFERENCE, WIND};
+use common::{decode_ops, run_ops, Face, Op, CONTROLLER, FACES, FMI2, PLANT, REFERENCE, WIND};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
@@ -80,20 +80,37 @@ fn cases() -> u32 {
         .unwrap_or(64)
 }
 
+/// The cases on `face`: all of [`cases`] on FMI 2.0; a quarter (at least 16) on FMI 3.0, whose
+/// calls reach the same core, unless `PROPTEST_ALL_FACES=1` asks for the full count.
+fn cases_on(face: &Face) -> u32 {
+    let full = std::env::var("PROPTEST_ALL_FACES").is_ok_and(|v| v == "1");
+    if full || std::ptr::eq(face, &FMI2) {
+        cases()
+    } else {
+        (cases() / 4).max(16)
+    }
+}
+
 fn fuzz(fmu: &str) {
-    let mut runner = TestRunner::new(Config {
-        cases: cases(),
-        failure_persistence: None,
-        ..Config::default()
-    });
-    let started = std::time::Instant::now();
-    let result = runner.run(&sequence(), |ops| {
-        run_ops(fmu, &ops).map_err(TestCaseError::fail)?;
-        Ok(())
-    });
-    eprintln!("{fmu}: {} random call sequences in {:.2?}", cases(), started.elapsed());
-    if let Err(e) = result {
-        panic!("{fmu}: {e}");
+    for face in FACES {
+        let mut runner = TestRunner::new(Config {
+            cases: cases_on(face),
+            failure_persistence: None,
+            ..Config::default()
+        });
+        let started = std::time::Instant::now();
+        let result = runner.run(&sequence(), |ops| {
+            run_ops(face, fmu, &ops).map_err(TestCaseError::fail)?;
+            Ok(())
+        });
+        let (version, n) = (face.version, cases_on(face));
+        eprintln!(
+            "{version} {fmu}: {n} random call sequences in {:.2?}",
+            started.elapsed()
+        );
+        if let Err(e) = result {
+            panic!("{version} {fmu}: {e}");
+        }
     }
 }
 
@@ -148,8 +165,14 @@ fn crafted_sequence(mode_var: Option<u16>) -> impl Strategy<Value = Vec<Op>> {
 }
 
 fn fuzz_crafted(fmu: &str) {
+    for face in FACES {
+        fuzz_crafted_on(face, fmu);
+    }
+}
+
+fn fuzz_crafted_on(face: &'static Face, fmu: &str) {
     let mut runner = TestRunner::new(Config {
-        cases: cases(),
+        cases: cases_on(face),
         failure_persistence: None,
         ..Config::default()
     });
@@ -161,16 +184,16 @@ fn fuzz_crafted(fmu: &str) {
         .map(|i| i as u16);
     let started = std::time::Instant::now();
     let result = runner.run(&crafted_sequence(mode_var), |ops| {
-        run_ops(fmu, &ops).map_err(TestCaseError::fail)?;
+        run_ops(face, fmu, &ops).map_err(TestCaseError::fail)?;
         Ok(())
     });
+    let (version, n) = (face.version, cases_on(face));
     eprintln!(
-        "{fmu}: {} crafted-state sequences in {:.2?}",
-        cases(),
+        "{version} {fmu}: {n} crafted-state sequences in {:.2?}",
         started.elapsed()
     );
     if let Err(e) = result {
-        panic!("{fmu}: {e}");
+        panic!("{version} {fmu}: {e}");
     }
 }
 
@@ -204,8 +227,10 @@ fn random_bytes_as_call_sequences() {
     });
     let result = runner.run(&proptest::collection::vec(any::<u8>(), 0..400), |bytes| {
         let ops = decode_ops(&bytes);
-        for fmu in [PLANT, CONTROLLER, REFERENCE, WIND] {
-            run_ops(fmu, &ops).map_err(TestCaseError::fail)?;
+        for face in FACES {
+            for fmu in [PLANT, CONTROLLER, REFERENCE, WIND] {
+                run_ops(face, fmu, &ops).map_err(TestCaseError::fail)?;
+            }
         }
         Ok(())
     });

@@ -80,6 +80,48 @@ const FMI2_FUNCS: [(F, &str); 22] = [
     (F::GetBooleanStatus, "GetBooleanStatus"),
 ];
 
+/// FMI 3.0's entry points among them (FMI 2.0's names; the face renames them): no
+/// SetupExperiment (FMI 3.0 passes the experiment to EnterInitializationMode) and no status
+/// queries.
+const FMI3_FUNCS: [(F, &str); 18] = [
+    (F::SetDebugLogging, "SetDebugLogging"),
+    (F::EnterInitializationMode, "EnterInitializationMode"),
+    (F::ExitInitializationMode, "ExitInitializationMode"),
+    (F::Terminate, "Terminate"),
+    (F::Reset, "Reset"),
+    (F::GetReal, "GetReal"),
+    (F::GetInteger, "GetInteger"),
+    (F::GetBoolean, "GetBoolean"),
+    (F::GetString, "GetString"),
+    (F::SetReal, "SetReal"),
+    (F::SetInteger, "SetInteger"),
+    (F::SetBoolean, "SetBoolean"),
+    (F::SetString, "SetString"),
+    (F::GetFMUstate, "GetFMUstate"),
+    (F::SetFMUstate, "SetFMUstate"),
+    (F::FreeFMUstate, "FreeFMUstate"),
+    (F::SerializedFMUstateSize, "SerializedFMUstateSize"),
+    (F::DoStep, "DoStep"),
+];
+
+/// The entry points of `face` this suite calls.
+fn funcs(face: &Face) -> &'static [(F, &'static str)] {
+    if std::ptr::eq(face, &FMI3) {
+        &FMI3_FUNCS
+    } else {
+        &FMI2_FUNCS
+    }
+}
+
+/// Whether `face`'s standard allows `f` in `s`, written from that standard.
+fn allowed_by(face: &Face, f: F, api: &Api, s: S) -> bool {
+    if std::ptr::eq(face, &FMI3) {
+        allowed_by_fmi3(f, api, s)
+    } else {
+        allowed_by_fmi2(f, api, s)
+    }
+}
+
 /// The variable a setter of `ty` is called on: the first of that type (preferring one a master may
 /// set between steps), or `None` to call it with nvr = 0.
 fn setter_target(api: &Api, ty: Ty) -> Option<&Var> {
@@ -115,9 +157,39 @@ fn allowed_by_fmi2(f: F, api: &Api, s: S) -> bool {
     }
 }
 
+/// The FMI 3.0 Co-Simulation table without event mode (spec 2.3.2–2.3.7 and 4.2.1): values may be
+/// read in every state (start values in Instantiated; for debugging after an error, which leaves
+/// the standard's Terminated); setters as in FMI 2.0 (variables with initial exact or approx in
+/// Instantiated, exact in Initialization Mode, inputs and tunable parameters in Step Mode);
+/// Terminate from Step Mode.
+fn allowed_by_fmi3(f: F, api: &Api, s: S) -> bool {
+    use Phase::*;
+    let setter_states = matches!(s, Instantiated | Init | StepComplete);
+    let setter = |ty: Ty| setter_states && setter_target(api, ty).is_none_or(|v| v.settable_in(s));
+    match f {
+        F::SetDebugLogging | F::Reset => true,
+        F::GetFMUstate | F::SetFMUstate | F::FreeFMUstate | F::SerializedFMUstateSize => true,
+        F::EnterInitializationMode => s == Instantiated,
+        F::ExitInitializationMode => s == Init,
+        F::Terminate => s == StepComplete,
+        F::GetReal | F::GetInteger | F::GetBoolean | F::GetString => true,
+        F::SetReal => setter(Ty::Real),
+        F::SetInteger => setter(Ty::Integer),
+        F::SetBoolean => setter(Ty::Boolean),
+        F::SetString => setter(Ty::String),
+        F::DoStep => s == StepComplete,
+        F::SetupExperiment | F::GetStatus | F::GetRealStatus | F::GetBooleanStatus => {
+            unreachable!("not an FMI 3.0 function")
+        }
+    }
+}
+
 /// A new instance of `fmu` brought into state `s`, or `None` if this FMU cannot reach it (only an
 /// FMU with a [`Subject::discarding_start`] reaches StepFailed).
 fn in_state(face: &'static Face, fmu: &str, s: S) -> Option<Fmu> {
+    if s == S::StepFailed && face.after_discard != S::StepFailed {
+        return None;
+    }
     if s == S::StepFailed {
         let i = discarding_instance(face, fmu)?;
         assert_eq!(i.step(0.0, 0.01), DISCARD, "{:?}", i.logs());
@@ -225,13 +297,13 @@ fn check_table(face: &'static Face, fmu: &str) -> usize {
     let donor_state = donor.state();
     let mut checked = 0;
     for s in ALL {
-        for (f, short) in FMI2_FUNCS {
+        for &(f, short) in funcs(face) {
             let Some(i) = in_state(face, fmu, s) else { continue };
             let before = i.blob();
             let status = call(&i, f, donor_state);
             let name = face.func(short);
             let what = format!("{} {fmu}: {name} in state {s:?}", face.version);
-            if allowed_by_fmi2(f, i.api, s) {
+            if allowed_by(face, f, i.api, s) {
                 // Allowed calls must not be refused for the state (they may still fail for another
                 // reason, e.g. ExitInitializationMode of invalid parameters: never here).
                 assert!(
@@ -282,8 +354,9 @@ fn every_entry_point_in_every_state_of_every_fmu() {
                 "{} {fmu}: {n} (function, state) pairs checked against the spec table",
                 face.version
             );
-            let reachable = if subject(fmu).discarding_start.is_some() { 6 } else { 5 };
-            assert_eq!(n, reachable * FMI2_FUNCS.len(), "{fmu}");
+            let failed = subject(fmu).discarding_start.is_some() && face.after_discard == S::StepFailed;
+            let reachable = if failed { 6 } else { 5 };
+            assert_eq!(n, reachable * funcs(face).len(), "{} {fmu}", face.version);
         }
     }
 }
@@ -297,14 +370,14 @@ fn illegal_call_message_names_function_state_and_reason() {
             assert_eq!(
                 i.last_error(),
                 format!(
-                    "{}: not allowed in state Instantiated (allowed in: StepComplete) [state Instantiated, instance unchanged]",
-                    face.func("DoStep")
+                    "{}: not allowed in state Instantiated (allowed in: {}) [state Instantiated, instance unchanged]",
+                    face.func("DoStep"),
+                    face.phase_name(S::StepComplete)
                 )
             );
-            let (s, _) = i.try_real(&i.api.real_output().name);
-            assert_eq!(s, ERROR);
+            assert_eq!(i.exit_init(), ERROR);
             i.assert_error(&[
-                &face.func("GetReal"),
+                &face.func("ExitInitializationMode"),
                 "not allowed in state Instantiated",
                 "InitializationMode",
             ]);
@@ -354,8 +427,8 @@ fn reset_returns_to_instantiated_with_start_values() {
             i.init();
             run_from(&i, 20, 1e-3);
             assert_eq!(i.reset(), OK);
-            // Instantiated again: reading is not allowed, setting up is.
-            assert_eq!(i.try_real(&param.name).0, ERROR);
+            // Instantiated again: stepping is not allowed, setting up is.
+            assert_eq!(i.step(0.0, 1e-3), ERROR);
             i.assert_error(&["not allowed in state Instantiated"]);
             i.init();
             assert_eq!(i.real(&param.name).to_bits(), param.start.unwrap().to_bits());
@@ -414,7 +487,8 @@ fn parameters_and_inputs_may_be_set_before_and_during_initialization() {
             assert_eq!(run_from(&a, 30, 1e-3), run_from(&b, 30, 1e-3), "{fmu}");
             // Fixed parameters are frozen after initialization; inputs are not.
             assert_eq!(a.set_real(&param.name, param.start.unwrap()), ERROR);
-            a.assert_error(&[&param.name, "fixed", "cannot be set in state StepComplete"]);
+            let frozen = format!("cannot be set in state {}", face.phase_name(S::StepComplete));
+            a.assert_error(&[&param.name, "fixed", &frozen]);
             assert_eq!(a.real(&param.name), x);
             if let Some(u) = input {
                 assert_eq!(a.set_real(&u.name, 0.1), OK);
@@ -492,9 +566,14 @@ fn stop_time_and_start_time_are_honoured() {
             assert_eq!(k.step(5.0, 1e-3), OK);
             assert_eq!(k.time(), (OK, 5.001));
 
-            // stopTime before startTime.
+            // stopTime before startTime: refused by the call that takes the experiment (FMI 2.0's
+            // setup, FMI 3.0's EnterInitializationMode).
             let l = Fmu::on(face, fmu);
-            assert_eq!(l.setup(1.0, Some(0.5)), ERROR);
+            let refused = match l.setup(1.0, Some(0.5)) {
+                OK => l.enter_init(),
+                status => status,
+            };
+            assert_eq!(refused, ERROR);
             l.assert_error(&["stopTime = 0.5", "startTime = 1"]);
         }
     }
@@ -569,18 +648,39 @@ fn step_failed_allows_reading_and_restoring() {
             };
             let last_valid = i.outputs();
             let s0 = i.state();
+            let model_before = model_of(&i);
             assert_eq!(i.step(0.0, 0.01), DISCARD);
             let discard = last_at(&i.name, log::Level::Trace).expect("a discard message");
-            assert!(discard.contains("StepFailed"), "{discard}");
             // Outputs are still the last valid ones, bit for bit; the time did not advance.
             assert_eq!(bits(&i.outputs()), bits(&last_valid), "{fmu}");
             assert_eq!(i.time(), (OK, 0.0));
-            // Restore and retry with a smaller step: succeeds.
-            assert_eq!(i.set_state(s0), OK);
+            if face.after_discard == S::StepFailed {
+                // FMI 2.0: StepFailed, left by restoring a state and retrying with a smaller step.
+                assert!(discard.contains("StepFailed"), "{discard}");
+                assert_eq!(i.set_state(s0), OK);
+            } else {
+                // FMI 3.0: no such state; the model is as before the step and the instance steps on.
+                assert!(discard.contains("StepMode and time 0 as before the step"), "{discard}");
+                assert_eq!(
+                    model_of(&i),
+                    model_before,
+                    "{fmu}: the discarded step changed the model"
+                );
+            }
             assert_eq!(i.step(0.0, 1e-3), OK);
             i.free_state(s0);
         }
     }
+}
+
+/// The model part of `i`'s serialized FMU state (the progress beside it records the last step's
+/// status and the staleness of the outputs, which a discard changes).
+fn model_of(i: &Fmu) -> common::state_tree::Value {
+    let tree = common::state_tree::to_tree(i.api, &i.blob());
+    let common::state_tree::Value::Array(parts) = tree else {
+        panic!("a [progress, model] pair")
+    };
+    parts[1].clone()
 }
 
 /// FMI 2.0 only: after a discarded step, fmi2GetStatus(fmi2DoStepStatus) says fmi2Discard.

@@ -69,11 +69,21 @@ pub struct Face {
     pub phase_names: [&'static str; 6],
     /// The export core's rules of this face (for crafted FMU states).
     pub rules: &'static quadrotor_fmu::fmi::face::Rules,
+    /// Where a discarded step leaves an instance (FMI 2.0's StepFailed; FMI 3.0 stays in Step Mode).
+    pub after_discard: Phase,
+    /// The version's spelling of the suites' FMI 2.0 function names that it spells otherwise.
+    pub renames: &'static [(&'static str, &'static str)],
 }
 
 impl Face {
-    /// The entry point `name` of this face ("DoStep" → "fmi2DoStep").
+    /// The entry point `name` of this face ("DoStep" → "fmi2DoStep"; FMI 2.0's names, which a face
+    /// renames where its version spells them otherwise: "GetReal" → "fmi3GetFloat64").
     pub fn func(&self, name: &str) -> String {
+        let name = self
+            .renames
+            .iter()
+            .find(|(from, _)| *from == name)
+            .map_or(name, |(_, to)| to);
         format!("{}{name}", self.prefix)
     }
 
@@ -84,6 +94,15 @@ impl Face {
             .ok()
             .and_then(|k| self.statuses.get(k).copied())
             .unwrap_or(Status::Invalid(code))
+    }
+
+    /// This face's name of a value type given by its FMI 2.0 name ("Real" → "Float64").
+    pub fn type_name(&self, ty: &str) -> &'static str {
+        let k = ["Real", "Integer", "Boolean", "String"]
+            .iter()
+            .position(|t| *t == ty)
+            .unwrap_or_else(|| panic!("no value type {ty}"));
+        self.rules.type_names[k]
     }
 
     /// The runtime's name of a phase.
@@ -126,10 +145,51 @@ pub static FMI2: Face = Face {
         "Error",
     ],
     rules: &<quadrotor_fmu::fmi2::Fmi2 as quadrotor_fmu::fmi::face::Face>::RULES,
+    after_discard: Phase::StepFailed,
+    renames: &[],
+};
+
+/// FMI 3.0 Co-Simulation without event mode (spec 2.2.3 statuses, 2.3 and 4.2 states).
+pub static FMI3: Face = Face {
+    version: "FMI 3.0",
+    prefix: "fmi3",
+    statuses: &[
+        Status::Ok,
+        Status::Warning,
+        Status::Discard,
+        Status::Error,
+        Status::Fatal,
+    ],
+    boolean_width: 1,
+    separate_value_count: true,
+    phase_names: [
+        "Instantiated",
+        "InitializationMode",
+        "StepMode",
+        "(no StepFailed in FMI 3.0)",
+        "Terminated",
+        "Error",
+    ],
+    rules: &<quadrotor_fmu::fmi3::Fmi3 as quadrotor_fmu::fmi::face::Face>::RULES,
+    after_discard: Phase::StepComplete,
+    renames: &[
+        ("Instantiate", "InstantiateCoSimulation"),
+        ("GetReal", "GetFloat64"),
+        ("SetReal", "SetFloat64"),
+        ("GetInteger", "GetInt32"),
+        ("SetInteger", "SetInt32"),
+        ("GetFMUstate", "GetFMUState"),
+        ("SetFMUstate", "SetFMUState"),
+        ("FreeFMUstate", "FreeFMUState"),
+        ("SerializedFMUstateSize", "SerializedFMUStateSize"),
+        ("SerializeFMUstate", "SerializeFMUState"),
+        ("DeSerializeFMUstate", "DeserializeFMUState"),
+        ("SetupExperiment", "EnterInitializationMode"),
+    ],
 };
 
 /// Every face the FMUs export; the suites run over each.
-pub static FACES: [&Face; 1] = [&FMI2];
+pub static FACES: [&Face; 2] = [&FMI2, &FMI3];
 
 /// The raw entry points of one loaded library, with neutral arguments. Every method is `unsafe`:
 /// the pointers are passed on as given (the suites pass NULL and wrong lengths on purpose), so the

@@ -21,6 +21,7 @@
 pub mod contract;
 pub mod face;
 pub mod fmi2_face;
+pub mod fmi3_face;
 pub mod instance;
 pub mod logs;
 pub mod ops;
@@ -37,7 +38,7 @@ use state_tree::Codec;
 #[allow(unused_imports)]
 pub use contract::{model_description, Ty, Var};
 #[allow(unused_imports)]
-pub use face::{Driver, Face, Phase, Status, DISCARD, ERROR, FACES, FATAL, FMI2, OK, PENDING, WARNING};
+pub use face::{Driver, Face, Phase, Status, DISCARD, ERROR, FACES, FATAL, FMI2, FMI3, OK, PENDING, WARNING};
 #[allow(unused_imports)]
 pub use instance::{bits, output_bits, run_from, Fmu};
 #[allow(unused_imports)]
@@ -207,6 +208,9 @@ pub struct Api {
     pub driver: &'static dyn Driver,
     /// The same library's FMI 2.0 entry points, for the tests of functions only FMI 2.0 has.
     pub fmi2: &'static fmi2_face::Fmi2Fns,
+    /// Its FMI 3.0 entry points when loaded through the FMI 3.0 face, for the tests of what only
+    /// FMI 3.0 has.
+    pub fmi3: Option<&'static fmi3_face::Fmi3Fns>,
 }
 
 /// The loaded library of FMU `name` (one of [`ALL_FMUS`]) through the FMI 2.0 face, loaded once per
@@ -226,21 +230,23 @@ pub fn api_on(face: &'static Face, name: &str) -> &'static Api {
     if let Some(a) = apis.get(&(face.prefix, name)).copied() {
         return a;
     }
-    assert!(
-        std::ptr::eq(face, &FMI2),
-        "{}: no driver for this face yet",
-        face.version
-    );
     let path = library_path(name);
     let fmi2: &'static fmi2_face::Fmi2Fns = Box::leak(Box::new(fmi2_face::Fmi2Fns::open(&path)));
+    let fmi3: Option<&'static fmi3_face::Fmi3Fns> =
+        std::ptr::eq(face, &FMI3).then(|| &*Box::leak(Box::new(fmi3_face::Fmi3Fns::open(&path))));
+    let driver: &'static dyn Driver = match fmi3 {
+        Some(fns) => fns,
+        None => fmi2,
+    };
     let (guid, vars) = model_description(name);
     let a: &'static Api = Box::leak(Box::new(Api {
         name,
         path,
         guid,
         vars,
-        driver: fmi2,
+        driver,
         fmi2,
+        fmi3,
     }));
     apis.insert((face.prefix, name), a);
     a

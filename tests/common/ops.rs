@@ -262,7 +262,7 @@ fn use_crafted(inst: &Fmu, crafted: StatePtr) -> Result<(), String> {
     finite("after a step")
 }
 
-/// Runs `ops` on a fresh instance of `fmu`, checking after every call:
+/// Runs `ops` on a fresh instance of `fmu` through `face`, checking after every call:
 /// - the status is one of the FMI statuses and never `fmi2Pending` or `fmi2Fatal`;
 /// - every fmi2Error comes with a logged error message;
 /// - calls that are illegal in the current state (or have illegal arguments) return fmi2Error, and
@@ -274,8 +274,8 @@ fn use_crafted(inst: &Fmu, crafted: StatePtr) -> Result<(), String> {
 /// - a serialize → deserialize round trip is byte-identical; corrupted blobs are rejected.
 ///
 /// Returns a description of the first broken invariant.
-pub fn run_ops(fmu: &str, ops: &[Op]) -> Result<(), String> {
-    let inst = Fmu::new(fmu);
+pub fn run_ops(face: &'static super::Face, fmu: &str, ops: &[Op]) -> Result<(), String> {
+    let inst = Fmu::on(face, fmu);
     let mut saved: Vec<(StatePtr, Shadow)> = Vec::new();
     let result = drive(&inst, ops, &mut saved);
     for (s, _) in saved {
@@ -294,15 +294,23 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
         api.vars.get(i)
     };
     let vr_of = |var: u16| pick(var).map_or(9999 + var as u32 % 7, |v| v.vr);
+    // FMI 3.0 reads values in every state, passes the experiment to EnterInitializationMode (the
+    // driver keeps a setup until then: `pending`), and has no StepFailed.
+    let fmi3 = std::ptr::eq(api.face(), &super::FMI3);
+    let mut pending: Option<(f64, Option<f64>)> = None;
     for (k, op) in ops.iter().enumerate() {
         let before = sh;
         let ctx = |what: &str| format!("op {k} {op:?} in {before:?}: {what}");
-        let readable = before.phase != Phase::Instantiated;
+        let readable = fmi3 || before.phase != Phase::Instantiated;
         let errors_before = inst.errors().len();
         let blob_before = inst.blob();
         // May this op legitimately change the instance while returning fmi2Error?
         let mut may_enter_error = false;
         let (status, expect) = match op {
+            Op::Setup { t0, stop } if fmi3 => {
+                pending = Some((*t0, *stop));
+                (inst.setup(*t0, *stop), Ok_)
+            }
             Op::Setup { t0, stop } => {
                 let s = inst.setup(*t0, *stop);
                 if s == OK {
@@ -314,10 +322,22 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
             }
             Op::EnterInit => {
                 let s = inst.enter_init();
+                let (t0, stop) = pending.take().unwrap_or((0.0, None));
+                let bad = fmi3 && stop.is_some_and(|e| e < t0);
                 if s == OK {
                     sh.phase = Phase::Init;
+                    if fmi3 {
+                        (sh.time, sh.stop) = (t0, stop);
+                    }
                 }
-                (s, if before.phase == Phase::Instantiated { Ok_ } else { Err_ })
+                (
+                    s,
+                    if before.phase == Phase::Instantiated && !bad {
+                        Ok_
+                    } else {
+                        Err_
+                    },
+                )
             }
             Op::ExitInit => {
                 let s = inst.exit_init();
@@ -434,7 +454,7 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
                 let legal = before.phase == Phase::StepComplete && args_ok && !past_stop;
                 match s {
                     OK | WARNING if legal => sh.time = t + h,
-                    DISCARD if legal => sh.phase = Phase::StepFailed,
+                    DISCARD if legal => sh.phase = api.face().after_discard,
                     ERROR if legal && !refused => {
                         sh.phase = Phase::Error;
                         may_enter_error = true;
@@ -459,6 +479,7 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
             }
             Op::Reset => {
                 let s = inst.reset();
+                pending = None;
                 if s == OK {
                     sh = Shadow::FRESH;
                 }
@@ -550,10 +571,12 @@ fn drive(inst: &Fmu, ops: &[Op], saved: &mut Vec<(StatePtr, Shadow)>) -> Result<
                 if s == OK && kind == 1 && r.to_bits() != before.time.to_bits() {
                     return Err(ctx(&format!("last successful time = {r}, expected {}", before.time)));
                 }
-                let allowed = matches!(
-                    before.phase,
-                    Phase::StepComplete | Phase::StepFailed | Phase::Terminated
-                );
+                // FMI 3.0 reads its `time` in every state.
+                let allowed = fmi3
+                    || matches!(
+                        before.phase,
+                        Phase::StepComplete | Phase::StepFailed | Phase::Terminated
+                    );
                 // A status kind the FMU does not provide: fmi2Discard (FMI 2.0, 4.2.3).
                 let expect = match (allowed, kind < 3) {
                     (false, _) => Err_,

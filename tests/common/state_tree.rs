@@ -6,7 +6,7 @@
 //! never get past.
 
 use super::{subject, Api};
-use ciborium::Value;
+pub use ciborium::Value;
 use quadrotor_fmu::fmi::contract::CoSimModel;
 use quadrotor_fmu::fmi::face::Rules;
 use quadrotor_fmu::fmi::instance::Progress;

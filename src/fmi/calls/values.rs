@@ -1,8 +1,8 @@
 //! Getters and setters of the table's four types, and the refusal of the types it has none of.
 //!
 //! Thin: every value is checked and applied by the model type's table ([`crate::fmi::table`]).
-//! Gets recompute stale outputs first (not in `Instantiated`, where FMI 3.0 allows reading start
-//! values: the values are read as they stand). Sets are all-or-nothing and mark the outputs stale
+//! Gets recompute stale outputs first (also in `Instantiated`, where FMI 3.0 allows reading: the
+//! outputs are then what the parameters and inputs set so far give, checked like any others). Sets are all-or-nothing and mark the outputs stale
 //! when they may depend on the values set ([`crate::fmi::instance::Instance::set_values`]).
 //! Booleans: any non-zero value is true; gets write 1 or 0. Each array comes with its own length:
 //! FMI 3.0 passes `nValues` beside `nValueReferences`, FMI 2.0's face passes its one length twice.
@@ -15,7 +15,7 @@ use super::super::face::{Face, Status};
 use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
 use super::super::instance::Instance;
 use super::super::log::c_text;
-use super::super::phase::{Func, Phase};
+use super::super::phase::Func;
 use super::super::table::{list_bounded, Kind, VarType};
 use super::{c_str, show};
 
@@ -56,7 +56,9 @@ pub unsafe fn get<M: CoSimModel, F: Face, K: Kind>(
             Ok(()) => None,
             Err(e) => Some(reads_time::<M, F, K>(inst, vrs).ok_or(Failure::Usage(e))?),
         };
-        if inst.progress.phase != Phase::Instantiated {
+        // The time alone needs no outputs.
+        let only_time = time.is_some() && vrs.iter().all(|&vr| Some(vr) == rules.time_value_reference);
+        if !only_time {
             let t = inst.progress.time;
             inst.refresh_outputs(t).map_err(|e| {
                 Failure::Usage(format!(
