@@ -1,5 +1,8 @@
-//! The committed `modelDescription/<Name>.xml` must be exactly what the variable tables generate
-//! (regenerate with `cargo build-fmu`), and must parse with the `fmi` crate's strict FMI 2.0 schema.
+//! The committed `modelDescription/<Name>.xml` (FMI 2.0) and `modelDescription/fmi3/<Name>.xml`
+//! (FMI 3.0) must be exactly what the variable tables generate (regenerate with `cargo build-fmu`),
+//! and must parse with the `fmi` crate's strict schema of their version (FMI 3.0's through the
+//! patched fmi-schema, third_party/fmi-schema): the same variables, value references and units in
+//! both, FMI 3.0 with `time` besides.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -12,6 +15,7 @@ use quadrotor_fmu::fmi2::model_description;
 use quadrotor_fmu::fmus::{AttitudeReference, QuadrotorAttitude, UsdeSmcController, WindDisturbance};
 
 fn check<M: CoSimModel>() {
+    check_fmi3::<M>();
     let generated = model_description::<M>();
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("modelDescription")
@@ -33,6 +37,45 @@ fn check<M: CoSimModel>() {
         );
         assert!(!table.description.is_empty(), "{} has no description", table.name);
     }
+}
+
+/// The FMI 3.0 description: current, parsed by the strict FMI 3.0 schema, the table's variables
+/// with their value references and units after `time`.
+fn check_fmi3<M: CoSimModel>() {
+    use fmi::schema::fmi3::AbstractVariableTrait;
+    let generated = quadrotor_fmu::fmi3::model_description::<M>();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("modelDescription/fmi3")
+        .join(format!("{}.xml", M::MODEL_IDENTIFIER));
+    let committed = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(
+        committed == generated,
+        "{} is stale: run `cargo build-fmu` and commit it",
+        path.display()
+    );
+    let parsed: fmi::schema::fmi3::Fmi3ModelDescription =
+        fmi::schema::deserialize(&committed).expect("strict fmi3 schema parses it");
+    assert_eq!(parsed.instantiation_token, M::GUID);
+    let vars: Vec<_> = parsed.model_variables.iter_abstract().collect();
+    assert_eq!(vars.len(), M::variables().len() + 1, "the table and time");
+    assert_eq!(
+        (vars[0].name(), vars[0].value_reference()),
+        ("time", quadrotor_fmu::fmi::rules::TIME_VALUE_REFERENCE)
+    );
+    for (xml, table) in vars[1..].iter().zip(M::variables()) {
+        assert_eq!((xml.name(), xml.value_reference()), (table.name, table.value_reference));
+    }
+    let units: Vec<&str> = parsed
+        .model_variables
+        .variables
+        .iter()
+        .filter_map(|v| match v {
+            fmi::schema::fmi3::Variable::Float64(f) => f.unit.as_deref(),
+            _ => None,
+        })
+        .collect();
+    let table_units = M::variables().iter().filter_map(|v| v.unit.map(|u| u.name));
+    assert_eq!(units[1..], table_units.collect::<Vec<_>>()[..], "units, after time's s");
 }
 
 #[test]

@@ -1,9 +1,11 @@
-"""Helpers of the platform-binary tests (test_binaries.py, test_win64.py): the FMI 2.0 Co-Simulation
-function names every binary must export, and the command-line tools that inspect or run them (installed
+"""Helpers of the platform-binary tests (test_binaries.py, test_win64.py): the function names every binary
+must export (FMI 2.0's Co-Simulation set and every function fmi3Functions.h declares: one binary serves
+both archives), and the command-line tools that inspect or run them (installed
 by the README's commands: scripts/cross-tools.sh, and wine64 by scripts/test.sh)."""
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -23,6 +25,15 @@ FMI2_CS_FUNCTIONS = frozenset(
     ).split()
 )
 assert len(FMI2_CS_FUNCTIONS) == 34
+
+# Every function FMI 3.0's header declares (`FMI3_Export fmi3XxxTYPE fmi3Xxx;`), read from the standard's
+# own header that fmi-sys vendors.
+FMI3_HEADER = Path(__file__).resolve().parents[2] / "third_party/fmi-sys/fmi-standard3/headers/fmi3Functions.h"
+FMI3_FUNCTIONS = frozenset(re.findall(r"FMI3_Export\s+fmi3\w+TYPE\s+(fmi3\w+)\s*;", FMI3_HEADER.read_text()))
+assert len(FMI3_FUNCTIONS) == 75, len(FMI3_FUNCTIONS)
+
+# What every binary exports: both sets, nothing else.
+EXPORTED_FUNCTIONS = FMI2_CS_FUNCTIONS | FMI3_FUNCTIONS
 
 # Where Debian keeps tools that are not on PATH (wine64) or only under a versioned name (llvm-lipo-14).
 _ELSEWHERE = {"wine64": ["/usr/lib/wine/wine64"], "llvm-lipo": ["llvm-lipo-14"]}

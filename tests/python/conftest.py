@@ -119,6 +119,25 @@ def fmus(fmu_paths, tmp_path_factory) -> dict[str, Unpacked]:
 
 
 @pytest.fixture(scope="session")
+def fmu3_paths() -> dict[str, Path]:
+    """The FMI 3.0 archives, dist/fmi3/<Name>.fmu (the same binaries as dist/<Name>.fmu)."""
+    missing = [str(DIST / "fmi3" / f"{n}.fmu") for n in FMU_NAMES if not (DIST / "fmi3" / f"{n}.fmu").is_file()]
+    if missing:
+        pytest.fail(f"FMU(s) not found: {', '.join(missing)}; {HOW_TO_BUILD}", pytrace=False)
+    return {n: DIST / "fmi3" / f"{n}.fmu" for n in FMU_NAMES}
+
+
+@pytest.fixture(scope="session")
+def fmus3(fmu3_paths, tmp_path_factory) -> dict[str, Unpacked]:
+    out = {}
+    for name, path in fmu3_paths.items():
+        d = tmp_path_factory.mktemp(f"{name}-fmi3")
+        extract(str(path), str(d))
+        out[name] = Unpacked(path, d)
+    return out
+
+
+@pytest.fixture(scope="session")
 def reference_dir() -> Path:
     need = ["paper-simulation-rad.csv", "paper-simulation-deg.csv", "paper-simulation-metrics.json"]
     missing = [str(REFERENCE / f) for f in need if not (REFERENCE / f).is_file()]

@@ -1,5 +1,6 @@
-"""Static checks of every platform's binary in both FMUs (issue 12): each exports exactly the 34 FMI 2.0
-Co-Simulation functions and depends only on what its operating system ships. linux64 and win64 also run
+"""Static checks of every platform's binary in every FMU (issue 12): each exports exactly the 34 FMI 2.0
+Co-Simulation functions and the 75 functions of fmi3Functions.h (one binary serves the FMI 2.0 and the
+FMI 3.0 archive, which carries the same files) and depends only on what its operating system ships. linux64 and win64 also run
 (every other test loads the linux64 .so; test_win64.py runs the DLLs under wine64); darwin64 cannot run
 here, so its two slices are only inspected."""
 
@@ -9,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from binaries import FMI2_CS_FUNCTIONS, binary, run, tool
+from binaries import EXPORTED_FUNCTIONS, binary, run, tool
 from conftest import FMU_NAMES, ROOT
 
 # linux64: glibc's libraries (and libgcc_s at most).
@@ -21,7 +22,7 @@ WINDOWS_DLLS = {"kernel32.dll", "ntdll.dll", "msvcrt.dll", "bcryptprimitives.dll
 
 
 @pytest.mark.parametrize("name", FMU_NAMES)
-def test_linux64_needs_glibc_2_17_and_exports_only_fmi2(fmus, name):
+def test_linux64_needs_glibc_2_17_and_exports_only_fmi(fmus, name):
     so = binary(fmus[name], "linux64", "so")
     objdump = tool("objdump")
     versions = {tuple(map(int, v.split("."))) for v in re.findall(r"GLIBC_([0-9.]+)", run(objdump, "-T", so))}
@@ -29,11 +30,11 @@ def test_linux64_needs_glibc_2_17_and_exports_only_fmi2(fmus, name):
     needed = set(re.findall(r"NEEDED\s+(\S+)", run(objdump, "-p", so)))
     assert needed <= LINUX_LIBS, f"{so.name} needs {sorted(needed - LINUX_LIBS)}"
     exported = set(run(tool("nm"), "-D", "--defined-only", "--format=just-symbols", so).split())
-    assert exported == FMI2_CS_FUNCTIONS, f"extra {sorted(exported - FMI2_CS_FUNCTIONS)}, missing {sorted(FMI2_CS_FUNCTIONS - exported)}"
+    assert exported == EXPORTED_FUNCTIONS, f"extra {sorted(exported - EXPORTED_FUNCTIONS)}, missing {sorted(EXPORTED_FUNCTIONS - exported)}"
 
 
 @pytest.mark.parametrize("name", FMU_NAMES)
-def test_win64_needs_only_system_dlls_and_exports_only_fmi2(fmus, name):
+def test_win64_needs_only_system_dlls_and_exports_only_fmi(fmus, name):
     dll = binary(fmus[name], "win64", "dll")
     headers = run(tool("x86_64-w64-mingw32-objdump"), "-p", dll)
     assert "file format pei-x86-64" in headers
@@ -42,18 +43,19 @@ def test_win64_needs_only_system_dlls_and_exports_only_fmi2(fmus, name):
     assert not foreign, f"{dll.name} imports {sorted(foreign)}"
     table = headers.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
     exported = set(re.findall(r"\]\s+(\S+)", table))
-    assert exported == FMI2_CS_FUNCTIONS, f"extra {sorted(exported - FMI2_CS_FUNCTIONS)}, missing {sorted(FMI2_CS_FUNCTIONS - exported)}"
+    assert exported == EXPORTED_FUNCTIONS, f"extra {sorted(exported - EXPORTED_FUNCTIONS)}, missing {sorted(EXPORTED_FUNCTIONS - exported)}"
 
 
 @pytest.mark.parametrize("name", FMU_NAMES)
-def test_darwin64_is_universal_signed_and_exports_only_fmi2(fmus, name):
+def test_darwin64_is_universal_signed_and_exports_only_fmi(fmus, name):
     dylib = binary(fmus[name], "darwin64", "dylib")
     assert set(run(tool("llvm-lipo"), "-archs", dylib).split()) == {"x86_64", "arm64"}
     objdump = tool("llvm-objdump")
     for arch in ("x86_64", "arm64"):
         exported = set(run(tool("llvm-nm"), f"--arch={arch}", "--extern-only", "--defined-only", "--just-symbol-name",
                            dylib).split())
-        assert exported == {"_" + f for f in FMI2_CS_FUNCTIONS}, f"{arch}: extra {sorted(exported - {'_' + f for f in FMI2_CS_FUNCTIONS})}"
+        expected = {"_" + f for f in EXPORTED_FUNCTIONS}
+        assert exported == expected, f"{arch}: extra {sorted(exported - expected)}, missing {sorted(expected - exported)}"
         install_name = f"@rpath/{dylib.name}"
         used = run(objdump, "--macho", f"--arch={arch}", "--dylibs-used", dylib).splitlines()[1:]
         libs = {line.split(" (compatibility")[0].strip() for line in used if line.strip()} - {install_name}
@@ -74,3 +76,20 @@ def test_rust_tests_and_valgrind_load_the_shipped_linux64_library(fmus, name):
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     loaded = (target if target.is_absolute() else ROOT / target) / "x86_64-unknown-linux-gnu" / "release" / f"lib{name}.so"
     assert loaded.read_bytes() == binary(fmus[name], "linux64", "so").read_bytes()
+
+
+# FMI 3.0's platform tuples: the linux64 and win64 files as they are, darwin64's two slices thin.
+FMI3_PLATFORMS = {"x86_64-linux": ("linux64", "so"), "x86_64-windows": ("win64", "dll")}
+
+
+@pytest.mark.parametrize("name", FMU_NAMES)
+def test_the_fmi3_archive_carries_the_same_binaries(fmus, fmus3, name, tmp_path):
+    for tuple_, (fmi2_dir, ext) in FMI3_PLATFORMS.items():
+        three = binary(fmus3[name], tuple_, ext)
+        assert three.read_bytes() == binary(fmus[name], fmi2_dir, ext).read_bytes(), f"{tuple_}: not the {fmi2_dir} file"
+    universal = binary(fmus[name], "darwin64", "dylib")
+    for tuple_, arch in (("x86_64-darwin", "x86_64"), ("aarch64-darwin", "arm64")):
+        thin = binary(fmus3[name], tuple_, "dylib")
+        assert run(tool("llvm-lipo"), "-archs", thin).split() == [arch], f"{tuple_} is not a thin {arch} slice"
+        run(tool("llvm-lipo"), universal, "-thin", arch, "-output", tmp_path / arch)
+        assert thin.read_bytes() == (tmp_path / arch).read_bytes(), f"{tuple_}: not the universal library's {arch} slice"

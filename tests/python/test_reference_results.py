@@ -1,6 +1,7 @@
 """The reference result each FMU ships (issue #15, item 4): documentation/<Name>_in.csv holds the inputs
 the FMU saw in the paper's closed loop, documentation/<Name>_ref.csv the outputs it gives with them, and
-fmpy's simulate_fmu with that input reproduces the result from the FMU alone (bit for bit)."""
+fmpy's simulate_fmu with that input reproduces the result from the FMU alone (bit for bit), through the FMI 2.0
+archive and through the FMI 3.0 one (dist/fmi3/, which ships the same files)."""
 
 import zipfile
 
@@ -16,17 +17,18 @@ INTERVAL, DURATION = 0.01, 60.0
 EVERY = 10  # closed-loop samples (1 ms) per reference row
 
 
-def documentation(name, tmp_path):
-    fmu = DIST / f"{name}.fmu"
+def documentation(name, tmp_path, folder=""):
+    fmu = DIST / folder / f"{name}.fmu"
     with zipfile.ZipFile(fmu) as z:
         listed = set(z.namelist())
         z.extractall(tmp_path)
     return fmu, listed, tmp_path / "documentation"
 
 
+@pytest.mark.parametrize("folder", ["", "fmi3"], ids=["fmi2", "fmi3"])
 @pytest.mark.parametrize("name", ALL)
-def test_simulate_fmu_with_the_shipped_input_reproduces_the_shipped_result(name, tmp_path):
-    fmu, listed, doc = documentation(name, tmp_path)
+def test_simulate_fmu_with_the_shipped_input_reproduces_the_shipped_result(name, folder, tmp_path):
+    fmu, listed, doc = documentation(name, tmp_path, folder)
     for f in ("index.html", f"{name}_ref.csv", f"{name}_ref.png"):
         assert f"documentation/{f}" in listed, f"{name}.fmu lacks documentation/{f}"
     ref = read_csv(doc / f"{name}_ref.csv")
