@@ -1,5 +1,5 @@
 //! The memcheck driver of `scripts/valgrind.sh` (issue #7, item 8): loads the REAL built FMU shared
-//! libraries with `libloading` and runs, for each FMU, N cycles of
+//! libraries with `libloading` and runs, for each FMU and each face (FMI 2.0, FMI 3.0), N cycles of
 //! instantiate → initialise → 100 steps → FMU state get / serialize / deserialize / set / free →
 //! terminate → free, plus the error paths (bad arguments, a state the master forgets to free,
 //! stale pointers) every 10th cycle. Run it under `valgrind --leak-check=full`.
@@ -13,8 +13,8 @@ mod common;
 
 use common::*;
 
-fn cycle(fmu: &str, k: usize) {
-    let i = Fmu::new(fmu);
+fn cycle(face: &'static Face, fmu: &str, k: usize) {
+    let i = Fmu::on(face, fmu);
     // An input set at every step; the external-model FMUs have none, but a parameter that makes
     // their state richer (the turbulence generator, the step prefilter).
     let (input, parameter) = match fmu {
@@ -52,7 +52,7 @@ fn cycle(fmu: &str, k: usize) {
         assert_eq!(i.set_real(input.unwrap_or(parameter), f64::NAN), ERROR);
         assert_eq!(i.step(0.0, h), ERROR);
         assert_eq!(i.deserialize(&blob[..blob.len() / 2]).0, ERROR);
-        let forgotten = i.state(); // freed by fmi2FreeInstance
+        let forgotten = i.state(); // freed by FreeInstance
         let _ = forgotten;
         let gone = i.state();
         i.free_state(gone);
@@ -62,23 +62,29 @@ fn cycle(fmu: &str, k: usize) {
     if k % 10 == 5 {
         assert_eq!(i.reset(), OK);
     }
-    drop(i); // fmi2FreeInstance
+    drop(i); // FreeInstance
 }
 
 fn main() {
     let cycles: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
-    for fmu in ALL_FMUS {
-        eprintln!("{fmu}: {} ({cycles} cycles)", library_path(fmu).display());
-        for k in 0..cycles {
-            cycle(fmu, k);
+    for face in FACES {
+        for fmu in ALL_FMUS {
+            eprintln!(
+                "{} {fmu}: {} ({cycles} cycles)",
+                face.version,
+                library_path(fmu).display()
+            );
+            for k in 0..cycles {
+                cycle(face, fmu, k);
+            }
         }
+        // A stale instance pointer is rejected by its retired cell, which the FMU keeps: no invalid read.
+        let api = api_on(face, PLANT);
+        let i = Fmu::on(face, PLANT);
+        let c = i.c;
+        drop(i);
+        // SAFETY: the FMU must reject the freed instance (its cell says so) without an invalid read.
+        assert_eq!(unsafe { api.driver.do_step(c, 0.0, 1e-3, false) }, ERROR);
     }
-    // A stale instance pointer is rejected by its retired cell, which the FMU keeps: no invalid read.
-    let api = api(PLANT);
-    let i = Fmu::new(PLANT);
-    let c = i.c;
-    drop(i);
-    // SAFETY: the FMU must reject the freed instance (its cell says so) without an invalid read.
-    assert_eq!(unsafe { api.driver.do_step(c, 0.0, 1e-3, false) }, ERROR);
-    eprintln!("valgrind_cycles: {cycles} cycles of each FMU done");
+    eprintln!("valgrind_cycles: {cycles} cycles of each FMU through each face done");
 }

@@ -258,7 +258,7 @@ fn plant_reports_gimbal_lock_as_discard() {
 
 /// The model value's bytes (the FMU-state encoding), to compare whole models.
 fn bytes<M: CoSimModel>(m: &M) -> Vec<u8> {
-    let rules = &<quadrotor_fmu::fmi2::Fmi2 as quadrotor_fmu::fmi::face::Face>::RULES;
+    let rules = <quadrotor_fmu::fmi2::Fmi2 as quadrotor_fmu::fmi::face::Face>::RULES;
     let snapshot = Snapshot {
         progress: Progress::new(),
         model: m.clone(),

@@ -42,7 +42,6 @@ fn check<M: CoSimModel>() {
 /// The FMI 3.0 description: current, parsed by the strict FMI 3.0 schema, the table's variables
 /// with their value references and units after `time`.
 fn check_fmi3<M: CoSimModel>() {
-    use fmi::schema::fmi3::AbstractVariableTrait;
     let generated = quadrotor_fmu::fmi3::model_description::<M>();
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("modelDescription/fmi3")

@@ -80,7 +80,7 @@ fn step_sizes() -> String {
                 let what = match l.behaviour {
                     LoopBehaviour::Tracks => "tracks (errors within 2&deg;)",
                     LoopBehaviour::LimitCycle => "limit cycle (bounded, errors beyond 2&deg;)",
-                    LoopBehaviour::Diverges => "diverges (gimbal lock, fmi2Discard)",
+                    LoopBehaviour::Diverges => "diverges (gimbal lock, a discarded step)",
                 };
                 format!("h = {} ms: {what}", l.h * 1e3)
             })
@@ -209,7 +209,12 @@ pub fn index_html<M: CoSimModel>(reference: Option<&reference::Files>) -> String
 <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.4}}table{{border-collapse:collapse}}\
 td,th{{border:1px solid #999;padding:2px 6px;text-align:left;vertical-align:top}}pre{{background:#f4f4f4;padding:6px}}</style></head><body>\n\
 <h1>{name}</h1>\n<p>{desc}</p>\n\
-<p>FMI 2.0 Co-Simulation FMU built by quadrotor-fmu. GUID <code>{guid}</code>.</p>\n\
+<p>Co-Simulation FMU built by quadrotor-fmu, in two archives of one binary per platform: <code>{name}.fmu</code> (FMI 2.0, \
+GUID <code>{guid}</code>) and <code>fmi3/{name}.fmu</code> (FMI 3.0, the same string as its instantiation token). Both have \
+the variables below with the same names, value references, units, start values and bounds (the types are FMI 2.0's Real, \
+Integer, Boolean, String: FMI 3.0's Float64, Int32, Boolean, String); FMI 3.0 adds the independent variable <code>time</code> \
+(value reference 1000000). Tested with fmpy (both versions), this project's Rust master (both), its portable C master on \
+Linux and under wine64 (both), FMI Library 3.0.4 (FMI 3.0), libcosim and OMSimulator (FMI 2.0).</p>\n\
 {guide}\
 {reference}\
 <h2>Variables</h2>\n<table><tr><th>name</th><th>value reference</th><th>causality</th><th>variability</th><th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n\

@@ -118,8 +118,8 @@ impl Rules {
     }
 }
 
-/// One FMI version's face: its [`Rules`]. The entry points of the core are generic over it, so each
-/// face's calls are compiled with its table as constants.
+/// One FMI version's face: its [`Rules`], a `static` (so that every call reads the one table, which
+/// the compiler folds into constants). The entry points of the core are generic over it.
 pub trait Face: 'static {
-    const RULES: Rules;
+    const RULES: &'static Rules;
 }

@@ -50,7 +50,7 @@ pub fn usage<T>(message: impl Into<String>) -> Result<T, Failure> {
 #[inline]
 pub unsafe fn instance<'a, M: CoSimModel, F: Face>(c: *mut c_void) -> Option<&'a mut Instance<M>> {
     // SAFETY: forwarded contract.
-    unsafe { handle::get::<Instance<M>>(c, Instance::<M>::tag(&F::RULES)) }
+    unsafe { handle::get::<Instance<M>>(c, Instance::<M>::tag(F::RULES)) }
 }
 
 /// Runs `body` on the instance behind `c` for entry point `func` of face `F`.
@@ -92,7 +92,7 @@ pub unsafe fn with_named<M: CoSimModel, F: Face>(
     let Some(inst) = (unsafe { instance::<M, F>(c) }) else {
         return Status::Error;
     };
-    let rules = &F::RULES;
+    let rules = F::RULES;
     let result = contain(|| {
         // The arguments as the call received them, logged after it with its outcome.
         let traced = (inst.logger.is_enabled(Category::Calls)).then(|| format!("{name}({})", trace()));

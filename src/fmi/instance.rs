@@ -144,7 +144,7 @@ impl<M: CoSimModel> Instance<M> {
     #[inline(never)]
     pub fn set<F: Face, K: Kind>(&mut self, func: Func, vrs: &[u32], values: &[K::C]) -> Result<Status, String> {
         let table = self.table;
-        let parameter = table.check::<K>(&F::RULES, self.progress.phase, vrs, values)?;
+        let parameter = table.check::<K>(F::RULES, self.progress.phase, vrs, values)?;
         self.set_values(F::RULES.name(func), parameter, |model| {
             table.apply::<K>(model, vrs, values)
         })

@@ -255,19 +255,19 @@ mod tests {
     #[test]
     fn errors_cannot_be_disabled_and_warnings_follow_the_faces_policy() {
         let sink: Sink = Rc::new(|_, _, _| {});
-        let mut l = Logger::new(Some(sink.clone()), &crate::fmi2::Fmi2::RULES, false);
+        let mut l = Logger::new(Some(sink.clone()), crate::fmi2::Fmi2::RULES, false);
         assert!(!l.is_enabled(Category::Calls));
         assert!(l.is_enabled(Category::Warning), "FMI 2.0: warnings without loggingOn");
         l.set_enabled(Category::Error, false);
         assert!(l.is_enabled(Category::Error));
         l.set_enabled(Category::Warning, false);
         assert!(!l.is_enabled(Category::Warning));
-        let quiet = Logger::new(Some(sink), &crate::fmi3::Fmi3::RULES, false);
+        let quiet = Logger::new(Some(sink), crate::fmi3::Fmi3::RULES, false);
         assert!(
             !quiet.is_enabled(Category::Warning),
             "FMI 3.0: only errors without loggingOn"
         );
         assert!(quiet.is_enabled(Category::Error));
-        assert!(!Logger::new(None, &crate::fmi3::Fmi3::RULES, true).is_enabled(Category::Error));
+        assert!(!Logger::new(None, crate::fmi3::Fmi3::RULES, true).is_enabled(Category::Error));
     }
 }

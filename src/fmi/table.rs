@@ -697,7 +697,7 @@ mod tests {
     use crate::fmi::contract::{Initial, Start, Variability};
     use crate::fmi::face::Face;
 
-    const RULES: &Rules = &crate::fmi2::Fmi2::RULES;
+    const RULES: &Rules = crate::fmi2::Fmi2::RULES;
 
     #[derive(Default)]
     struct Toy {

@@ -32,7 +32,7 @@ pub fn model_description<M: CoSimModel>() -> String {
 pub fn model_description_at<M: CoSimModel>(generation_date_and_time: Option<&str>) -> String {
     let mut x = Xml::document::<M>();
     let vars = M::variables();
-    let tool = generation_tool(&Fmi2::RULES);
+    let tool = generation_tool(Fmi2::RULES);
     let first = [
         ("fmiVersion", "2.0"),
         ("modelName", M::MODEL_IDENTIFIER),
@@ -58,7 +58,7 @@ pub fn model_description_at<M: CoSimModel>(generation_date_and_time: Option<&str
         ],
     );
     write_unit_definitions(&mut x, vars);
-    write_log_categories(&mut x, &Fmi2::RULES);
+    write_log_categories(&mut x, Fmi2::RULES);
     write_default_experiment::<M>(&mut x);
     x.open("ModelVariables", &[]);
     for (i, v) in vars.iter().enumerate() {
@@ -136,7 +136,7 @@ fn write_model_structure<M: CoSimModel>(x: &mut Xml) {
     x.open("ModelStructure", &[]);
     let rows = outputs(M::variables());
     if !rows.is_empty() {
-        let deps: Vec<usize> = output_dependencies::<M>(&Fmi2::RULES)
+        let deps: Vec<usize> = output_dependencies::<M>(Fmi2::RULES)
             .into_iter()
             .filter_map(|k| match k {
                 Known::Row(i) => Some(i),

@@ -29,7 +29,7 @@ pub fn model_description<M: CoSimModel>() -> String {
 pub fn model_description_at<M: CoSimModel>(generation_date_and_time: Option<&str>) -> String {
     let mut x = Xml::document::<M>();
     let vars = M::variables();
-    let tool = generation_tool(&Fmi3::RULES);
+    let tool = generation_tool(Fmi3::RULES);
     let first = [
         ("fmiVersion", "3.0"),
         ("modelName", M::MODEL_IDENTIFIER),
@@ -60,7 +60,7 @@ pub fn model_description_at<M: CoSimModel>(generation_date_and_time: Option<&str
         ],
     );
     write_unit_definitions(&mut x, vars);
-    write_log_categories(&mut x, &Fmi3::RULES);
+    write_log_categories(&mut x, Fmi3::RULES);
     write_default_experiment::<M>(&mut x);
     x.open("ModelVariables", &[]);
     let time_vr = TIME_VALUE_REFERENCE.to_string();
@@ -151,7 +151,7 @@ fn write_model_structure<M: CoSimModel>(x: &mut Xml) {
         }
     };
     x.open("ModelStructure", &[]);
-    let deps = output_dependencies::<M>(&Fmi3::RULES);
+    let deps = output_dependencies::<M>(Fmi3::RULES);
     for row in outputs(vars) {
         unknown(x, "Output", row, Some(deps.clone()));
     }

@@ -144,7 +144,7 @@ pub static FMI2: Face = Face {
         "Terminated",
         "Error",
     ],
-    rules: &<quadrotor_fmu::fmi2::Fmi2 as quadrotor_fmu::fmi::face::Face>::RULES,
+    rules: <quadrotor_fmu::fmi2::Fmi2 as quadrotor_fmu::fmi::face::Face>::RULES,
     after_discard: Phase::StepFailed,
     renames: &[],
 };
@@ -170,7 +170,7 @@ pub static FMI3: Face = Face {
         "Terminated",
         "Error",
     ],
-    rules: &<quadrotor_fmu::fmi3::Fmi3 as quadrotor_fmu::fmi::face::Face>::RULES,
+    rules: <quadrotor_fmu::fmi3::Fmi3 as quadrotor_fmu::fmi::face::Face>::RULES,
     after_discard: Phase::StepComplete,
     renames: &[
         ("Instantiate", "InstantiateCoSimulation"),

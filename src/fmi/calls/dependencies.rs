@@ -59,7 +59,7 @@ pub unsafe fn number_of_variable_dependencies<M: CoSimModel, F: Face>(
     let body = |inst: &mut Instance<M>| {
         // SAFETY: a non-NULL `n` is writable (forwarded contract).
         let n = unsafe { out(n, "nDependencies") }?;
-        *n = dependencies_of::<M>(&F::RULES, vr, inst.progress.phase)?.len();
+        *n = dependencies_of::<M>(F::RULES, vr, inst.progress.phase)?.len();
         Ok(Status::Ok)
     };
     // SAFETY: forwarded contract.
@@ -88,7 +88,7 @@ pub unsafe fn variable_dependencies<M: CoSimModel, F: Face>(
     n: usize,
 ) -> Status {
     let body = |inst: &mut Instance<M>| {
-        let deps = dependencies_of::<M>(&F::RULES, vr, inst.progress.phase)?;
+        let deps = dependencies_of::<M>(F::RULES, vr, inst.progress.phase)?;
         if n != deps.len() {
             return usage(format!(
                 "nDependencies = {n}, but variable {vr} has {} dependencies (call {})",

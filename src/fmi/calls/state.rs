@@ -32,7 +32,7 @@ unsafe fn snapshot<'a, M: CoSimModel, F: Face>(state: State) -> Result<&'a mut S
         return usage("FMUstate is NULL");
     }
     // SAFETY: forwarded contract.
-    match unsafe { handle::get::<Snapshot<M>>(state, Snapshot::<M>::tag(&F::RULES)) } {
+    match unsafe { handle::get::<Snapshot<M>>(state, Snapshot::<M>::tag(F::RULES)) } {
         Some(s) => Ok(s),
         None => usage(format!(
             "FMUstate {} is not an FMU state of '{}' (or was already freed)",
@@ -54,7 +54,7 @@ fn owner_of(c: *mut c_void) -> usize {
 /// As for [`snapshot`].
 unsafe fn store<M: CoSimModel, F: Face>(slot: &mut State, snap: Snapshot<M>, owner: usize) -> Result<(), Failure> {
     if slot.is_null() {
-        *slot = handle::alloc(Snapshot::<M>::tag(&F::RULES), snap).cast();
+        *slot = handle::alloc(Snapshot::<M>::tag(F::RULES), snap).cast();
     } else {
         // SAFETY: forwarded contract.
         *unsafe { snapshot::<M, F>(*slot) }? = snap;
@@ -68,7 +68,7 @@ unsafe fn store<M: CoSimModel, F: Face>(slot: &mut State, snap: Snapshot<M>, own
 pub(crate) fn free_states_of<M: CoSimModel, F: Face>(owner: usize) {
     for p in handle::take_owned_by(owner) {
         // SAFETY: owned states are cells handed out by `store`; `free` skips any already freed.
-        unsafe { handle::free::<Snapshot<M>>(p as State, Snapshot::<M>::tag(&F::RULES)) };
+        unsafe { handle::free::<Snapshot<M>>(p as State, Snapshot::<M>::tag(F::RULES)) };
     }
 }
 
@@ -138,7 +138,7 @@ pub unsafe fn free_fmu_state<M: CoSimModel, F: Face>(c: *mut c_void, fmu_state: 
         unsafe { snapshot::<M, F>(*slot) }?;
         handle::disown(*slot as usize);
         // SAFETY: a live state (checked above) of which no reference is kept.
-        unsafe { handle::free::<Snapshot<M>>(*slot, Snapshot::<M>::tag(&F::RULES)) };
+        unsafe { handle::free::<Snapshot<M>>(*slot, Snapshot::<M>::tag(F::RULES)) };
         *slot = null_mut();
         Ok(Status::Ok)
     };
@@ -160,7 +160,7 @@ pub unsafe fn serialized_fmu_state_size<M: CoSimModel, F: Face>(
         let size = unsafe { out(size, "size") }?;
         // SAFETY: NULL or a state some FMU handed out (forwarded contract).
         let bytes = unsafe { snapshot::<M, F>(fmu_state) }?
-            .encode(&F::RULES)
+            .encode(F::RULES)
             .map_err(Failure::Usage)?;
         *size = bytes.len();
         Ok(Status::Ok)
@@ -189,7 +189,7 @@ pub unsafe fn serialize_fmu_state<M: CoSimModel, F: Face>(
     let body = |_inst: &mut Instance<M>| {
         // SAFETY: NULL or a state some FMU handed out (forwarded contract).
         let bytes = unsafe { snapshot::<M, F>(fmu_state) }?
-            .encode(&F::RULES)
+            .encode(F::RULES)
             .map_err(Failure::Usage)?;
         if size != bytes.len() {
             return usage(format!(
@@ -239,8 +239,8 @@ pub unsafe fn de_serialize_fmu_state<M: CoSimModel, F: Face>(
         // SAFETY: `serializedState` has `size` readable bytes (forwarded contract).
         let src = unsafe { slice(serialized_state, size, "serializedState") }?;
         let snap =
-            Snapshot::<M>::decode(src, &F::RULES).map_err(|e| Failure::Usage(format!("cannot deserialize: {e}")))?;
-        snap.validate(&F::RULES)
+            Snapshot::<M>::decode(src, F::RULES).map_err(|e| Failure::Usage(format!("cannot deserialize: {e}")))?;
+        snap.validate(F::RULES)
             .map_err(|e| Failure::Usage(format!("cannot deserialize: invalid FMU state: {e}")))?;
         // SAFETY: as in `get_fmu_state`.
         unsafe { store::<M, F>(slot, snap, owner_of(c)) }?;

@@ -65,7 +65,7 @@ pub unsafe fn do_step<M: CoSimModel, F: Face>(
     step: Option<Step>,
 ) -> Status {
     let (t, h) = (current_communication_point, communication_step_size);
-    let rules = &F::RULES;
+    let rules = F::RULES;
     let body = |inst: &mut Instance<M>| {
         let outs = match &step {
             // SAFETY: non-NULL out-arguments are writable (forwarded contract).

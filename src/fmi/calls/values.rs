@@ -44,7 +44,7 @@ pub unsafe fn get<M: CoSimModel, F: Face, K: Kind>(
     value: *mut K::C,
     nv: usize,
 ) -> Status {
-    let rules = &F::RULES;
+    let rules = F::RULES;
     let body = |inst: &mut Instance<M>| {
         counts(nvr, nv)?;
         // SAFETY: `vr` and `value` point to `nvr` elements (forwarded contract).
@@ -173,7 +173,7 @@ unsafe fn other_type<M: CoSimModel, F: Face>(
     vr: *const u32,
     nvr: usize,
 ) -> Status {
-    let rules = &F::RULES;
+    let rules = F::RULES;
     let body = |inst: &mut Instance<M>| {
         // SAFETY: `vr` points to `nvr` elements (forwarded contract).
         let vrs = unsafe { slice(vr, nvr, "vr") }?;
@@ -213,7 +213,7 @@ pub unsafe fn get_string<M: CoSimModel, F: Face>(
             return Ok(Status::Ok);
         }
         inst.table
-            .check_known(&F::RULES, VarType::String, vrs)
+            .check_known(F::RULES, VarType::String, vrs)
             .map_err(Failure::Usage)?;
         let texts: Vec<CString> = vrs
             .iter()
@@ -243,7 +243,7 @@ pub unsafe fn set_string<M: CoSimModel, F: Face>(
     value: *const *const c_char,
     nv: usize,
 ) -> Status {
-    let rules = &F::RULES;
+    let rules = F::RULES;
     let body = |inst: &mut Instance<M>| {
         counts(nvr, nv)?;
         // SAFETY: `vr` and `value` point to `nvr` elements (forwarded contract).
