@@ -18,6 +18,7 @@
 //! | [`log`] | logging through the master's callback, log categories and their policy |
 //! | [`snapshot`] | FMU-state snapshots and their versioned, checksummed byte format |
 //! | [`description`] | the neutral half of `modelDescription.xml` |
+//! | `export` | the entry-point emitter both faces' export macros share |
 //!
 //! Status mapping, in short: bad arguments or call order → Error, logged, instance unchanged;
 //! something the FMU cannot provide (a status kind) → Discard, logged, instance unchanged; model
@@ -27,6 +28,7 @@
 pub mod calls;
 pub mod contract;
 pub mod description;
+mod export;
 pub mod face;
 mod guard;
 mod handle;

@@ -1,55 +1,82 @@
 //! [`export_fmi2!`](crate::export_fmi2), and [`export_fmu!`](crate::export_fmu): the one line an
 //! FMU cdylib crate needs.
 
-/// Emits the complete FMI 2.0 common + Co-Simulation C API for one model type.
+/// Emits the complete FMI 2.0 common + Co-Simulation C API for one model type: one line per entry
+/// point, its body a conversion of the C arguments and one call of [`crate::fmi::calls`] (or of
+/// [`crate::fmi2::ffi`], where FMI 2.0's arguments need more than a cast), its signature checked at
+/// compile time against the `fmi2…TYPE` typedef of `fmi-sys`. Model Exchange functions are not
+/// emitted (the FMU declares only `<CoSimulation>`).
 ///
-/// Invoke it once, at the root of a `cdylib` crate, usually through [`crate::export_fmu!`].
-///
-/// Each emitted `#[no_mangle] pub unsafe extern "C" fn fmi2…` only forwards to the generic
-/// `quadrotor_fmu::fmi2::ffi::…::<Model>` function, and its signature is checked at compile time
-/// against the `fmi2…TYPE` typedef of `fmi-sys`. Model Exchange functions are not emitted (the FMU
-/// declares only `<CoSimulation>`).
-///
-/// Link the crate with the version script (see `fmus/fmi_build.rs`) so that only the `fmi2…` and
+/// Invoke it once, at the root of a `cdylib` crate, usually through [`crate::export_fmu!`]; link
+/// the crate with the version script (see `fmus/fmi_build.rs`) so that only the `fmi2…` and
 /// `fmi3…` symbols are exported.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
-        $crate::__fmi2_entry_points! { $model;
-            fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE = get_types_platform() -> *const ::std::os::raw::c_char;
-            fmi2GetVersion: fmi2GetVersionTYPE = get_version() -> *const ::std::os::raw::c_char;
-            fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE = set_debug_logging(c: fmi2Component, logging_on: fmi2Boolean, n_categories: usize, categories: *const fmi2String) -> fmi2Status;
-            fmi2Instantiate: fmi2InstantiateTYPE = instantiate(instance_name: fmi2String, fmu_type: fmi2Type, fmu_guid: fmi2String, fmu_resource_location: fmi2String, functions: *const fmi2CallbackFunctions, visible: fmi2Boolean, logging_on: fmi2Boolean) -> fmi2Component;
-            fmi2FreeInstance: fmi2FreeInstanceTYPE = free_instance(c: fmi2Component) -> ();
-            fmi2SetupExperiment: fmi2SetupExperimentTYPE = setup_experiment(c: fmi2Component, tolerance_defined: fmi2Boolean, tolerance: fmi2Real, start_time: fmi2Real, stop_time_defined: fmi2Boolean, stop_time: fmi2Real) -> fmi2Status;
-            fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE = enter_initialization_mode(c: fmi2Component) -> fmi2Status;
-            fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE = exit_initialization_mode(c: fmi2Component) -> fmi2Status;
-            fmi2Terminate: fmi2TerminateTYPE = terminate(c: fmi2Component) -> fmi2Status;
-            fmi2Reset: fmi2ResetTYPE = reset(c: fmi2Component) -> fmi2Status;
-            fmi2GetReal: fmi2GetRealTYPE = get_real(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status;
-            fmi2GetInteger: fmi2GetIntegerTYPE = get_integer(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status;
-            fmi2GetBoolean: fmi2GetBooleanTYPE = get_boolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status;
-            fmi2GetString: fmi2GetStringTYPE = get_string(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status;
-            fmi2SetReal: fmi2SetRealTYPE = set_real(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status;
-            fmi2SetInteger: fmi2SetIntegerTYPE = set_integer(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status;
-            fmi2SetBoolean: fmi2SetBooleanTYPE = set_boolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status;
-            fmi2SetString: fmi2SetStringTYPE = set_string(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status;
-            fmi2GetFMUstate: fmi2GetFMUstateTYPE = get_fmu_state(c: fmi2Component, fmu_state: *mut fmi2FMUstate) -> fmi2Status;
-            fmi2SetFMUstate: fmi2SetFMUstateTYPE = set_fmu_state(c: fmi2Component, fmu_state: fmi2FMUstate) -> fmi2Status;
-            fmi2FreeFMUstate: fmi2FreeFMUstateTYPE = free_fmu_state(c: fmi2Component, fmu_state: *mut fmi2FMUstate) -> fmi2Status;
-            fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE = serialized_fmu_state_size(c: fmi2Component, fmu_state: fmi2FMUstate, size: *mut usize) -> fmi2Status;
-            fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE = serialize_fmu_state(c: fmi2Component, fmu_state: fmi2FMUstate, serialized_state: *mut fmi2Byte, size: usize) -> fmi2Status;
-            fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE = de_serialize_fmu_state(c: fmi2Component, serialized_state: *const fmi2Byte, size: usize, fmu_state: *mut fmi2FMUstate) -> fmi2Status;
-            fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE = get_directional_derivative(c: fmi2Component, v_unknown_ref: *const fmi2ValueReference, n_unknown: usize, v_known_ref: *const fmi2ValueReference, n_known: usize, dv_known: *const fmi2Real, dv_unknown: *mut fmi2Real) -> fmi2Status;
-            fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE = set_real_input_derivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status;
-            fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE = get_real_output_derivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status;
-            fmi2DoStep: fmi2DoStepTYPE = do_step(c: fmi2Component, current_communication_point: fmi2Real, communication_step_size: fmi2Real, no_set_fmu_state_prior_to_current_point: fmi2Boolean) -> fmi2Status;
-            fmi2CancelStep: fmi2CancelStepTYPE = cancel_step(c: fmi2Component) -> fmi2Status;
-            fmi2GetStatus: fmi2GetStatusTYPE = get_status(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status;
-            fmi2GetRealStatus: fmi2GetRealStatusTYPE = get_real_status(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status;
-            fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE = get_integer_status(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status;
-            fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE = get_boolean_status(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status;
-            fmi2GetStringStatus: fmi2GetStringStatusTYPE = get_string_status(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
+        $crate::__fmi_entry_points! { "FMI 2.0";
+        prelude {
+            use std::os::raw::c_char;
+            use $crate::fmi::calls;
+            use $crate::fmi::phase::Func;
+            use $crate::fmi::table::{Boolean, Integer, Real};
+            use $crate::fmi2::ffi::{self, st, sys::*};
+            use $crate::fmi2::Fmi2;
+        }
+        fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE = () -> *const c_char => fmi2TypesPlatform.as_ptr().cast();
+        fmi2GetVersion: fmi2GetVersionTYPE = () -> *const c_char => fmi2Version.as_ptr().cast();
+        fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE = (c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status
+            => st(calls::set_debug_logging::<$model, Fmi2>(c, on != 0, n, cats));
+        fmi2Instantiate: fmi2InstantiateTYPE = (name: fmi2String, ty: fmi2Type, guid: fmi2String, location: fmi2String, f: *const fmi2CallbackFunctions, visible: fmi2Boolean, on: fmi2Boolean) -> fmi2Component
+            => ffi::instantiate::<$model>(name, ty, guid, location, f, visible, on);
+        fmi2FreeInstance: fmi2FreeInstanceTYPE = (c: fmi2Component) -> () => calls::free_instance::<$model, Fmi2>(c);
+        fmi2SetupExperiment: fmi2SetupExperimentTYPE = (c: fmi2Component, td: fmi2Boolean, tol: fmi2Real, t0: fmi2Real, sd: fmi2Boolean, stop: fmi2Real) -> fmi2Status
+            => st(calls::setup_experiment::<$model, Fmi2>(c, Func::SetupExperiment, (td != 0).then_some(tol), t0, (sd != 0).then_some(stop)));
+        fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE = (c: fmi2Component) -> fmi2Status => st(calls::enter_initialization_mode::<$model, Fmi2>(c));
+        fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE = (c: fmi2Component) -> fmi2Status => st(calls::exit_initialization_mode::<$model, Fmi2>(c));
+        fmi2Terminate: fmi2TerminateTYPE = (c: fmi2Component) -> fmi2Status => st(calls::terminate::<$model, Fmi2>(c));
+        fmi2Reset: fmi2ResetTYPE = (c: fmi2Component) -> fmi2Status => st(calls::reset::<$model, Fmi2>(c));
+        // One length for both arrays: passed twice.
+        fmi2GetReal: fmi2GetRealTYPE = (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> fmi2Status
+            => st(calls::get::<$model, Fmi2, Real>(c, Func::GetReal, vr, n, v, n));
+        fmi2GetInteger: fmi2GetIntegerTYPE = (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer) -> fmi2Status
+            => st(calls::get::<$model, Fmi2, Integer>(c, Func::GetInteger, vr, n, v, n));
+        fmi2GetBoolean: fmi2GetBooleanTYPE = (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Boolean) -> fmi2Status
+            => st(calls::get::<$model, Fmi2, Boolean>(c, Func::GetBoolean, vr, n, v, n));
+        fmi2GetString: fmi2GetStringTYPE = (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2String) -> fmi2Status
+            => st(calls::get_string::<$model, Fmi2>(c, vr, n, v, n));
+        fmi2SetReal: fmi2SetRealTYPE = (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real) -> fmi2Status
+            => st(calls::set::<$model, Fmi2, Real>(c, Func::SetReal, vr, n, v, n));
+        fmi2SetInteger: fmi2SetIntegerTYPE = (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer) -> fmi2Status
+            => st(calls::set::<$model, Fmi2, Integer>(c, Func::SetInteger, vr, n, v, n));
+        fmi2SetBoolean: fmi2SetBooleanTYPE = (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean) -> fmi2Status
+            => st(calls::set::<$model, Fmi2, Boolean>(c, Func::SetBoolean, vr, n, v, n));
+        fmi2SetString: fmi2SetStringTYPE = (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> fmi2Status
+            => st(calls::set_string::<$model, Fmi2>(c, vr, n, v, n));
+        fmi2GetFMUstate: fmi2GetFMUstateTYPE = (c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status => st(calls::get_fmu_state::<$model, Fmi2>(c, s));
+        fmi2SetFMUstate: fmi2SetFMUstateTYPE = (c: fmi2Component, s: fmi2FMUstate) -> fmi2Status => st(calls::set_fmu_state::<$model, Fmi2>(c, s));
+        fmi2FreeFMUstate: fmi2FreeFMUstateTYPE = (c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status => st(calls::free_fmu_state::<$model, Fmi2>(c, s));
+        fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE = (c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status
+            => st(calls::serialized_fmu_state_size::<$model, Fmi2>(c, s, size));
+        // `fmi2Byte` is a C `char`: the bytes pass as they are.
+        fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE = (c: fmi2Component, s: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status
+            => st(calls::serialize_fmu_state::<$model, Fmi2>(c, s, bytes.cast(), size));
+        fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE = (c: fmi2Component, bytes: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status
+            => st(calls::de_serialize_fmu_state::<$model, Fmi2>(c, bytes.cast(), size, s));
+        fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE = (c: fmi2Component, a: *const fmi2ValueReference, b: usize, d: *const fmi2ValueReference, e: usize, f: *const fmi2Real, g: *mut fmi2Real) -> fmi2Status
+            => st(calls::refuse::<$model, Fmi2>(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative=\"false\""));
+        fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE = (c: fmi2Component, a: *const fmi2ValueReference, b: usize, d: *const fmi2Integer, e: *const fmi2Real) -> fmi2Status
+            => st(calls::refuse::<$model, Fmi2>(c, "fmi2SetRealInputDerivatives", "canInterpolateInputs=\"false\": inputs are held constant over a step"));
+        fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE = (c: fmi2Component, a: *const fmi2ValueReference, b: usize, d: *const fmi2Integer, e: *mut fmi2Real) -> fmi2Status
+            => st(calls::refuse::<$model, Fmi2>(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder=\"0\""));
+        fmi2DoStep: fmi2DoStepTYPE = (c: fmi2Component, t: fmi2Real, h: fmi2Real, prior: fmi2Boolean) -> fmi2Status
+            => st(calls::do_step::<$model, Fmi2>(c, t, h, prior != 0, None));
+        fmi2CancelStep: fmi2CancelStepTYPE = (c: fmi2Component) -> fmi2Status
+            => st(calls::refuse::<$model, Fmi2>(c, "fmi2CancelStep", "no step is ever pending: asynchronous stepping is not supported"));
+        fmi2GetStatus: fmi2GetStatusTYPE = (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Status) -> fmi2Status => ffi::get_status::<$model>(c, s, v);
+        fmi2GetRealStatus: fmi2GetRealStatusTYPE = (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Real) -> fmi2Status => ffi::get_real_status::<$model>(c, s, v);
+        fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE = (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Integer) -> fmi2Status => ffi::get_integer_status::<$model>(c, s, v);
+        fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE = (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2Boolean) -> fmi2Status => ffi::get_boolean_status::<$model>(c, s, v);
+        fmi2GetStringStatus: fmi2GetStringStatusTYPE = (c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2String) -> fmi2Status => ffi::get_string_status::<$model>(c, s, v);
         }
     };
 }
@@ -65,33 +92,5 @@ macro_rules! export_fmu {
     ($model:ty) => {
         $crate::export_fmi2!($model);
         $crate::export_fmi3!($model);
-    };
-}
-
-/// Implementation detail of [`export_fmi2!`]: one forwarding function plus one signature check per
-/// line. The functions live in an anonymous `const` block, where the `fmi-sys` type names are in
-/// scope; `#[no_mangle]` makes them the exported C symbols all the same.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __fmi2_entry_points {
-    ($model:ty; $( $c_name:ident : $c_type:ident = $generic:ident ( $($arg:ident : $ty:ty),* ) -> $ret:ty ; )*) => {
-        const _: () = {
-            #[allow(unused_imports)]
-            use $crate::fmi2::ffi::sys::*;
-            $(
-                #[doc = concat!("The FMI 2.0 entry point `", stringify!($c_name), "`.")]
-                ///
-                /// # Safety
-                /// Arguments must follow the FMI 2.0 standard for this function.
-                #[no_mangle]
-                #[allow(non_snake_case)]
-                pub unsafe extern "C" fn $c_name($($arg: $ty),*) -> $ret {
-                    // SAFETY: forwarded contract.
-                    unsafe { $crate::fmi2::ffi::$generic::<$model>($($arg),*) }
-                }
-                // Compile-time check of the exact C signature against fmi-sys.
-                const _: $c_type = Some($c_name);
-            )*
-        };
     };
 }

@@ -1,9 +1,7 @@
-//! FMI 2.0's C functions, generic over the model: each converts its arguments (pointers pass
-//! through, Booleans and status codes change type) and calls one body of [`crate::fmi::calls`]
-//! with [`Fmi2`] as the face. [`crate::export_fmi2!`] emits one `#[no_mangle] extern "C"` function
-//! per entry point forwarding here.
+//! The FMI 2.0 functions whose arguments need more than a cast before their core call (instantiate's
+//! callback struct and resource URI, the status queries' kinds), generic over the model; the other
+//! entry points are one line each in [`crate::export_fmi2!`].
 
-use std::os::raw::c_char;
 use std::rc::Rc;
 
 use crate::fmi::calls::{self, c_ptr, c_quoted, Request};
@@ -11,7 +9,6 @@ use crate::fmi::contract::CoSimModel;
 use crate::fmi::face::Status;
 use crate::fmi::log::Sink;
 use crate::fmi::phase::Func;
-use crate::fmi::table::{Boolean, Integer, Real};
 use crate::fmi::Failure;
 
 /// The raw FMI 2.0 C types (`fmi2Component`, `fmi2Status`, the `fmi2…TYPE` function typedefs, …),
@@ -22,18 +19,9 @@ use sys::*;
 use super::xml::file_uri_path;
 use super::Fmi2;
 
-fn st(s: Status) -> fmi2Status {
+/// The C code of a neutral status.
+pub fn st(s: Status) -> fmi2Status {
     s.code() as fmi2Status
-}
-
-/// `fmi2GetTypesPlatform`: `"default"`.
-pub fn get_types_platform<M: CoSimModel>() -> *const c_char {
-    fmi2TypesPlatform.as_ptr().cast()
-}
-
-/// `fmi2GetVersion`: `"2.0"`.
-pub fn get_version<M: CoSimModel>() -> *const c_char {
-    fmi2Version.as_ptr().cast()
 }
 
 /// The name of an `fmi2Type` value for traces and messages.
@@ -128,231 +116,6 @@ pub unsafe fn instantiate<M: CoSimModel>(
     };
     // SAFETY: forwarded contract.
     unsafe { calls::instantiate::<M, Fmi2>(request, trace) }
-}
-
-/// `fmi2FreeInstance`.
-///
-/// # Safety
-/// As [`calls::free_instance`].
-pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
-    // SAFETY: forwarded contract.
-    unsafe { calls::free_instance::<M, Fmi2>(c) }
-}
-
-/// `fmi2SetDebugLogging`.
-///
-/// # Safety
-/// As [`calls::set_debug_logging`].
-pub unsafe fn set_debug_logging<M: CoSimModel>(
-    c: fmi2Component,
-    logging_on: fmi2Boolean,
-    n_categories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::set_debug_logging::<M, Fmi2>(c, logging_on != 0, n_categories, categories) })
-}
-
-/// `fmi2SetupExperiment`.
-///
-/// # Safety
-/// As [`calls::setup_experiment`].
-pub unsafe fn setup_experiment<M: CoSimModel>(
-    c: fmi2Component,
-    tolerance_defined: fmi2Boolean,
-    tolerance: fmi2Real,
-    start_time: fmi2Real,
-    stop_time_defined: fmi2Boolean,
-    stop_time: fmi2Real,
-) -> fmi2Status {
-    let tolerance = (tolerance_defined != 0).then_some(tolerance);
-    let stop = (stop_time_defined != 0).then_some(stop_time);
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::setup_experiment::<M, Fmi2>(c, Func::SetupExperiment, tolerance, start_time, stop) })
-}
-
-/// Generic FMI 2.0 functions of one instance argument.
-macro_rules! simple {
-    ($($name:ident => $body:ident;)*) => {$(
-        #[doc = concat!("`fmi2` ", stringify!($name), ".")]
-        ///
-        /// # Safety
-        /// `c` must be NULL or a pointer some FMU handed out.
-        pub unsafe fn $name<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
-            // SAFETY: forwarded contract.
-            st(unsafe { calls::$body::<M, Fmi2>(c) })
-        }
-    )*};
-}
-
-simple! {
-    enter_initialization_mode => enter_initialization_mode;
-    exit_initialization_mode => exit_initialization_mode;
-    terminate => terminate;
-    reset => reset;
-}
-
-/// The numeric getters and setters: one length for both arrays, passed twice.
-macro_rules! numeric {
-    ($($get:ident, $set:ident: $c:ty => $kind:ty, $gf:ident, $sf:ident;)*) => {$(
-        #[doc = concat!("`fmi2", stringify!($gf), "`.")]
-        ///
-        /// # Safety
-        /// Pointer arguments must be valid as the FMI 2.0 standard describes.
-        pub unsafe fn $get<M: CoSimModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $c) -> fmi2Status {
-            // SAFETY: forwarded contract.
-            st(unsafe { calls::get::<M, Fmi2, $kind>(c, Func::$gf, vr, nvr, value, nvr) })
-        }
-
-        #[doc = concat!("`fmi2", stringify!($sf), "`.")]
-        ///
-        /// # Safety
-        /// Pointer arguments must be valid as the FMI 2.0 standard describes.
-        pub unsafe fn $set<M: CoSimModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const $c) -> fmi2Status {
-            // SAFETY: forwarded contract.
-            st(unsafe { calls::set::<M, Fmi2, $kind>(c, Func::$sf, vr, nvr, value, nvr) })
-        }
-    )*};
-}
-
-numeric! {
-    get_real, set_real: fmi2Real => Real, GetReal, SetReal;
-    get_integer, set_integer: fmi2Integer => Integer, GetInteger, SetInteger;
-    get_boolean, set_boolean: fmi2Boolean => Boolean, GetBoolean, SetBoolean;
-}
-
-/// `fmi2GetString`.
-///
-/// # Safety
-/// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn get_string<M: CoSimModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::get_string::<M, Fmi2>(c, vr, nvr, value, nvr) })
-}
-
-/// `fmi2SetString`.
-///
-/// # Safety
-/// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn set_string<M: CoSimModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::set_string::<M, Fmi2>(c, vr, nvr, value, nvr) })
-}
-
-/// `fmi2GetFMUstate`.
-///
-/// # Safety
-/// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn get_fmu_state<M: CoSimModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::get_fmu_state::<M, Fmi2>(c, state) })
-}
-
-/// `fmi2SetFMUstate`.
-///
-/// # Safety
-/// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn set_fmu_state<M: CoSimModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::set_fmu_state::<M, Fmi2>(c, state) })
-}
-
-/// `fmi2FreeFMUstate`.
-///
-/// # Safety
-/// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn free_fmu_state<M: CoSimModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::free_fmu_state::<M, Fmi2>(c, state) })
-}
-
-/// `fmi2SerializedFMUstateSize`.
-///
-/// # Safety
-/// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::serialized_fmu_state_size::<M, Fmi2>(c, state, size) })
-}
-
-/// `fmi2SerializeFMUstate` (`fmi2Byte` is a C `char`: the bytes pass as they are).
-///
-/// # Safety
-/// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn serialize_fmu_state<M: CoSimModel>(
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    bytes: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::serialize_fmu_state::<M, Fmi2>(c, state, bytes.cast(), size) })
-}
-
-/// `fmi2DeSerializeFMUstate`.
-///
-/// # Safety
-/// Pointer arguments must be valid as the FMI 2.0 standard describes.
-pub unsafe fn de_serialize_fmu_state<M: CoSimModel>(
-    c: fmi2Component,
-    bytes: *const fmi2Byte,
-    size: usize,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::de_serialize_fmu_state::<M, Fmi2>(c, bytes.cast(), size, state) })
-}
-
-/// `fmi2DoStep`.
-///
-/// # Safety
-/// `c` must be NULL or a pointer some FMU handed out.
-pub unsafe fn do_step<M: CoSimModel>(
-    c: fmi2Component,
-    t: fmi2Real,
-    h: fmi2Real,
-    no_set_prior: fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    st(unsafe { calls::do_step::<M, Fmi2>(c, t, h, no_set_prior != 0, None) })
-}
-
-/// The unsupported optional functions: each refused with its reason.
-macro_rules! unsupported {
-    ($($name:ident ( $($arg:ident : $ty:ty),* ) = $c_name:literal, $reason:literal;)*) => {$(
-        #[doc = concat!("`", $c_name, "`: not supported (", $reason, ").")]
-        ///
-        /// # Safety
-        /// `c` must be NULL or a pointer some FMU handed out.
-        pub unsafe fn $name<M: CoSimModel>(c: fmi2Component, $(_: $ty),*) -> fmi2Status {
-            // SAFETY: forwarded contract.
-            st(unsafe { calls::refuse::<M, Fmi2>(c, $c_name, $reason) })
-        }
-    )*};
-}
-
-unsupported! {
-    get_directional_derivative(a: *const fmi2ValueReference, b: usize, d: *const fmi2ValueReference, e: usize, f: *const fmi2Real, g: *mut fmi2Real)
-        = "fmi2GetDirectionalDerivative", "providesDirectionalDerivative=\"false\"";
-    set_real_input_derivatives(a: *const fmi2ValueReference, b: usize, d: *const fmi2Integer, e: *const fmi2Real)
-        = "fmi2SetRealInputDerivatives", "canInterpolateInputs=\"false\": inputs are held constant over a step";
-    get_real_output_derivatives(a: *const fmi2ValueReference, b: usize, d: *const fmi2Integer, e: *mut fmi2Real)
-        = "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder=\"0\"";
-    cancel_step() = "fmi2CancelStep", "no step is ever pending: asynchronous stepping is not supported";
 }
 
 /// Name of a status kind for messages.
