@@ -50,7 +50,7 @@ pub fn usage<T>(message: impl Into<String>) -> Result<T, Failure> {
 #[inline]
 pub unsafe fn instance<'a, M: CoSimModel, F: Face>(c: *mut c_void) -> Option<&'a mut Instance<M>> {
     // SAFETY: forwarded contract.
-    unsafe { handle::get::<Instance<M>>(c, Instance::<M>::tag(F::RULES)) }
+    unsafe { handle::get::<Instance<M>>(c, const { Instance::<M>::tag(F::RULES) }) }
 }
 
 /// Runs `body` on the instance behind `c` for entry point `func` of face `F`.

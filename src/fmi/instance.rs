@@ -82,7 +82,8 @@ pub struct Instance<M: CoSimModel> {
 }
 
 impl<M: CoSimModel> Instance<M> {
-    /// The cookie of a live instance of model `M` made through the face of `rules`.
+    /// The cookie of a live instance of model `M` made through the face of `rules`,
+    /// evaluated at compile time where it is used (`const { … }`): a hash of the GUID.
     pub const fn tag(rules: &Rules) -> u64 {
         fnv1a(M::GUID.as_bytes()) ^ 0x4649_4e53_5441_4e43 ^ rules.salt // "FINSTANC"
     }
@@ -113,7 +114,7 @@ impl<M: CoSimModel> Instance<M> {
     /// variables) puts the previous outputs back ([`CoSimModel::save_outputs`]) and leaves them
     /// marked stale, so a failed get has no side effect and the next read or step retries (and
     /// reports) it. No value computed by a failed update is ever handed to a master.
-    #[inline]
+    #[inline(always)]
     pub fn refresh_outputs(&mut self, t: f64) -> Result<(), ModelError> {
         if self.progress.outputs_stale {
             let saved = self.model.save_outputs();

@@ -151,11 +151,13 @@ pub struct Logger {
 impl Logger {
     /// A logger delivering through `sink`, with the categories `rules` switch on for `logging_on`.
     pub fn new(sink: Option<Sink>, rules: &Rules, logging_on: bool) -> Logger {
-        let mut enabled = [true; Category::ALL.len()];
-        let warnings = logging_on || rules.warnings_without_logging_on;
+        // Without a callback nothing is enabled (and nothing can be switched on).
+        let listening = sink.is_some();
+        let mut enabled = [listening; Category::ALL.len()];
+        let warnings = listening && (logging_on || rules.warnings_without_logging_on);
         enabled[Category::Warning.index()] = warnings;
         enabled[Category::Discard.index()] = warnings;
-        enabled[Category::Calls.index()] = logging_on;
+        enabled[Category::Calls.index()] = listening && logging_on;
         Logger {
             sink,
             printf: rules.printf_logger,
@@ -165,12 +167,15 @@ impl Logger {
 
     /// Whether a message of `category` would be delivered now.
     pub fn is_enabled(&self, category: Category) -> bool {
-        self.sink.is_some() && (!category.can_be_disabled() || self.enabled[category.index()])
+        self.enabled[category.index()]
     }
 
-    /// Switches `category` on or off (no effect on the always-on error categories).
+    /// Switches `category` on or off (no effect on the always-on error categories, nor without a
+    /// callback).
     pub fn set_enabled(&mut self, category: Category, on: bool) {
-        self.enabled[category.index()] = on;
+        if self.sink.is_some() && category.can_be_disabled() {
+            self.enabled[category.index()] = on;
+        }
     }
 
     /// Delivers `message` with `status` (its category derived from the status) if enabled.

@@ -53,7 +53,7 @@ pub struct Snapshot<M: CoSimModel> {
 
 impl<M: CoSimModel> Snapshot<M> {
     /// The cookie of a live FMU state of model `M` made through the face of `rules` (see
-    /// [`super::handle`]).
+    /// [`super::handle`]), evaluated at compile time where it is used (`const { … }`).
     pub const fn tag(rules: &Rules) -> u64 {
         fnv1a(M::GUID.as_bytes()) ^ 0x464d_5553_5441_5445 ^ rules.salt // "FMUSTATE"
     }

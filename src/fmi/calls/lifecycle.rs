@@ -105,7 +105,7 @@ unsafe fn try_instantiate<M: CoSimModel, F: Face>(request: Request, logger: &Log
     let table = table::table::<M>()
         .map_err(|errors| Failure::Usage(format!("the FMU's variable table is invalid: {}", errors.join("; "))))?;
     let instance = Instance::<M>::new(logger.clone(), table, request.resources);
-    Ok(handle::alloc(Instance::<M>::tag(F::RULES), instance).cast())
+    Ok(handle::alloc(const { Instance::<M>::tag(F::RULES) }, instance).cast())
 }
 
 /// Frees the instance and every FMU state it made that the master has not freed (the standards:
@@ -122,7 +122,7 @@ pub unsafe fn free_instance<M: CoSimModel, F: Face>(c: *mut c_void) {
         inst.logger.call(|| format!("{}()", F::RULES.name(Func::FreeInstance)));
         super::state::free_states_of::<M, F>(c as usize);
         // SAFETY: `c` is a live instance (checked above) whose reference `inst` is not used again.
-        unsafe { handle::free::<Instance<M>>(c, Instance::<M>::tag(F::RULES)) };
+        unsafe { handle::free::<Instance<M>>(c, const { Instance::<M>::tag(F::RULES) }) };
     });
 }
 

@@ -32,7 +32,7 @@ unsafe fn snapshot<'a, M: CoSimModel, F: Face>(state: State) -> Result<&'a mut S
         return usage("FMUstate is NULL");
     }
     // SAFETY: forwarded contract.
-    match unsafe { handle::get::<Snapshot<M>>(state, Snapshot::<M>::tag(F::RULES)) } {
+    match unsafe { handle::get::<Snapshot<M>>(state, const { Snapshot::<M>::tag(F::RULES) }) } {
         Some(s) => Ok(s),
         None => usage(format!(
             "FMUstate {} is not an FMU state of '{}' (or was already freed)",
@@ -54,7 +54,7 @@ fn owner_of(c: *mut c_void) -> usize {
 /// As for [`snapshot`].
 unsafe fn store<M: CoSimModel, F: Face>(slot: &mut State, snap: Snapshot<M>, owner: usize) -> Result<(), Failure> {
     if slot.is_null() {
-        *slot = handle::alloc(Snapshot::<M>::tag(F::RULES), snap).cast();
+        *slot = handle::alloc(const { Snapshot::<M>::tag(F::RULES) }, snap).cast();
     } else {
         // SAFETY: forwarded contract.
         *unsafe { snapshot::<M, F>(*slot) }? = snap;
@@ -68,7 +68,7 @@ unsafe fn store<M: CoSimModel, F: Face>(slot: &mut State, snap: Snapshot<M>, own
 pub(crate) fn free_states_of<M: CoSimModel, F: Face>(owner: usize) {
     for p in handle::take_owned_by(owner) {
         // SAFETY: owned states are cells handed out by `store`; `free` skips any already freed.
-        unsafe { handle::free::<Snapshot<M>>(p as State, Snapshot::<M>::tag(F::RULES)) };
+        unsafe { handle::free::<Snapshot<M>>(p as State, const { Snapshot::<M>::tag(F::RULES) }) };
     }
 }
 
@@ -138,7 +138,7 @@ pub unsafe fn free_fmu_state<M: CoSimModel, F: Face>(c: *mut c_void, fmu_state: 
         unsafe { snapshot::<M, F>(*slot) }?;
         handle::disown(*slot as usize);
         // SAFETY: a live state (checked above) of which no reference is kept.
-        unsafe { handle::free::<Snapshot<M>>(*slot, Snapshot::<M>::tag(F::RULES)) };
+        unsafe { handle::free::<Snapshot<M>>(*slot, const { Snapshot::<M>::tag(F::RULES) }) };
         *slot = null_mut();
         Ok(Status::Ok)
     };

@@ -52,29 +52,11 @@ pub unsafe fn get<M: CoSimModel, F: Face, K: Kind>(
         if nvr == 0 {
             return Ok(Status::Ok);
         }
-        let time = match inst.table.check_known(rules, K::TYPE, vrs) {
-            Ok(()) => None,
-            Err(e) => Some(reads_time::<M, F, K>(inst, vrs).ok_or(Failure::Usage(e))?),
-        };
-        // The time alone needs no outputs.
-        let only_time = time.is_some() && vrs.iter().all(|&vr| Some(vr) == rules.time_value_reference);
-        if !only_time {
-            let t = inst.progress.time;
-            inst.refresh_outputs(t).map_err(|e| {
-                Failure::Usage(format!(
-                    "cannot compute the outputs from the current inputs and parameters: {e} (outputs stay stale; set valid inputs and retry)"
-                ))
-            })?;
-        }
-        inst.table.get::<K>(&inst.model, vrs, out);
-        if let Some(t) = time {
-            for (slot, _) in out
-                .iter_mut()
-                .zip(vrs)
-                .filter(|(_, vr)| Some(**vr) == rules.time_value_reference)
-            {
-                *slot = t;
-            }
+        if let Err(e) = inst.table.check_known(rules, K::TYPE, vrs) {
+            get_with_time::<M, F, K>(inst, vrs, out).ok_or(Failure::Usage(e))??;
+        } else {
+            refresh(inst)?;
+            inst.table.get::<K>(&inst.model, vrs, out);
         }
         inst.logger.call(|| {
             // SAFETY: `value` points to the `nvr` elements just written.
@@ -87,17 +69,42 @@ pub unsafe fn get<M: CoSimModel, F: Face, K: Kind>(
     unsafe { with_instance::<M, F>(c, func, || format!("nvr={nvr}, vr={}", show(vr, nvr)), body) }
 }
 
-/// When the value references a get did not find are all the face's `time` and `K` is Real: the
-/// time, as a `K` value (the cold path of [`get`]).
+/// Stale outputs recomputed before a get, or why they cannot be.
+#[inline(always)]
+fn refresh<M: CoSimModel>(inst: &mut Instance<M>) -> Result<(), Failure> {
+    let t = inst.progress.time;
+    inst.refresh_outputs(t).map_err(|e| {
+        Failure::Usage(format!(
+            "cannot compute the outputs from the current inputs and parameters: {e} (outputs stay stale; set valid inputs and retry)"
+        ))
+    })
+}
+
+/// The cold path of [`get`], when some value references are not `K` variables: `None` unless they
+/// are all the face's `time` and `K` is Real; then the get, with the instance's time in their
+/// slots (the time alone needs no outputs).
 #[cold]
-fn reads_time<M: CoSimModel, F: Face, K: Kind>(inst: &Instance<M>, vrs: &[u32]) -> Option<K::C> {
+#[inline(never)]
+fn get_with_time<M: CoSimModel, F: Face, K: Kind>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    out: &mut [K::C],
+) -> Option<Result<(), Failure>> {
     let time = F::RULES.time_value_reference?;
-    let only_time = vrs.iter().all(|&vr| vr == time || inst.table.known(K::TYPE, vr));
-    if only_time {
-        K::time(inst.progress.time)
-    } else {
-        None
+    let value = K::time(inst.progress.time)?;
+    if !vrs.iter().all(|&vr| vr == time || inst.table.known(K::TYPE, vr)) {
+        return None;
     }
+    if vrs.iter().any(|&vr| vr != time) {
+        if let Err(e) = refresh(inst) {
+            return Some(Err(e));
+        }
+    }
+    inst.table.get::<K>(&inst.model, vrs, out);
+    for (slot, _) in out.iter_mut().zip(vrs).filter(|(_, vr)| **vr == time) {
+        *slot = value;
+    }
+    Some(Ok(()))
 }
 
 /// A numeric setter: all values checked ([`crate::fmi::table::Table::check`]), then all applied.
