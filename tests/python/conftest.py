@@ -37,6 +37,7 @@ from fmpy import calloc, free
 
 ROOT = Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
+DIST3 = DIST / "fmi3"  # the FMI 3.0 archives: same names, same binaries, FMI 3.0 function set and XML
 REFERENCE = ROOT / "target" / "reference"
 EXAMPLE = ROOT / "examples" / "closed_loop_fmpy.py"
 
@@ -115,6 +116,20 @@ def fmus(fmu_paths, tmp_path_factory) -> dict[str, Unpacked]:
         d = tmp_path_factory.mktemp(name)
         extract(str(path), str(d))
         out[name] = Unpacked(path, d)
+    return out
+
+
+@pytest.fixture(scope="session")
+def fmus3(tmp_path_factory) -> dict[str, Unpacked]:
+    """The FMI 3.0 archives dist/fmi3/<Name>.fmu, unpacked once per session (as `fmus` for FMI 2.0)."""
+    missing = [str(DIST3 / f"{n}.fmu") for n in FMU_NAMES if not (DIST3 / f"{n}.fmu").is_file()]
+    if missing:
+        pytest.fail(f"FMI 3.0 FMU(s) not found: {', '.join(missing)}; {HOW_TO_BUILD}", pytrace=False)
+    out = {}
+    for name in FMU_NAMES:
+        d = tmp_path_factory.mktemp(f"{name}-fmi3")
+        extract(str(DIST3 / f"{name}.fmu"), str(d))
+        out[name] = Unpacked(DIST3 / f"{name}.fmu", d)
     return out
 
 

@@ -1,7 +1,12 @@
-"""The win64 DLLs load and run the closed loop under wine64 (issue 12): one small C master
-(tests/master/master.c) is built natively and for Windows; both run the paper's scenario (Section IV-A)
-for 10 s at 1 ms in the canonical order, the native build with the linux64 .so files and the Windows
-build with the win64 DLLs under wine64 in a throwaway WINEPREFIX, and their outputs must agree to 1e-9.
+"""The win64 DLLs load and run the closed loop under wine64 (issue 12), through both FMI versions (issue 23):
+one small C master (tests/master/master.c) is built natively and for Windows; each build runs the paper's
+scenario (Section IV-A) for 10 s at 1 ms in the canonical order, through the FMI 2.0 function set (dist/*.fmu,
+binaries/linux64 and win64) and through the FMI 3.0 one (dist/fmi3/*.fmu, binaries/x86_64-linux and
+x86_64-windows), the native build with the .so files and the Windows build with the DLLs under wine64 in a
+throwaway WINEPREFIX. The master has one loop for both versions: only the FMI calls differ.
+
+Expected: the FMI 3.0 run equals the FMI 2.0 run on each platform bit for bit (one binary, two function sets
+over the same model code), and win64 agrees with linux64 to 1e-9 (different compilers and math libraries).
 
 Wine 8.0 (Debian 12) lacks bcryptprimitives.dll, which Rust's std needs and every Windows 10+ has: a
 stand-in (tests/master/bcryptprimitives.c) goes next to the master, where Windows looks first."""
@@ -16,59 +21,105 @@ from binaries import binary, run, tool
 from conftest import CONTROLLER, DEG, PLANT, ROOT, STATE
 
 MASTER = ROOT / "tests" / "master"
+FMI3_HEADERS = ROOT / "third_party" / "fmi-sys" / "fmi-standard3" / "headers"  # the standard's fmi3FunctionTypes.h
 DURATION, STEP = 10.0, 1e-3
 COMMAND = [f"{a}_ref{d}" for d in ("", "_dot", "_ddot") for a in ("phi", "theta", "psi")]
 TORQUE = ["M_x", "M_y", "M_z"]
+# The binaries' folder per FMI version and platform (FMI 3.0 names them by architecture and OS).
+PLATFORM = {(2, "linux"): "linux64", (2, "win"): "win64", (3, "linux"): "x86_64-linux", (3, "win"): "x86_64-windows"}
 
 
 def vr_list(fmu, names):
     return ",".join(str(v) for v in fmu.vrs(names))
 
 
-def master_args(fmus, plant_lib, ctrl_lib, out):
-    """The command line of tests/master/master.c (see its header), value references from the FMUs' XML."""
+def master_args(version, fmus, plant_lib, ctrl_lib, out):
+    """The command line of tests/master/master.c (see its header), value references and the guid (FMI 2.0)
+    or instantiationToken (FMI 3.0, which fmpy also calls guid) from the FMUs' XML."""
     plant, ctrl = fmus[PLANT], fmus[CONTROLLER]
-    return [out, DURATION, STEP, plant_lib, plant.md.guid, ctrl_lib, ctrl.md.guid, "file:///resources",
+    return [version, out, DURATION, STEP, plant_lib, plant.md.guid, ctrl_lib, ctrl.md.guid, "file:///resources",
             vr_list(plant, STATE), vr_list(plant, TORQUE + ["D_x", "D_y", "D_z"]),
             vr_list(ctrl, STATE + COMMAND), vr_list(ctrl, TORQUE)]
 
 
 @pytest.fixture(scope="module")
-def runs(fmus, tmp_path_factory):
-    """(linux64 trace, win64 trace): columns t, phi, theta, psi, p, q, r, M_x, M_y, M_z."""
-    lin = tmp_path_factory.mktemp("master-linux64")
-    win = tmp_path_factory.mktemp("master-win64")
-    run(tool("gcc"), "-O2", "-o", lin / "master", MASTER / "master.c", "-ldl", "-lm")
+def masters(tmp_path_factory):
+    """The master built natively and for Windows (with the stand-in bcryptprimitives.dll beside it)."""
+    d = tmp_path_factory.mktemp("master")
+    run(tool("gcc"), "-O2", "-I", FMI3_HEADERS, "-o", d / "master", MASTER / "master.c", "-ldl", "-lm")
     mingw = tool("x86_64-w64-mingw32-gcc")
-    run(mingw, "-O2", "-o", win / "master.exe", MASTER / "master.c")
-    run(mingw, "-O2", "-shared", "-o", win / "bcryptprimitives.dll", MASTER / "bcryptprimitives.c", "-lbcrypt")
+    run(mingw, "-O2", "-I", FMI3_HEADERS, "-o", d / "master.exe", MASTER / "master.c")
+    run(mingw, "-O2", "-shared", "-o", d / "bcryptprimitives.dll", MASTER / "bcryptprimitives.c", "-lbcrypt")
+    return d
 
-    run(lin / "master", *master_args(fmus, binary(fmus[PLANT], "linux64", "so"),
-                                     binary(fmus[CONTROLLER], "linux64", "so"), lin / "out.csv"))
+
+def run_both(masters, version, fmus, tmp):
+    """{"linux": trace, "win": trace} of one FMI version; columns t, phi, theta, psi, p, q, r, M_x, M_y, M_z."""
+    lin, win = tmp / "linux", tmp / "win"
+    lin.mkdir()
+    win.mkdir()
+    run(masters / "master", *master_args(version, fmus, binary(fmus[PLANT], PLATFORM[version, "linux"], "so"),
+                                         binary(fmus[CONTROLLER], PLATFORM[version, "linux"], "so"), lin / "out.csv"))
+    # Windows finds the DLLs and the stand-in next to master.exe, which runs in its own folder.
+    for f in ("master.exe", "bcryptprimitives.dll"):
+        shutil.copy(masters / f, win)
     for name in (PLANT, CONTROLLER):
-        shutil.copy(binary(fmus[name], "win64", "dll"), win)
-    env = dict(os.environ, WINEPREFIX=str(win / "prefix"), WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
-    run(tool("wine64"), "master.exe",
-        *master_args(fmus, f"{PLANT}.dll", f"{CONTROLLER}.dll", "out.csv"), cwd=win, env=env, timeout=600)
-    return tuple(np.loadtxt(d / "out.csv", delimiter=",", ndmin=2) for d in (lin, win))
+        shutil.copy(binary(fmus[name], PLATFORM[version, "win"], "dll"), win)
+    env = dict(os.environ, WINEPREFIX=str(masters / "prefix"), WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
+    run(tool("wine64"), "master.exe", *master_args(version, fmus, f"{PLANT}.dll", f"{CONTROLLER}.dll", "out.csv"),
+        cwd=win, env=env, timeout=600)
+    return {p: np.loadtxt(d / "out.csv", delimiter=",", ndmin=2) for p, d in (("linux", lin), ("win", win))}
 
 
-def test_win64_closed_loop_equals_linux64(runs):
-    lin, win = runs
+@pytest.fixture(scope="module")
+def runs2(masters, fmus, tmp_path_factory):
+    return run_both(masters, 2, fmus, tmp_path_factory.mktemp("fmi2"))
+
+
+@pytest.fixture(scope="module")
+def runs3(masters, fmus3, tmp_path_factory):
+    return run_both(masters, 3, fmus3, tmp_path_factory.mktemp("fmi3"))
+
+
+def max_differences(a, b):
+    """max |a - b| of the angles [rad], the rates [rad/s] and the torques [N.m]."""
+    return tuple(float(np.max(np.abs(a[:, cols] - b[:, cols]))) for cols in (slice(1, 4), slice(4, 7), slice(7, 10)))
+
+
+def assert_same_grid(a, b):
     n = round(DURATION / STEP) + 1
-    assert lin.shape == win.shape == (n, 10)
-    assert np.array_equal(lin[:, 0], win[:, 0])
-    angle_diff = np.max(np.abs(lin[:, 1:4] - win[:, 1:4]))
-    print(f"win64 vs linux64: max |angle difference| = {angle_diff:.3g} rad, "
-          f"max |rate difference| = {np.max(np.abs(lin[:, 4:7] - win[:, 4:7])):.3g} rad/s, "
-          f"max |M difference| = {np.max(np.abs(lin[:, 7:] - win[:, 7:])):.3g} N.m")
-    assert angle_diff <= 1e-9
-    assert np.max(np.abs(lin[:, 4:7] - win[:, 4:7])) <= 1e-9  # rad/s
-    assert np.max(np.abs(lin[:, 7:] - win[:, 7:])) <= 1e-9  # N.m
+    assert a.shape == b.shape == (n, 10)
+    assert np.array_equal(a[:, 0], b[:, 0])
 
 
-def test_win64_run_tracks_the_command(runs):
-    _, win = runs
+@pytest.mark.parametrize("version", [2, 3])
+def test_win64_closed_loop_equals_linux64(version, request):
+    r = request.getfixturevalue(f"runs{version}")
+    lin, win = r["linux"], r["win"]
+    assert_same_grid(lin, win)
+    angle, rate, torque = max_differences(lin, win)
+    print(f"FMI {version}.0, win64 vs linux64: max |angle difference| = {angle:.3g} rad, "
+          f"max |rate difference| = {rate:.3g} rad/s, max |M difference| = {torque:.3g} N.m, "
+          f"bit for bit: {np.array_equal(lin, win)}")
+    assert angle <= 1e-9
+    assert rate <= 1e-9  # rad/s
+    assert torque <= 1e-9  # N.m
+
+
+@pytest.mark.parametrize("platform", ["linux", "win"])
+def test_fmi3_closed_loop_equals_fmi2(platform, runs2, runs3):
+    """One binary, two function sets: the FMI 3.0 calls must give the FMI 2.0 trace to the last bit."""
+    a, b = runs2[platform], runs3[platform]
+    assert_same_grid(a, b)
+    angle, rate, torque = max_differences(a, b)
+    print(f"{platform}: FMI 3.0 vs FMI 2.0: max |angle difference| = {angle:.3g} rad, "
+          f"max |rate difference| = {rate:.3g} rad/s, max |M difference| = {torque:.3g} N.m")
+    assert np.array_equal(a, b), (angle, rate, torque)
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_win64_run_tracks_the_command(version, request):
+    win = request.getfixturevalue(f"runs{version}")["win"]
     t, attitude = win[:, 0], win[:, 1:4]
     x_d = np.column_stack([10 * DEG * np.sin(0.3 * t), 10 * DEG * np.cos(0.3 * t), np.full_like(t, 40 * DEG)])
     late = t >= 5.0
