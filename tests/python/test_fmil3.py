@@ -27,6 +27,7 @@ COMMITTED = ROOT / "modelDescription" / "fmi3"
 FLOATS = {"Float64": sys.float_info.max, "Float32": float(np.finfo(np.float32).max)}
 INTEGERS = {f"{s}Int{n}": (-(2 ** (n - 1)), 2 ** (n - 1) - 1) if s == "" else (0, 2 ** n - 1)
             for s in ("", "U") for n in (8, 16, 32, 64)}
+NUMBERS = {*FLOATS, *INTEGERS, "Enumeration"}  # the types with a range (min, max)
 # The plant's run through FMIL and fmpy: constant torques and wind [N.m], 200 steps of 1 ms.
 PLANT_INPUTS = {"M_x": 0.3, "M_y": -0.2, "M_z": 0.1, "D_x": 1.0, "D_y": 0.5, "D_z": -0.4}
 STEPS, H = 200, 1e-3
@@ -63,7 +64,8 @@ def declared(xml_path: Path):
     """(model line, variable rows, output rows, initial-unknown rows) from the committed XML, in the checker's
     terms: the standard's defaults filled in where an attribute is absent, numbers as numbers."""
     root = ET.parse(xml_path).getroot()
-    types = {t.get("name"): t for t in (root.find("TypeDefinitions") or [])}
+    typedefs = root.find("TypeDefinitions")
+    types = {t.get("name"): t for t in ([] if typedefs is None else typedefs)}
     model = [root.get("fmiVersion"), root.get("modelName"), root.get("instantiationToken"),
              root.find("CoSimulation").get("modelIdentifier")]
     rows = []
@@ -82,6 +84,10 @@ def declared(xml_path: Path):
         elif kind in INTEGERS:
             start = int(start) if start is not None else None
             lo, hi = int(lo) if lo is not None else INTEGERS[kind][0], int(hi) if hi is not None else INTEGERS[kind][1]
+        elif kind == "Enumeration":  # range: the declared one, else that of the type's items
+            items = [int(i.get("value")) for i in declared_type.findall("Item")]
+            start = int(start) if start is not None else None
+            lo, hi = int(lo) if lo is not None else min(items), int(hi) if hi is not None else max(items)
         elif kind == "Boolean":
             start = {"true": True, "1": True, "false": False, "0": False}[start] if start is not None else None
         elif kind == "String":
@@ -89,8 +95,7 @@ def declared(xml_path: Path):
             start = s.get("value") if s is not None else None
         rows.append([v.get("name"), int(v.get("valueReference")), kind, v.get("causality", "local"),
                      v.get("variability", "continuous" if kind in FLOATS else "discrete"), attr("unit"), start,
-                     lo if kind in FLOATS or kind in INTEGERS else None,
-                     hi if kind in FLOATS or kind in INTEGERS else None])
+                     lo if kind in NUMBERS else None, hi if kind in NUMBERS else None])
 
     def structure(tag):
         out = []
