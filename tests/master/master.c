@@ -16,7 +16,10 @@
  *   PLANT_IN   M_x, M_y, M_z, D_x, D_y, D_z of the plant (6)
  *   CTRL_IN    phi, theta, psi, p, q, r, then the command and its two derivatives (15)
  *   CTRL_M     M_x, M_y, M_z of the controller (3)
- * Each CSV line: t, the plant outputs, the controller torque M at t (17 significant digits). */
+ * Each CSV line: t, the plant outputs, the controller torque M at t (17 significant digits).
+ * Log messages: FMI 3.0 instantiates with loggingOn (the FMUs then trace every call, some 40,000 messages
+ * per instance over 10 s), FMI 2.0 without. The master counts them, prints a warning or worse at once on
+ * stderr and, at the end, one line per instance on stdout: NAME, N (messages), the first message, tab-separated. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -91,6 +94,9 @@ struct Fmu {
     const Version *v;
     const char *name, *path;
     void *lib, *c;
+    long n_log;          /* log messages received */
+    char first_log[1024]; /* the first of them, cut to fit */
+    Callbacks2 cb2;      /* FMI 2.0 callbacks, environment = this Fmu */
     union {
         Fmi2 f2;
         Fmi3 f3;
@@ -115,6 +121,13 @@ static void check(Status s, const Fmu *f, const char *call) {
     }
 }
 
+/* Both versions' loggers end here: count, keep the first, show what is worse than OK. Printing every
+ * call trace would write megabytes of stderr that the test captures (and Wine's console is slow). */
+static void received(Fmu *f, int status, const char *category, const char *message) {
+    if (f->n_log++ == 0) snprintf(f->first_log, sizeof f->first_log, "%s", message);
+    if (status > 0) fprintf(stderr, "[%s %d %s] %s\n", f->name, status, category, message);
+}
+
 static void open_lib(Fmu *f) {
     f->lib = OPEN(f->path);
     if (!f->lib) fail("cannot load", f->path);
@@ -122,17 +135,16 @@ static void open_lib(Fmu *f) {
 
 /* ---------------------------------------------------------------- FMI 2.0 */
 
+/* FMI 2.0 passes a printf format and its arguments; the environment is the Fmu. */
 static void logger2(void *env, const char *instance, Status status, const char *category, const char *message, ...) {
+    char text[1024];
     va_list args;
-    (void)env;
-    fprintf(stderr, "[%s %d %s] ", instance, status, category);
+    (void)instance;
     va_start(args, message);
-    vfprintf(stderr, message, args);
+    vsnprintf(text, sizeof text, message, args);
     va_end(args);
-    fputc('\n', stderr);
+    received((Fmu *)env, status, category, text);
 }
-
-static const Callbacks2 callbacks2 = {logger2, calloc, free, NULL, NULL};
 
 static void start2(Fmu *f, const char *guid, const char *uri) {
     Fmi2 *a = &f->api.f2;
@@ -147,7 +159,8 @@ static void start2(Fmu *f, const char *guid, const char *uri) {
     a->do_step = (Status(*)(void *, double, double, int))sym(f->lib, "fmi2DoStep");
     a->terminate = (Status(*)(void *))sym(f->lib, "fmi2Terminate");
     a->free_instance = (void (*)(void *))sym(f->lib, "fmi2FreeInstance");
-    f->c = a->instantiate(f->name, 1 /* fmi2CoSimulation */, guid, uri, &callbacks2, 0, 0);
+    f->cb2 = (Callbacks2){logger2, calloc, free, NULL, f};
+    f->c = a->instantiate(f->name, 1 /* fmi2CoSimulation */, guid, uri, &f->cb2, 0, 0);
     if (!f->c) fail("fmi2Instantiate failed for", f->name);
     check(a->setup(f->c, 0, 0.0, 0.0, 0, 0.0), f, "SetupExperiment");
     check(a->enter_init(f->c), f, "EnterInitializationMode");
@@ -170,7 +183,7 @@ static const Version fmi2 = {"fmi2", start2, get2, set2, step2, stop2};
 /* FMI 3.0 passes the message ready-made (no printf formatting) and no instance name: the instance
  * environment is the Fmu, which knows its name. */
 static void logger3(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
-    fprintf(stderr, "[%s %d %s] %s\n", ((const Fmu *)env)->name, (int)status, category, message);
+    received((Fmu *)env, (int)status, category, message);
 }
 
 static void start3(Fmu *f, const char *token, const char *uri) {
@@ -288,5 +301,7 @@ int main(int argc, char **argv) {
     fclose(out);
     v->stop(&plant);
     v->stop(&ctrl);
+    printf("%s\t%ld\t%s\n", plant.name, plant.n_log, plant.first_log);
+    printf("%s\t%ld\t%s\n", ctrl.name, ctrl.n_log, ctrl.first_log);
     return 0;
 }

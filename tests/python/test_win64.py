@@ -13,6 +13,7 @@ stand-in (tests/master/bcryptprimitives.c) goes next to the master, where Window
 
 import os
 import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -53,22 +54,48 @@ def masters(tmp_path_factory):
     return d
 
 
+class Run:
+    """One master run: its trace (columns t, phi, theta, psi, p, q, r, M_x, M_y, M_z) and, per instance,
+    (number of log messages, the first one) as the master reports them on stdout."""
+
+    def __init__(self, csv, stdout):
+        self.trace = np.loadtxt(csv, delimiter=",", ndmin=2)
+        self.log = {}
+        for line in stdout.splitlines():  # Wine's C runtime ends lines with \r\n
+            name, count, first = line.rstrip("\r").split("\t")
+            self.log[name] = (int(count), first)
+
+
+def run_wine(cwd, env, *args) -> str:
+    """wine64 with its output in files, not pipes: the wineserver a run starts inherits the run's stdout and
+    stderr and lives on a few seconds after it, and a reader of pipes waits for that (measured: 2.5 s per run,
+    against 0.2 s with files)."""
+    out, err = cwd / "wine.stdout", cwd / "wine.stderr"
+    with open(out, "w") as o, open(err, "w") as e:
+        r = subprocess.run([tool("wine64"), *map(str, args)], cwd=cwd, env=env, stdin=subprocess.DEVNULL,
+                           stdout=o, stderr=e, timeout=600)
+    assert r.returncode == 0, f"wine64 {' '.join(map(str, args))} failed ({r.returncode}):\n{err.read_text()[-3000:]}"
+    return out.read_text()
+
+
 def run_both(masters, version, fmus, tmp):
-    """{"linux": trace, "win": trace} of one FMI version; columns t, phi, theta, psi, p, q, r, M_x, M_y, M_z."""
+    """{"linux": Run, "win": Run} of one FMI version."""
     lin, win = tmp / "linux", tmp / "win"
     lin.mkdir()
     win.mkdir()
-    run(masters / "master", *master_args(version, fmus, binary(fmus[PLANT], PLATFORM[version, "linux"], "so"),
-                                         binary(fmus[CONTROLLER], PLATFORM[version, "linux"], "so"), lin / "out.csv"))
+    out = {}
+    out["linux"] = run(masters / "master", *master_args(
+        version, fmus, binary(fmus[PLANT], PLATFORM[version, "linux"], "so"),
+        binary(fmus[CONTROLLER], PLATFORM[version, "linux"], "so"), lin / "out.csv"))
     # Windows finds the DLLs and the stand-in next to master.exe, which runs in its own folder.
     for f in ("master.exe", "bcryptprimitives.dll"):
         shutil.copy(masters / f, win)
     for name in (PLANT, CONTROLLER):
         shutil.copy(binary(fmus[name], PLATFORM[version, "win"], "dll"), win)
     env = dict(os.environ, WINEPREFIX=str(masters / "prefix"), WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
-    run(tool("wine64"), "master.exe", *master_args(version, fmus, f"{PLANT}.dll", f"{CONTROLLER}.dll", "out.csv"),
-        cwd=win, env=env, timeout=600)
-    return {p: np.loadtxt(d / "out.csv", delimiter=",", ndmin=2) for p, d in (("linux", lin), ("win", win))}
+    out["win"] = run_wine(win, env, "master.exe",
+                          *master_args(version, fmus, f"{PLANT}.dll", f"{CONTROLLER}.dll", "out.csv"))
+    return {p: Run(d / "out.csv", out[p]) for p, d in (("linux", lin), ("win", win))}
 
 
 @pytest.fixture(scope="module")
@@ -95,7 +122,7 @@ def assert_same_grid(a, b):
 @pytest.mark.parametrize("version", [2, 3])
 def test_win64_closed_loop_equals_linux64(version, request):
     r = request.getfixturevalue(f"runs{version}")
-    lin, win = r["linux"], r["win"]
+    lin, win = r["linux"].trace, r["win"].trace
     assert_same_grid(lin, win)
     angle, rate, torque = max_differences(lin, win)
     print(f"FMI {version}.0, win64 vs linux64: max |angle difference| = {angle:.3g} rad, "
@@ -109,7 +136,7 @@ def test_win64_closed_loop_equals_linux64(version, request):
 @pytest.mark.parametrize("platform", ["linux", "win"])
 def test_fmi3_closed_loop_equals_fmi2(platform, runs2, runs3):
     """One binary, two function sets: the FMI 3.0 calls must give the FMI 2.0 trace to the last bit."""
-    a, b = runs2[platform], runs3[platform]
+    a, b = runs2[platform].trace, runs3[platform].trace
     assert_same_grid(a, b)
     angle, rate, torque = max_differences(a, b)
     print(f"{platform}: FMI 3.0 vs FMI 2.0: max |angle difference| = {angle:.3g} rad, "
@@ -119,7 +146,7 @@ def test_fmi3_closed_loop_equals_fmi2(platform, runs2, runs3):
 
 @pytest.mark.parametrize("version", [2, 3])
 def test_win64_run_tracks_the_command(version, request):
-    win = request.getfixturevalue(f"runs{version}")["win"]
+    win = request.getfixturevalue(f"runs{version}")["win"].trace
     t, attitude = win[:, 0], win[:, 1:4]
     x_d = np.column_stack([10 * DEG * np.sin(0.3 * t), 10 * DEG * np.cos(0.3 * t), np.full_like(t, 40 * DEG)])
     late = t >= 5.0
@@ -129,3 +156,19 @@ def test_win64_run_tracks_the_command(version, request):
     # The torque counters the wind in the mean, M ≈ −D (measured over t ≥ 5 s: −1.08, −1.09, −0.84 N.m).
     mean_torque = np.mean(win[late, 7:], axis=0)
     assert np.all((-1.5 < mean_torque) & (mean_torque < -0.5)), mean_torque
+
+
+def test_log_callbacks(runs2, runs3):
+    """FMI 2.0 instantiates without logging: no message. FMI 3.0 with loggingOn: the FMUs trace every call
+    through the FMI 3.0 callback (ready-made text, no format), the same messages on both platforms, the first
+    one the instantiation with the instance name unchanged."""
+    for platform in ("linux", "win"):
+        assert {n: c for n, (c, _) in runs2[platform].log.items()} == {PLANT: 0, CONTROLLER: 0}
+    lin, win = runs3["linux"].log, runs3["win"].log
+    print("FMI 3.0 log messages per instance (linux64, win64): "
+          + ", ".join(f"{n} {lin[n][0]}, {win[n][0]}" for n in (PLANT, CONTROLLER)))
+    assert lin == win
+    for name in (PLANT, CONTROLLER):
+        count, first = lin[name]
+        assert count > round(DURATION / STEP)  # at least one per step
+        assert first.startswith(f'fmi3InstantiateCoSimulation(instanceName="{name}"'), first
