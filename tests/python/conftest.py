@@ -37,7 +37,6 @@ from fmpy import calloc, free
 
 ROOT = Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
-DIST3 = DIST / "fmi3"  # the FMI 3.0 archives: same names, same binaries, FMI 3.0 function set and XML
 REFERENCE = ROOT / "target" / "reference"
 EXAMPLE = ROOT / "examples" / "closed_loop_fmpy.py"
 
@@ -120,16 +119,21 @@ def fmus(fmu_paths, tmp_path_factory) -> dict[str, Unpacked]:
 
 
 @pytest.fixture(scope="session")
-def fmus3(tmp_path_factory) -> dict[str, Unpacked]:
-    """The FMI 3.0 archives dist/fmi3/<Name>.fmu, unpacked once per session (as `fmus` for FMI 2.0)."""
-    missing = [str(DIST3 / f"{n}.fmu") for n in FMU_NAMES if not (DIST3 / f"{n}.fmu").is_file()]
+def fmu3_paths() -> dict[str, Path]:
+    """The FMI 3.0 archives, dist/fmi3/<Name>.fmu (the same binaries as dist/<Name>.fmu)."""
+    missing = [str(DIST / "fmi3" / f"{n}.fmu") for n in FMU_NAMES if not (DIST / "fmi3" / f"{n}.fmu").is_file()]
     if missing:
-        pytest.fail(f"FMI 3.0 FMU(s) not found: {', '.join(missing)}; {HOW_TO_BUILD}", pytrace=False)
+        pytest.fail(f"FMU(s) not found: {', '.join(missing)}; {HOW_TO_BUILD}", pytrace=False)
+    return {n: DIST / "fmi3" / f"{n}.fmu" for n in FMU_NAMES}
+
+
+@pytest.fixture(scope="session")
+def fmus3(fmu3_paths, tmp_path_factory) -> dict[str, Unpacked]:
     out = {}
-    for name in FMU_NAMES:
+    for name, path in fmu3_paths.items():
         d = tmp_path_factory.mktemp(f"{name}-fmi3")
-        extract(str(DIST3 / f"{name}.fmu"), str(d))
-        out[name] = Unpacked(DIST3 / f"{name}.fmu", d)
+        extract(str(path), str(d))
+        out[name] = Unpacked(path, d)
     return out
 
 
