@@ -94,9 +94,9 @@ struct Fmu {
     const Version *v;
     const char *name, *path;
     void *lib, *c;
-    long n_log;          /* log messages received */
+    long n_log;           /* log messages received */
     char first_log[1024]; /* the first of them, cut to fit */
-    Callbacks2 cb2;      /* FMI 2.0 callbacks, environment = this Fmu */
+    Callbacks2 cb2;       /* FMI 2.0 callbacks, environment = this Fmu */
     union {
         Fmi2 f2;
         Fmi3 f3;
@@ -122,7 +122,7 @@ static void check(Status s, const Fmu *f, const char *call) {
 }
 
 /* Both versions' loggers end here: count, keep the first, show what is worse than OK. Printing every
- * call trace would write megabytes of stderr that the test captures (and Wine's console is slow). */
+ * call trace would write some 14 MB of stderr per run for the test to capture and throw away. */
 static void received(Fmu *f, int status, const char *category, const char *message) {
     if (f->n_log++ == 0) snprintf(f->first_log, sizeof f->first_log, "%s", message);
     if (status > 0) fprintf(stderr, "[%s %d %s] %s\n", f->name, status, category, message);
