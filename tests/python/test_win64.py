@@ -6,7 +6,8 @@ x86_64-windows), the native build with the .so files and the Windows build with 
 throwaway WINEPREFIX. The master has one loop for both versions: only the FMI calls differ.
 
 Expected: the FMI 3.0 run equals the FMI 2.0 run on each platform bit for bit (one binary, two function sets
-over the same model code), and win64 agrees with linux64 to 1e-9 (different compilers and math libraries).
+over the same model code; measured: bit for bit), and win64 agrees with linux64 to 1e-9 (other compiler and
+math library; measured, either version: attitudes bit for bit, rates 3.5e-17 rad/s, torques 8.9e-16 N.m).
 
 Wine 8.0 (Debian 12) lacks bcryptprimitives.dll, which Rust's std needs and every Windows 10+ has: a
 stand-in (tests/master/bcryptprimitives.c) goes next to the master, where Windows looks first."""
