@@ -12,17 +12,23 @@ source scripts/system-deps.sh
 # wine64 runs the win64 DLLs (tests/python/test_win64.py); Debian keeps it in /usr/lib/wine.
 [ -x /usr/lib/wine/wine64 ] || command -v wine64 >/dev/null || apt_install wine64
 
-# OMSimulator opens the shipped SSP in tests/python/test_external_models.py: built once per machine from
-# the workplace's source archives (about 7 minutes on 2 cores), kept in ~/.cache/fmi-tools.
-if [ ! -x "${FMI_TOOLS:-$HOME/.cache/fmi-tools}/omsimulator/bin/OMSimulator" ]; then
-    conformance=""
+# The independent importers the tests run, built once per machine from the workplace's source archives
+# (../shared/vendor) by its conformance/build.sh and kept in ~/.cache/fmi-tools: OMSimulator opens the
+# shipped SSP (tests/python/test_external_models.py; about 7 minutes on 2 cores), FMI Library 3.0.4 reads
+# and runs the FMI 3.0 archives (tests/python/test_fmil3.py; about a minute).
+tools="${FMI_TOOLS:-$HOME/.cache/fmi-tools}"
+build_tool() { # build_tool NAME FILE-IT-MAKES WHAT-FOR
+    [ -e "$tools/$2" ] && return 0
+    local conformance=""
     for d in "${FMI_CONFORMANCE:-}" ../shared/tools/conformance /work/shared/tools/conformance; do
         [ -n "$d" ] && [ -f "$d/build.sh" ] && { conformance="$d"; break; }
     done
-    [ -n "$conformance" ] || { echo "OMSimulator is not built and no conformance/build.sh was found (set FMI_CONFORMANCE)" >&2; exit 1; }
-    step "OMSimulator for the SSP test ($conformance/build.sh omsimulator, into ~/.cache/fmi-tools)"
-    WORK="${FMI_TOOLS:-$HOME/.cache/fmi-tools}" bash "$conformance/build.sh" omsimulator
-fi
+    [ -n "$conformance" ] || { echo "$1 is not built and no conformance/build.sh was found (set FMI_CONFORMANCE)" >&2; exit 1; }
+    step "$1 for $3 ($conformance/build.sh $1, into $tools)"
+    WORK="$tools" bash "$conformance/build.sh" "$1"
+}
+build_tool omsimulator omsimulator/bin/OMSimulator "the SSP test"
+build_tool fmil3 fmil3/lib/libfmilib.a "the FMI 3.0 importer test"
 
 step "Python venv with fmpy and pytest (.venv)"
 if [ ! -x .venv/bin/python ]; then

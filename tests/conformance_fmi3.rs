@@ -181,12 +181,10 @@ fn without_logging_on_only_errors_are_logged_and_messages_are_not_formats() {
     // An error is logged all the same.
     assert_eq!(set("I_xx", f64::NAN), ERROR);
     assert_eq!(logs_of(&name).len(), 1, "{:?}", logs_of(&name));
-    // SAFETY: a live instance; the category names are C strings.
     let cats = [c"logStatusDiscard".as_ptr()];
-    assert_eq!(
-        FMI3.status(unsafe { (f.set_debug_logging)(c, true, 1, cats.as_ptr()) }),
-        OK
-    );
+    // SAFETY: a live instance; the category names are C strings.
+    let status = unsafe { (f.set_debug_logging)(c, true, 1, cats.as_ptr()) };
+    assert_eq!(FMI3.status(status), OK);
     assert_eq!(step(PLANT, c, 0.0, 0.01), DISCARD);
     let discard = last_at(&name, log::Level::Trace).expect("the discard is logged once switched on");
     assert!(discard.contains("gimbal lock"), "{discard}");
@@ -199,10 +197,8 @@ fn without_logging_on_only_errors_are_logged_and_messages_are_not_formats() {
     let vr = api_on(&FMI3, WIND).vr("csv_file");
     let wf = fns(WIND);
     // SAFETY: a live instance, one string.
-    assert_eq!(
-        FMI3.status(unsafe { (wf.set_string)(c, &vr, 1, &file.as_ptr(), 1) }),
-        OK
-    );
+    let status = unsafe { (wf.set_string)(c, &vr, 1, &file.as_ptr(), 1) };
+    assert_eq!(FMI3.status(status), OK);
     // SAFETY: a live instance.
     let status = unsafe {
         (wf.enter_initialization_mode)(c, false, 0.0, 0.0, false, 0.0);
@@ -240,10 +236,8 @@ fn variable_dependencies_equal_the_model_description() {
                 .collect();
             let mut n = usize::MAX;
             // SAFETY: a live instance, one writable count.
-            assert_eq!(
-                FMI3.status(unsafe { (f.get_number_of_variable_dependencies)(c.c, vr, &mut n) }),
-                OK
-            );
+            let status = unsafe { (f.get_number_of_variable_dependencies)(c.c, vr, &mut n) };
+            assert_eq!(FMI3.status(status), OK);
             let (mut de, mut ind, mut ie, mut kinds) = (vec![9; n], vec![0; n], vec![9; n], vec![0; n]);
             // SAFETY: `n` writable elements each.
             let status = unsafe {

@@ -82,8 +82,8 @@ pub unsafe fn instantiate<M: CoSimModel>(
         });
         Some(sink)
     });
-    // SAFETY: a non-NULL location is a NUL-terminated string (forwarded contract).
     let location = (!fmu_resource_location.is_null()).then(|| {
+        // SAFETY: a non-NULL location is a NUL-terminated string (forwarded contract).
         unsafe { std::ffi::CStr::from_ptr(fmu_resource_location) }
             .to_string_lossy()
             .into_owned()
