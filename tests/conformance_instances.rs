@@ -42,10 +42,11 @@ fn closed_loop(plant: &Fmu, ctrl: &Fmu, steps: usize, delayed: bool) -> Vec<u64>
     trace
 }
 
-/// A plant/controller pair whose parameters depend on `seed`, initialised.
-fn pair(seed: usize) -> (Fmu, Fmu) {
-    let plant = Fmu::new(PLANT);
-    let ctrl = Fmu::new(CONTROLLER);
+/// A plant/controller pair whose parameters depend on `seed`, initialised, the plant through
+/// `faces.0` and the controller through `faces.1` (one library serves both faces at once).
+fn pair_on(faces: (&'static Face, &'static Face), seed: usize) -> (Fmu, Fmu) {
+    let plant = Fmu::on(faces.0, PLANT);
+    let ctrl = Fmu::on(faces.1, CONTROLLER);
     let x = seed as f64;
     assert_eq!(plant.set_real("phi_0", (0.02 * x).sin() * 0.2), OK);
     assert_eq!(plant.set_real("I_zz", 0.4 + 0.003 * x), OK);
@@ -54,6 +55,11 @@ fn pair(seed: usize) -> (Fmu, Fmu) {
     plant.init();
     ctrl.init();
     (plant, ctrl)
+}
+
+/// [`pair_on`] with both through FMI 2.0.
+fn pair(seed: usize) -> (Fmu, Fmu) {
+    pair_on((&FMI2, &FMI2), seed)
 }
 
 #[test]
@@ -132,6 +138,34 @@ fn closed_loop_resume(plant: &Fmu, ctrl: &Fmu, steps: usize) -> Vec<u64> {
     trace
 }
 
+/// The same loops through every combination of faces, FMI 2.0 and FMI 3.0 instances of one library
+/// alive at once, interleaved: each equals the FMI 2.0 pair alone, bit for bit.
+#[test]
+fn instances_of_both_faces_coexist_and_agree_bit_for_bit() {
+    const STEPS: usize = 200;
+    let reference: Vec<Vec<u64>> = (0..4)
+        .map(|k| {
+            let (p, c) = pair(k);
+            closed_loop(&p, &c, STEPS, false)
+        })
+        .collect();
+    let combos = [(&FMI2, &FMI3), (&FMI3, &FMI2), (&FMI3, &FMI3), (&FMI2, &FMI2)];
+    let pairs: Vec<(Fmu, Fmu)> = combos.iter().enumerate().map(|(k, f)| pair_on(*f, k)).collect();
+    let mut traces = vec![Vec::new(); pairs.len()];
+    for _ in 0..STEPS / 20 {
+        for (k, (p, c)) in pairs.iter().enumerate() {
+            traces[k].extend(closed_loop_resume(p, c, 20));
+        }
+    }
+    for (k, (plant, ctrl)) in combos.iter().enumerate() {
+        assert_eq!(
+            traces[k], reference[k],
+            "plant through {}, controller through {}",
+            plant.version, ctrl.version
+        );
+    }
+}
+
 #[test]
 fn eight_threads_match_a_serial_run_bit_for_bit() {
     const THREADS: usize = 8;
@@ -205,9 +239,9 @@ fn instances_migrate_between_threads_every_step() {
 fn instances_of_every_fmu_are_independent() {
     const N: usize = 16;
     const STEPS: usize = 60;
-    for fmu in ALL_FMUS {
+    for (face, fmu) in FACES.iter().flat_map(|f| ALL_FMUS.map(|m| (*f, m))) {
         let make = |k: usize| {
-            let i = Fmu::new(fmu);
+            let i = Fmu::on(face, fmu);
             let v = i.api.fixed_real_parameter();
             let x0 = v.start.unwrap_or(0.0);
             let x = (x0 * (1.0 - 0.01 * k as f64) + 1e-3 * k as f64)

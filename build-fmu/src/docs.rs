@@ -5,7 +5,7 @@
 use quadrotor_fmu::fmi::contract::{CoSimModel, Start};
 use quadrotor_fmu::fmi::description::unit_label;
 use quadrotor_fmu::fmi::rules::{causality_name, variability_name};
-use quadrotor_fmu::fmi::table::VarType;
+use quadrotor_fmu::fmi::contract::VarType;
 use quadrotor_fmu::fmus::usde_smc_controller::{LoopBehaviour, STEP_LIMITS};
 use quadrotor_fmu::model::closed_loop::Scenario;
 use quadrotor_fmu::model::controller::ControllerKind;

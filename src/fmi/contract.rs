@@ -41,6 +41,38 @@ pub enum Initial {
     Calculated,
 }
 
+/// The four value types of a table (FMI 2.0's Real, Integer, Boolean, String; FMI 3.0's Float64,
+/// Int32, Boolean, String: a face's [`Rules::type_names`](super::face::Rules::type_names) says which).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl VarType {
+    /// The neutral name (FMI 2.0's), for table validation.
+    pub const fn label(self) -> &'static str {
+        ["Real", "Integer", "Boolean", "String"][self as usize]
+    }
+
+    /// The type's name in `rules`' version.
+    pub const fn name(self, rules: &super::face::Rules) -> &'static str {
+        rules.type_names[self as usize]
+    }
+
+    /// The type of a table row.
+    pub const fn of<M>(access: &Access<M>) -> VarType {
+        match access {
+            Access::Real(_) => VarType::Real,
+            Access::Integer(_) => VarType::Integer,
+            Access::Boolean(_) => VarType::Boolean,
+            Access::String(_) => VarType::String,
+        }
+    }
+}
+
 /// Where a variable's value lives in the model value.
 ///
 /// Real, Integer and Boolean values are [`Place`]s: fields of the model read and written with one

@@ -127,16 +127,14 @@ impl<M: CoSimModel> Instance<M> {
         Ok(())
     }
 
-    /// `Err` naming the Real outputs that are not finite.
-    #[inline]
+    /// `Err` naming the Real outputs that are not finite (worded on the cold path, so that the
+    /// check itself stays a few instructions inlined into every caller).
+    #[inline(always)]
     pub fn check_outputs(&self) -> Result<(), ModelError> {
         if self.table.outputs_finite(&self.model) {
             return Ok(());
         }
-        Err(ModelError::Error(format!(
-            "the model produced non-finite outputs: {}",
-            non_finite_outputs(&self.model).join(", ")
-        )))
+        Err(not_finite(&self.model))
     }
 
     /// One numeric set of `func` through the face `F`: every value checked by the table
@@ -183,6 +181,16 @@ impl<M: CoSimModel> Instance<M> {
             }
         }
     }
+}
+
+/// The error of [`Instance::check_outputs`].
+#[cold]
+#[inline(never)]
+fn not_finite<M: CoSimModel>(model: &M) -> ModelError {
+    ModelError::Error(format!(
+        "the model produced non-finite outputs: {}",
+        non_finite_outputs(model).join(", ")
+    ))
 }
 
 /// `M::default()` with the start value of every variable a master may set written into it.

@@ -8,8 +8,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::contract::{Access, Causality, CoSimModel, Initial, Start, Unit, Variability, Variable};
-use super::table::VarType;
+use super::contract::{Access, Causality, CoSimModel, Initial, Start, Unit, VarType, Variability, Variable};
 
 /// The value reference of the independent variable `time` that FMI 3.0 requires: no adapter's row
 /// may use it (validation refuses one that does).

@@ -15,43 +15,12 @@ use std::any::{Any, TypeId};
 use std::fmt::{Debug, Display};
 use std::sync::Mutex;
 
-use super::contract::{Access, Causality, CoSimModel, Place, Text, Unit, Variable, MAX_STRING_LEN};
+use super::contract::{Access, Causality, CoSimModel, Place, Text, Unit, VarType, Variable, MAX_STRING_LEN};
 use super::face::Rules;
 use super::phase::{Func, Phase};
 use super::rules::{causality_name, is_settable, validate_model, variability_name};
 use crate::text::number;
 
-/// The four value types of a table (FMI 2.0's Real, Integer, Boolean, String; FMI 3.0's Float64,
-/// Int32, Boolean, String: a face's [`Rules::type_names`] says which).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum VarType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
-
-impl VarType {
-    /// The neutral name (FMI 2.0's), for table validation.
-    pub const fn label(self) -> &'static str {
-        ["Real", "Integer", "Boolean", "String"][self as usize]
-    }
-
-    /// The type's name in `rules`' version.
-    pub const fn name(self, rules: &Rules) -> &'static str {
-        rules.type_names[self as usize]
-    }
-
-    /// The type of a table row.
-    pub const fn of<M>(access: &Access<M>) -> VarType {
-        match access {
-            Access::Real(_) => VarType::Real,
-            Access::Integer(_) => VarType::Integer,
-            Access::Boolean(_) => VarType::Boolean,
-            Access::String(_) => VarType::String,
-        }
-    }
-}
 
 /// Value references below this bound are found by direct indexing; larger ones by binary search.
 pub const DENSE_LIMIT: u32 = 4096;

@@ -16,7 +16,8 @@ use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
 use super::super::instance::Instance;
 use super::super::log::c_text;
 use super::super::phase::Func;
-use super::super::table::{list_bounded, Kind, VarType};
+use super::super::contract::VarType;
+use super::super::table::{list_bounded, Kind};
 use super::{c_str, show};
 
 /// `nvr` value references and `nv` values, which must agree (FMI 3.0's `nValues`; our variables
