@@ -2,10 +2,9 @@
 //! with the gain table's "read by" column and the step-size table generated from the adapters' data),
 //! the reference result with its plot, and the variable table generated from the adapter's table.
 
-use quadrotor_fmu::fmi::contract::{CoSimModel, Start};
+use quadrotor_fmu::fmi::contract::{CoSimModel, Start, VarType};
 use quadrotor_fmu::fmi::description::unit_label;
 use quadrotor_fmu::fmi::rules::{causality_name, variability_name};
-use quadrotor_fmu::fmi::contract::VarType;
 use quadrotor_fmu::fmus::usde_smc_controller::{LoopBehaviour, STEP_LIMITS};
 use quadrotor_fmu::model::closed_loop::Scenario;
 use quadrotor_fmu::model::controller::ControllerKind;

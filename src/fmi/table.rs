@@ -21,7 +21,6 @@ use super::phase::{Func, Phase};
 use super::rules::{causality_name, is_settable, validate_model, variability_name};
 use crate::text::number;
 
-
 /// Value references below this bound are found by direct indexing; larger ones by binary search.
 pub const DENSE_LIMIT: u32 = 4096;
 

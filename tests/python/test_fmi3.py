@@ -24,6 +24,9 @@ def test_the_fmi2_interface_carries_over_with_time(fmu_paths, fmu3_paths, name):
     two = read_model_description(str(fmu_paths[name]), validate=True)
     three = read_model_description(str(fmu3_paths[name]), validate=True)
     assert three.fmiVersion == "3.0" and three.instantiationToken == two.guid
+    assert three.generationTool == "quadrotor-fmu 0.1.0 (Rust FMI export core, FMI 3.0 face)"
+    for attr in ("description", "author", "version", "copyright", "license"):
+        assert getattr(three, attr) == getattr(two, attr), attr
     time, *variables = three.modelVariables
     assert (time.name, time.valueReference, time.causality, time.variability, time.type) == (
         "time", TIME_VR, "independent", "continuous", "Float64")

@@ -242,7 +242,7 @@ def test_metadata_tools_show(fmu_paths, name):
     assert md.version == "0.1.0"  # the crate's
     assert md.copyright == "Copyright (c) 2026 the quadrotor-fmu contributors"
     assert md.license == "MIT OR Apache-2.0"
-    assert md.generationTool == "quadrotor-fmu 0.1.0 (Rust FMI 2.0 export runtime)"
+    assert md.generationTool == "quadrotor-fmu 0.1.0 (Rust FMI export core, FMI 2.0 face)"
     # Stamped into the packaged copy only (SOURCE_DATE_EPOCH or the commit time), xs:dateTime in UTC.
     assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", md.generationDateAndTime)
     committed = (ROOT / "modelDescription" / f"{name}.xml").read_text()

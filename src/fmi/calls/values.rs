@@ -10,13 +10,12 @@
 use std::ffi::{c_void, CString};
 use std::os::raw::c_char;
 
-use super::super::contract::{Access, Causality, CoSimModel, Text, MAX_STRING_LEN};
+use super::super::contract::{Access, Causality, CoSimModel, Text, VarType, MAX_STRING_LEN};
 use super::super::face::{Face, Status};
 use super::super::guard::{slice, slice_mut, usage, with_instance, Failure};
 use super::super::instance::Instance;
 use super::super::log::c_text;
 use super::super::phase::Func;
-use super::super::contract::VarType;
 use super::super::table::{list_bounded, Kind};
 use super::{c_str, show};
 
