@@ -14,9 +14,9 @@ use common::state_tree::{at, from_tree, to_tree};
 use common::*;
 use fmi_sys::fmi2::*;
 
-/// An initialised controller running controller mode `mode`, after 20 steps of 1 ms.
-fn running_controller(mode: i32) -> Fmu {
-    let i = Fmu::new(CONTROLLER);
+/// An initialised controller running controller mode `mode` through `face`, after 20 steps of 1 ms.
+fn running_controller(face: &'static Face, mode: i32) -> Fmu {
+    let i = Fmu::on(face, CONTROLLER);
     assert_eq!(i.set_int("controller", mode), OK);
     i.init();
     for k in 0..20 {
@@ -26,9 +26,9 @@ fn running_controller(mode: i32) -> Fmu {
     i
 }
 
-/// An initialised plant after 20 steps of 1 ms with a torque applied.
-fn running_plant() -> Fmu {
-    let i = Fmu::new(PLANT);
+/// An initialised plant through `face` after 20 steps of 1 ms with a torque applied.
+fn running_plant(face: &'static Face) -> Fmu {
+    let i = Fmu::on(face, PLANT);
     i.init();
     assert_eq!(i.set_real("M_x", 0.5), OK);
     for k in 0..20 {
@@ -37,8 +37,8 @@ fn running_plant() -> Fmu {
     i
 }
 
-/// Crafts a blob from `i`'s current state by editing its tree, then asserts that
-/// `fmi2DeSerializeFMUstate` rejects it with fmi2Error, a message containing every needle, no state
+/// Crafts a blob from `i`'s current state by editing its tree, then asserts that its face's
+/// DeSerializeFMUstate rejects it with Error, a message containing every needle, no state
 /// handed out, and the instance unchanged (it still steps).
 fn assert_crafted_rejected(i: &Fmu, edit: impl FnOnce(&mut Value), needles: &[&str]) {
     let before = i.blob();
@@ -50,7 +50,8 @@ fn assert_crafted_rejected(i: &Fmu, edit: impl FnOnce(&mut Value), needles: &[&s
     assert_eq!(status, ERROR, "{}: crafted state accepted", i.name);
     assert!(state.is_null());
     let e = i.last_error();
-    assert!(e.contains("fmi2DeSerializeFMUstate: cannot deserialize: "), "{e}");
+    let prefix = format!("{}: cannot deserialize: ", i.func("DeSerializeFMUstate"));
+    assert!(e.contains(&prefix), "{e}");
     for n in needles {
         assert!(e.contains(n), "message {e:?} lacks {n:?}");
     }
@@ -70,183 +71,194 @@ fn floats(n: usize, x: f64) -> Value {
 
 #[test]
 fn crafted_rbf_grids_are_rejected_before_anything_is_allocated() {
-    let i = running_controller(3);
-    let grid = ["1", "ctrl", "NnSmc", "nn"];
-    // The abuse suite's case: 100 000 nodes per axis (an 80 GB activation vector at the next read);
-    // its 1.6 MB blob is over the size cap already.
-    assert_crafted_rejected(
-        &i,
-        |t| {
-            let nn = at(t, &grid);
-            *at(nn, &["centres_e"]) = floats(100_000, 0.0);
-            *at(nn, &["centres_e_dot"]) = floats(100_000, 0.0);
-        },
-        &["exceeds the largest FMU state this FMU accepts (1048576 bytes)"],
-    );
-    // Under the cap, the grid itself is checked: 60 000 x 5 nodes.
-    assert_crafted_rejected(
-        &i,
-        |t| *at(at(t, &grid), &["centres_e"]) = floats(60_000, 0.0),
-        &["invalid FMU state: controller: RBF node grid is 60000x5, the parameters imply 5x5"],
-    );
-    // 3000 x 3000 (a 49 KB blob that made every call take 0.23 s).
-    assert_crafted_rejected(
-        &i,
-        |t| {
-            let nn = at(t, &grid);
-            *at(nn, &["centres_e"]) = floats(3000, 0.0);
-            *at(nn, &["centres_e_dot"]) = floats(3000, 0.0);
-        },
-        &["RBF node grid is 3000x3000"],
-    );
-    // Right grid, wrong number of weights; a moved centre; a NaN weight.
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "ctrl", "NnSmc", "weights", "0"]) = floats(7, 0.0),
-        &["RBF weights of axis 1 number 7, the grid has 25 nodes"],
-    );
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "ctrl", "NnSmc", "nn", "centres_e", "2"]) = Value::Float(0.3),
-        &["RBF network parameters do not match"],
-    );
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "ctrl", "NnSmc", "weights", "2", "4"]) = Value::Float(f64::NAN),
-        &["RBF weights holds the non-finite value NaN"],
-    );
+    for face in FACES {
+        let i = running_controller(face, 3);
+        let grid = ["1", "ctrl", "NnSmc", "nn"];
+        // The abuse suite's case: 100 000 nodes per axis (an 80 GB activation vector at the next read);
+        // its 1.6 MB blob is over the size cap already.
+        assert_crafted_rejected(
+            &i,
+            |t| {
+                let nn = at(t, &grid);
+                *at(nn, &["centres_e"]) = floats(100_000, 0.0);
+                *at(nn, &["centres_e_dot"]) = floats(100_000, 0.0);
+            },
+            &["exceeds the largest FMU state this FMU accepts (1048576 bytes)"],
+        );
+        // Under the cap, the grid itself is checked: 60 000 x 5 nodes.
+        assert_crafted_rejected(
+            &i,
+            |t| *at(at(t, &grid), &["centres_e"]) = floats(60_000, 0.0),
+            &["invalid FMU state: controller: RBF node grid is 60000x5, the parameters imply 5x5"],
+        );
+        // 3000 x 3000 (a 49 KB blob that made every call take 0.23 s).
+        assert_crafted_rejected(
+            &i,
+            |t| {
+                let nn = at(t, &grid);
+                *at(nn, &["centres_e"]) = floats(3000, 0.0);
+                *at(nn, &["centres_e_dot"]) = floats(3000, 0.0);
+            },
+            &["RBF node grid is 3000x3000"],
+        );
+        // Right grid, wrong number of weights; a moved centre; a NaN weight.
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "ctrl", "NnSmc", "weights", "0"]) = floats(7, 0.0),
+            &["RBF weights of axis 1 number 7, the grid has 25 nodes"],
+        );
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "ctrl", "NnSmc", "nn", "centres_e", "2"]) = Value::Float(0.3),
+            &["RBF network parameters do not match"],
+        );
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "ctrl", "NnSmc", "weights", "2", "4"]) = Value::Float(f64::NAN),
+            &["RBF weights holds the non-finite value NaN"],
+        );
+    }
 }
 
 #[test]
 fn crafted_controller_states_are_rejected() {
-    let i = running_controller(0);
-    let usde = ["1", "ctrl", "UsdeSmc", "usde"];
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &[&usde[..], &["x2f", "1"]].concat()) = Value::Float(f64::INFINITY),
-        &["USDE filter state x2f holds the non-finite value inf"],
-    );
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &[&usde[..], &["k_d"]].concat()) = Value::Float(0.0),
-        &["k_d = 0 must be finite and > 0"],
-    );
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &[&usde[..], &["k"]].concat()) = Value::Float(0.5),
-        &["USDE filter constant k do not match"],
-    );
-    // The gains inside the controller differ from the FMU's parameters.
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "ctrl", "UsdeSmc", "params", "k3", "0"]) = Value::Float(-7.0),
-        &["controller: controller parameters (gains, k, I*, gain units) do not match"],
-    );
-    // A parameter outside its valid set, consistently in the table and in the controller.
-    assert_crafted_rejected(
-        &i,
-        |t| {
-            *at(t, &["1", "k"]) = Value::Float(-1.0);
-        },
-        &["'k' = -1 rejected: below min 0"],
-    );
-    // Another controller kind than the 'controller' parameter says.
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "controller"]) = Value::Integer(4.into()),
-        &["controller: the controller kind does not match the 'controller' parameter"],
-    );
-    // A diagnostic output that is not in the table (x2) but feeds the next step, once the outputs
-    // are current (read): stale ones are recomputed before anyone sees them.
-    let _ = i.outputs();
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "out", "x2", "0"]) = Value::Float(f64::NAN),
-        &["output x2 holds the non-finite value NaN"],
-    );
-    // Past initialisation without a controller.
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "ctrl"]) = Value::Null,
-        &["controller: missing in a state past initialisation"],
-    );
+    for face in FACES {
+        let i = running_controller(face, 0);
+        let usde = ["1", "ctrl", "UsdeSmc", "usde"];
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &[&usde[..], &["x2f", "1"]].concat()) = Value::Float(f64::INFINITY),
+            &["USDE filter state x2f holds the non-finite value inf"],
+        );
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &[&usde[..], &["k_d"]].concat()) = Value::Float(0.0),
+            &["k_d = 0 must be finite and > 0"],
+        );
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &[&usde[..], &["k"]].concat()) = Value::Float(0.5),
+            &["USDE filter constant k do not match"],
+        );
+        // The gains inside the controller differ from the FMU's parameters.
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "ctrl", "UsdeSmc", "params", "k3", "0"]) = Value::Float(-7.0),
+            &["controller: controller parameters (gains, k, I*, gain units) do not match"],
+        );
+        // A parameter outside its valid set, consistently in the table and in the controller.
+        assert_crafted_rejected(
+            &i,
+            |t| {
+                *at(t, &["1", "k"]) = Value::Float(-1.0);
+            },
+            &["'k' = -1 rejected: below min 0"],
+        );
+        // Another controller kind than the 'controller' parameter says.
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "controller"]) = Value::Integer(4.into()),
+            &["controller: the controller kind does not match the 'controller' parameter"],
+        );
+        // A diagnostic output that is not in the table (x2) but feeds the next step, once the outputs
+        // are current (read): stale ones are recomputed before anyone sees them.
+        let _ = i.outputs();
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "out", "x2", "0"]) = Value::Float(f64::NAN),
+            &["output x2 holds the non-finite value NaN"],
+        );
+        // Past initialisation without a controller.
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "ctrl"]) = Value::Null,
+            &["controller: missing in a state past initialisation"],
+        );
+    }
 }
 
 #[test]
 fn crafted_plant_states_are_rejected() {
-    let i = running_plant();
-    // h_max = 0 (the next doStep never returned): in the table and in the plant.
-    assert_crafted_rejected(
-        &i,
-        |t| {
-            *at(t, &["1", "h_max"]) = Value::Float(0.0);
-            *at(t, &["1", "plant", "max_substep"]) = Value::Float(0.0);
-        },
-        &["'h_max' = 0 rejected: below min 1e-6"],
-    );
-    // Only inside the plant.
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "plant", "max_substep"]) = Value::Float(1e-12),
-        &["plant: the largest substep 0.000000000001 does not match what the parameters imply"],
-    );
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "plant", "max_substep"]) = Value::Float(0.01),
-        &["plant: the largest substep 0.01 does not match what the parameters imply"],
-    );
-    // NaN angles, in the outputs (returned with fmi2OK before) and in the plant's state.
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "outputs", "attitude", "0"]) = Value::Float(f64::NAN),
-        &["'phi' = NaN rejected: value is not finite"],
-    );
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "plant", "state", "attitude", "2"]) = Value::Float(f64::NAN),
-        &["plant: plant attitude became non-finite"],
-    );
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "plant", "state", "attitude", "1"]) = Value::Float(1.56),
-        &["plant: gimbal lock"],
-    );
-    // An inertia inverse that does not belong to the inertia.
-    assert_crafted_rejected(
-        &i,
-        |t| *at(t, &["1", "plant", "inertia_inv", "0"]) = Value::Float(1.0),
-        &["plant: the inverse inertia does not match"],
-    );
+    for face in FACES {
+        let i = running_plant(face);
+        // h_max = 0 (the next doStep never returned): in the table and in the plant.
+        assert_crafted_rejected(
+            &i,
+            |t| {
+                *at(t, &["1", "h_max"]) = Value::Float(0.0);
+                *at(t, &["1", "plant", "max_substep"]) = Value::Float(0.0);
+            },
+            &["'h_max' = 0 rejected: below min 1e-6"],
+        );
+        // Only inside the plant.
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "plant", "max_substep"]) = Value::Float(1e-12),
+            &["plant: the largest substep 0.000000000001 does not match what the parameters imply"],
+        );
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "plant", "max_substep"]) = Value::Float(0.01),
+            &["plant: the largest substep 0.01 does not match what the parameters imply"],
+        );
+        // NaN angles, in the outputs (returned with fmi2OK before) and in the plant's state.
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "outputs", "attitude", "0"]) = Value::Float(f64::NAN),
+            &["'phi' = NaN rejected: value is not finite"],
+        );
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "plant", "state", "attitude", "2"]) = Value::Float(f64::NAN),
+            &["plant: plant attitude became non-finite"],
+        );
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "plant", "state", "attitude", "1"]) = Value::Float(1.56),
+            &["plant: gimbal lock"],
+        );
+        // An inertia inverse that does not belong to the inertia.
+        assert_crafted_rejected(
+            &i,
+            |t| *at(t, &["1", "plant", "inertia_inv", "0"]) = Value::Float(1.0),
+            &["plant: the inverse inertia does not match"],
+        );
+    }
 }
 
 #[test]
 fn crafted_runtime_states_are_rejected() {
-    for i in [running_plant(), running_controller(0)] {
-        assert_crafted_rejected(
-            &i,
-            |t| *at(t, &["0", "phase"]) = Value::Text("Fatal".into()),
-            &["runtime state: phase Fatal cannot be restored"],
-        );
-        assert_crafted_rejected(
-            &i,
-            |t| *at(t, &["0", "time"]) = Value::Float(f64::INFINITY),
-            &["runtime state: time = inf must be finite"],
-        );
-        assert_crafted_rejected(
-            &i,
-            |t| *at(t, &["0", "time"]) = Value::Float(-1.0),
-            &["must be finite and >= startTime = 0"],
-        );
-        assert_crafted_rejected(
-            &i,
-            |t| *at(t, &["0", "stop_time"]) = Value::Float(f64::NAN),
-            &["runtime state: stopTime = NaN must be finite"],
-        );
-        assert_crafted_rejected(
-            &i,
-            |t| *at(t, &["0", "last_step_status"]) = Value::Text("Fatal".into()),
-            &["last step status fmi2Fatal is not one a step returns"],
-        );
+    for face in FACES {
+        for i in [running_plant(face), running_controller(face, 0)] {
+            assert_crafted_rejected(
+                &i,
+                |t| *at(t, &["0", "phase"]) = Value::Text("Fatal".into()),
+                &["runtime state: phase Fatal cannot be restored"],
+            );
+            assert_crafted_rejected(
+                &i,
+                |t| *at(t, &["0", "time"]) = Value::Float(f64::INFINITY),
+                &["runtime state: time = inf must be finite"],
+            );
+            assert_crafted_rejected(
+                &i,
+                |t| *at(t, &["0", "time"]) = Value::Float(-1.0),
+                &["must be finite and >= startTime = 0"],
+            );
+            assert_crafted_rejected(
+                &i,
+                |t| *at(t, &["0", "stop_time"]) = Value::Float(f64::NAN),
+                &["runtime state: stopTime = NaN must be finite"],
+            );
+            assert_crafted_rejected(
+                &i,
+                |t| *at(t, &["0", "last_step_status"]) = Value::Text("Fatal".into()),
+                &[&format!(
+                    "last step status {}Fatal is not one a step returns",
+                    face.prefix
+                )],
+            );
+        }
     }
 }
 
@@ -255,89 +267,101 @@ fn crafted_runtime_states_are_rejected() {
 /// round-trip, and reading its outputs must fail rather than hand out the NaN.
 #[test]
 fn a_state_with_stale_non_finite_outputs_round_trips() {
-    let i = Fmu::new(CONTROLLER);
-    assert_eq!(i.setup(0.0, None), OK);
-    assert_eq!(i.enter_init(), OK);
-    // A body rate of 1e300 rad/s: the DHRL's cosh(b*s) overflows.
-    assert_eq!(i.set_real("p", 1e300), OK);
-    assert_eq!(i.exit_init(), ERROR);
-    i.assert_error(&["non-finite outputs"]);
-    let b = i.blob();
-    let (s, st) = i.deserialize(&b);
-    assert_eq!(s, OK, "{:?}", i.errors().last());
-    assert_eq!(i.serialize(st), b);
-    assert_eq!(i.set_state(st), OK);
-    let (s, _) = i.get_reals(&i.api.real_outputs());
-    assert_eq!(s, ERROR, "stale non-finite outputs are never handed out");
-    i.free_state(st);
-}
-
-#[test]
-fn a_valid_state_re_encoded_through_the_tree_is_accepted_unchanged() {
-    // The crafting path itself is faithful: decode → tree → encode gives the same bytes, and the
-    // FMU accepts them (so the rejections above are the edits', not the tree's).
-    for i in [running_plant(), running_controller(3), running_controller(4)] {
+    for face in FACES {
+        let i = Fmu::on(face, CONTROLLER);
+        assert_eq!(i.setup(0.0, None), OK);
+        assert_eq!(i.enter_init(), OK);
+        // A body rate of 1e300 rad/s: the DHRL's cosh(b*s) overflows.
+        assert_eq!(i.set_real("p", 1e300), OK);
+        assert_eq!(i.exit_init(), ERROR);
+        i.assert_error(&["non-finite outputs"]);
         let b = i.blob();
-        let again = from_tree(i.api, &to_tree(i.api, &b)).expect("round trip");
-        assert_eq!(again, b);
-        let (s, st) = i.deserialize(&again);
-        assert_eq!(s, OK, "{:?}", i.errors());
+        let (s, st) = i.deserialize(&b);
+        assert_eq!(s, OK, "{:?}", i.errors().last());
+        assert_eq!(i.serialize(st), b);
+        assert_eq!(i.set_state(st), OK);
+        let (s, _) = i.get_reals(&i.api.real_outputs());
+        assert_eq!(s, ERROR, "stale non-finite outputs are never handed out");
         i.free_state(st);
     }
 }
 
 #[test]
-fn the_work_of_a_step_is_capped_and_the_error_says_how() {
-    let i = Fmu::new(PLANT);
-    i.init();
-    let before = i.blob();
-    // A step in nanoseconds by mistake (1 ms = 1e6 ns), and the abuse suite's 1e9.
-    for h in [1e6, 1e9, 100.001] {
-        assert_eq!(i.step(0.0, h), ERROR, "h = {h}");
-        i.assert_error(&[
-            &format!("step from 0 with h = {h} refused"),
-            "h_max = 0.001 s",
-            "more than the cap of 100000 per step",
-            "take steps of at most 100 s",
-            "[state StepComplete, instance unchanged]",
-        ]);
-        assert_eq!(i.blob(), before);
+fn a_valid_state_re_encoded_through_the_tree_is_accepted_unchanged() {
+    for face in FACES {
+        // The crafting path itself is faithful: decode → tree → encode gives the same bytes, and the
+        // FMU accepts them (so the rejections above are the edits', not the tree's).
+        for i in [
+            running_plant(face),
+            running_controller(face, 3),
+            running_controller(face, 4),
+        ] {
+            let b = i.blob();
+            let again = from_tree(i.api, &to_tree(i.api, &b)).expect("round trip");
+            assert_eq!(again, b);
+            let (s, st) = i.deserialize(&again);
+            assert_eq!(s, OK, "{:?}", i.errors());
+            i.free_state(st);
+        }
     }
-    // The longest allowed step (exactly the cap) works.
-    assert_eq!(i.step(0.0, 100.0), OK, "{:?}", i.errors().last());
+}
 
-    // h_max has a floor: 5e-324 and 1e-12 are refused when set, nothing changes.
-    let j = Fmu::new(PLANT);
-    for h_max in [5e-324, 1e-12, 0.0] {
-        assert_eq!(j.set_real("h_max", h_max), ERROR);
-        j.assert_error(&["'h_max'", "below min 1e-6"]);
+#[test]
+fn the_work_of_a_step_is_capped_and_the_error_says_how() {
+    for face in FACES {
+        let i = Fmu::on(face, PLANT);
+        i.init();
+        let before = i.blob();
+        // A step in nanoseconds by mistake (1 ms = 1e6 ns), and the abuse suite's 1e9.
+        for h in [1e6, 1e9, 100.001] {
+            assert_eq!(i.step(0.0, h), ERROR, "h = {h}");
+            i.assert_error(&[
+                &format!("step from 0 with h = {h} refused"),
+                "h_max = 0.001 s",
+                "more than the cap of 100000 per step",
+                "take steps of at most 100 s",
+                &format!("[state {}, instance unchanged]", face.phase_name(Phase::StepComplete)),
+            ]);
+            assert_eq!(i.blob(), before);
+        }
+        // The longest allowed step (exactly the cap) works.
+        assert_eq!(i.step(0.0, 100.0), OK, "{:?}", i.errors().last());
+
+        // h_max has a floor: 5e-324 and 1e-12 are refused when set, nothing changes.
+        let j = Fmu::on(face, PLANT);
+        for h_max in [5e-324, 1e-12, 0.0] {
+            assert_eq!(j.set_real("h_max", h_max), ERROR);
+            j.assert_error(&["'h_max'", "below min 1e-6"]);
+        }
+        // At the floor a 1 ms step takes 1000 substeps (fine), a 0.2 s step would take 200 000.
+        assert_eq!(j.set_real("h_max", 1e-6), OK);
+        j.init();
+        assert_eq!(j.step(0.0, 1e-3), OK);
+        assert_eq!(j.step(1e-3, 0.2), ERROR);
+        j.assert_error(&[
+            "would need 2.00001e5 RK4 substeps",
+            "h_max = 0.000001 s",
+            "take steps of at most 0.1 s",
+        ]);
     }
-    // At the floor a 1 ms step takes 1000 substeps (fine), a 0.2 s step would take 200 000.
-    assert_eq!(j.set_real("h_max", 1e-6), OK);
-    j.init();
-    assert_eq!(j.step(0.0, 1e-3), OK);
-    assert_eq!(j.step(1e-3, 0.2), ERROR);
-    j.assert_error(&[
-        "would need 2.00001e5 RK4 substeps",
-        "h_max = 0.000001 s",
-        "take steps of at most 0.1 s",
-    ]);
 }
 
 #[test]
 fn a_step_whose_end_time_is_not_finite_is_refused() {
-    // Not the wind: at t = 1e308 its sinusoids' argument omega*t overflows, and its initialisation
-    // fails with "non-finite outputs 'D_x' = NaN" (a true statement about the model, not this check).
-    for fmu in [PLANT, CONTROLLER, REFERENCE] {
-        let i = Fmu::new(fmu);
-        assert_eq!(i.setup(1e308, None), OK);
-        assert_eq!(i.enter_init(), OK);
-        assert_eq!(i.exit_init(), OK);
-        let before = i.blob();
-        assert_eq!(i.step(1e308, 1e308), ERROR, "{fmu}");
-        i.assert_error(&["ends at inf, which is not a finite time", "instance unchanged"]);
-        assert_eq!(i.blob(), before);
-        assert_eq!(i.time(), (OK, 1e308), "the FMU's time stays finite");
+    for face in FACES {
+        // Not the wind: at t = 1e308 its sinusoids' argument omega*t overflows, and its initialisation
+        // fails with "non-finite outputs 'D_x' = NaN" (a true statement about the model, not this check).
+        for fmu in [PLANT, CONTROLLER, REFERENCE] {
+            let i = Fmu::on(face, fmu);
+            assert_eq!(i.setup(1e308, None), OK);
+            assert_eq!(i.enter_init(), OK);
+            assert_eq!(i.exit_init(), OK);
+            let before = i.blob();
+            assert_eq!(i.step(1e308, 1e308), ERROR, "{fmu}");
+            i.assert_error(&["ends at inf, which is not a finite time", "instance unchanged"]);
+            assert_eq!(i.blob(), before);
+            assert_eq!(i.time(), (OK, 1e308), "the FMU's time stays finite");
+        }
     }
 }
 
