@@ -12,10 +12,10 @@ use std::collections::BTreeMap;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use quick_xml::Writer;
 
-use super::contract::{Causality, CoSimModel, Initial, Unit, Variable};
+use super::contract::{Access, Causality, CoSimModel, Initial, Start, Unit, VarType, Variable};
 use super::face::Rules;
 use super::log::declared_categories;
-use super::rules::{effective_initial, validate_model};
+use super::rules::{causality_name, effective_initial, initial_name, validate_model, variability_name};
 
 /// A human-readable label of a unit, e.g. "rad (display unit deg)", for generated documentation.
 pub fn unit_label(u: Unit) -> String {
@@ -164,6 +164,67 @@ pub fn write_default_experiment<M: CoSimModel>(x: &mut Xml) {
             ("stepSize", &real(M::DEFAULT_STEP_SIZE)),
         ],
     );
+}
+
+/// Owned attributes as [`Xml`]'s writers take them.
+pub fn refs<'a>(owned: &'a [(&'a str, String)]) -> Vec<(&'a str, &'a str)> {
+    owned.iter().map(|(k, v)| (*k, v.as_str())).collect()
+}
+
+/// The attributes of a variable both versions write alike: name, valueReference, description
+/// (when there is one), causality, variability, initial (when given).
+pub fn variable_attributes<M>(v: &Variable<M>) -> Vec<(&'static str, String)> {
+    let mut attrs = vec![
+        ("name", v.name.to_owned()),
+        ("valueReference", v.value_reference.to_string()),
+    ];
+    if !v.description.is_empty() {
+        attrs.push(("description", v.description.to_owned()));
+    }
+    attrs.push(("causality", causality_name(v.causality).to_owned()));
+    attrs.push(("variability", variability_name(v.variability).to_owned()));
+    attrs.extend(v.initial.map(|i| ("initial", initial_name(i).to_owned())));
+    attrs
+}
+
+/// A variable's type element in `rules`' version (`Real` or `Float64`, …) and the attributes of its
+/// type: a Real's unit, displayUnit, min and max.
+pub fn type_attributes<M>(v: &Variable<M>, rules: &Rules) -> (&'static str, Vec<(&'static str, String)>) {
+    let mut attrs = Vec::new();
+    if let Access::Real(_) = v.access {
+        if let Some(u) = v.unit {
+            attrs.push(("unit", u.name.to_owned()));
+            attrs.extend(u.display.map(|(display, _)| ("displayUnit", display.to_owned())));
+        }
+        attrs.extend(v.min.map(|m| ("min", real(m))));
+        attrs.extend(v.max.map(|m| ("max", real(m))));
+    }
+    (VarType::of(&v.access).name(rules), attrs)
+}
+
+/// A start value as the XML writes it.
+pub fn start_text(start: Start) -> String {
+    match start {
+        Start::Real(s) => real(s),
+        Start::Integer(s) => s.to_string(),
+        Start::Boolean(s) => s.to_string(),
+        Start::String(s) => s.to_owned(),
+    }
+}
+
+/// An unknown of the model structure, `<tag key="id" …>`: with its dependencies (the knowns' ids,
+/// each `dependenciesKind="dependent"`), or, for `None`, without the attribute (= every known).
+pub fn write_unknown(x: &mut Xml, tag: &str, (key, id): (&str, &str), deps: Option<Vec<String>>) {
+    let Some(deps) = deps else {
+        return x.empty(tag, &[(key, id)]);
+    };
+    let kinds = vec!["dependent"; deps.len()].join(" ");
+    let deps = deps.join(" ");
+    let mut attrs = vec![(key, id), ("dependencies", deps.as_str())];
+    if !kinds.is_empty() {
+        attrs.push(("dependenciesKind", kinds.as_str()));
+    }
+    x.empty(tag, &attrs);
 }
 
 /// A known an unknown depends on: a row of the table, or the face's independent variable `time`.

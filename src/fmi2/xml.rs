@@ -6,13 +6,13 @@
 
 use std::path::PathBuf;
 
-use crate::fmi::contract::{Access, CoSimModel, Start, Variable};
+use crate::fmi::contract::{CoSimModel, Variable};
 use crate::fmi::description::{
-    generation_tool, initial_unknowns, output_dependencies, outputs, real, root_attributes, write_default_experiment,
-    write_log_categories, write_unit_definitions, Known, Xml,
+    generation_tool, initial_unknowns, output_dependencies, outputs, refs, root_attributes, start_text,
+    type_attributes, variable_attributes, write_default_experiment, write_log_categories, write_unit_definitions,
+    write_unknown, Known, Xml,
 };
 use crate::fmi::face::Face;
-use crate::fmi::rules::{causality_name, initial_name, variability_name};
 
 use super::Fmi2;
 
@@ -73,65 +73,19 @@ pub fn model_description_at<M: CoSimModel>(generation_date_and_time: Option<&str
 /// One `<ScalarVariable>` with its `<Real>`/`<Integer>`/`<Boolean>`/`<String>` child.
 fn write_variable<M>(x: &mut Xml, i: usize, v: &Variable<M>) {
     x.comment(&format!(" index {} ", i + 1));
-    let vr = v.value_reference.to_string();
-    let mut attrs = vec![("name", v.name), ("valueReference", vr.as_str())];
-    if !v.description.is_empty() {
-        attrs.push(("description", v.description));
-    }
-    attrs.push(("causality", causality_name(v.causality)));
-    attrs.push(("variability", variability_name(v.variability)));
-    if let Some(initial) = v.initial {
-        attrs.push(("initial", initial_name(initial)));
-    }
-    x.open("ScalarVariable", &attrs);
-    let mut owned: Vec<(&str, String)> = Vec::new();
-    let tag = match v.access {
-        Access::Real(_) => {
-            if let Some(u) = v.unit {
-                owned.push(("unit", u.name.to_owned()));
-                if let Some((display, _)) = u.display {
-                    owned.push(("displayUnit", display.to_owned()));
-                }
-            }
-            owned.extend(v.min.map(|m| ("min", real(m))));
-            owned.extend(v.max.map(|m| ("max", real(m))));
-            "Real"
-        }
-        Access::Integer(_) => "Integer",
-        Access::Boolean(_) => "Boolean",
-        Access::String(_) => "String",
-    };
-    owned.extend(v.start.map(|s| ("start", start_text(s))));
-    let attrs: Vec<(&str, &str)> = owned.iter().map(|(k, s)| (*k, s.as_str())).collect();
-    x.empty(tag, &attrs);
+    x.open("ScalarVariable", &refs(&variable_attributes(v)));
+    let (tag, mut attrs) = type_attributes(v, Fmi2::RULES);
+    attrs.extend(v.start.map(|s| ("start", start_text(s))));
+    x.empty(tag, &refs(&attrs));
     x.close("ScalarVariable");
-}
-
-/// A start value as the XML writes it.
-pub fn start_text(start: Start) -> String {
-    match start {
-        Start::Real(s) => real(s),
-        Start::Integer(s) => s.to_string(),
-        Start::Boolean(s) => s.to_string(),
-        Start::String(s) => s.to_owned(),
-    }
 }
 
 /// `<ModelStructure>` per spec 2.2.8, dependencies by variable index (1-based).
 fn write_model_structure<M: CoSimModel>(x: &mut Xml) {
     let index_of = |i: usize| (i + 1).to_string();
-    let unknown = |x: &mut Xml, idx: &str, deps: Option<&[usize]>| match deps {
-        None => x.empty("Unknown", &[("index", idx)]),
-        Some(deps) => {
-            let kinds = vec!["dependent"; deps.len()].join(" ");
-            let deps: Vec<String> = deps.iter().map(|d| index_of(*d)).collect();
-            let deps = deps.join(" ");
-            let mut attrs = vec![("index", idx), ("dependencies", deps.as_str())];
-            if !kinds.is_empty() {
-                attrs.push(("dependenciesKind", kinds.as_str()));
-            }
-            x.empty("Unknown", &attrs);
-        }
+    let unknown = |x: &mut Xml, i: usize, deps: Option<Vec<usize>>| {
+        let deps = deps.map(|d| d.into_iter().map(index_of).collect());
+        write_unknown(x, "Unknown", ("index", &index_of(i)), deps);
     };
     x.open("ModelStructure", &[]);
     let rows = outputs(M::variables());
@@ -145,7 +99,7 @@ fn write_model_structure<M: CoSimModel>(x: &mut Xml) {
             .collect();
         x.open("Outputs", &[]);
         for i in rows {
-            unknown(x, &index_of(i), Some(&deps));
+            unknown(x, i, Some(deps.clone()));
         }
         x.close("Outputs");
     }
@@ -153,7 +107,7 @@ fn write_model_structure<M: CoSimModel>(x: &mut Xml) {
     if !initial.is_empty() {
         x.open("InitialUnknowns", &[]);
         for (i, deps) in initial {
-            unknown(x, &index_of(i), deps.as_deref());
+            unknown(x, i, deps);
         }
         x.close("InitialUnknowns");
     }

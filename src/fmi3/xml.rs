@@ -3,13 +3,14 @@
 //! starts and bounds as FMI 2.0, plus the independent variable `time`; dependencies by value
 //! reference.
 
-use crate::fmi::contract::{Access, CoSimModel, Start, Variable};
+use crate::fmi::contract::{CoSimModel, Start, Variable};
 use crate::fmi::description::{
-    generation_tool, initial_unknowns, output_dependencies, outputs, real, root_attributes, write_default_experiment,
-    write_log_categories, write_unit_definitions, Known, Xml,
+    generation_tool, initial_unknowns, output_dependencies, outputs, refs, root_attributes, start_text,
+    type_attributes, variable_attributes, write_default_experiment, write_log_categories, write_unit_definitions,
+    write_unknown, Known, Xml,
 };
 use crate::fmi::face::Face;
-use crate::fmi::rules::{causality_name, initial_name, variability_name, TIME_VALUE_REFERENCE};
+use crate::fmi::rules::TIME_VALUE_REFERENCE;
 
 use super::Fmi3;
 
@@ -89,42 +90,21 @@ pub fn model_description_at<M: CoSimModel>(generation_date_and_time: Option<&str
 
 /// One `<Float64>`/`<Int32>`/`<Boolean>`/`<String>` variable.
 fn write_variable<M>(x: &mut Xml, v: &Variable<M>) {
-    let vr = v.value_reference.to_string();
-    let mut owned: Vec<(&str, String)> = vec![("name", v.name.to_owned()), ("valueReference", vr)];
-    if !v.description.is_empty() {
-        owned.push(("description", v.description.to_owned()));
-    }
-    owned.push(("causality", causality_name(v.causality).to_owned()));
-    owned.push(("variability", variability_name(v.variability).to_owned()));
-    owned.extend(v.initial.map(|i| ("initial", initial_name(i).to_owned())));
-    let tag = match v.access {
-        Access::Real(_) => {
-            if let Some(u) = v.unit {
-                owned.push(("unit", u.name.to_owned()));
-                owned.extend(u.display.map(|(display, _)| ("displayUnit", display.to_owned())));
-            }
-            owned.extend(v.min.map(|m| ("min", real(m))));
-            owned.extend(v.max.map(|m| ("max", real(m))));
-            "Float64"
-        }
-        Access::Integer(_) => "Int32",
-        Access::Boolean(_) => "Boolean",
-        Access::String(_) => "String",
-    };
+    let (tag, type_attrs) = type_attributes(v, Fmi3::RULES);
+    let mut attrs = variable_attributes(v);
+    attrs.extend(type_attrs);
     match v.start {
         // FMI 3.0 writes a String's start as a child element.
         Some(Start::String(s)) => {
-            let attrs: Vec<(&str, &str)> = owned.iter().map(|(k, s)| (*k, s.as_str())).collect();
-            x.open(tag, &attrs);
+            x.open(tag, &refs(&attrs));
             x.empty("Start", &[("value", s)]);
             x.close(tag);
-            return;
         }
-        Some(start) => owned.push(("start", super::super::fmi2::xml::start_text(start))),
-        None => {}
+        start => {
+            attrs.extend(start.map(|s| ("start", start_text(s))));
+            x.empty(tag, &refs(&attrs));
+        }
     }
-    let attrs: Vec<(&str, &str)> = owned.iter().map(|(k, s)| (*k, s.as_str())).collect();
-    x.empty(tag, &attrs);
 }
 
 /// `<ModelStructure>` (spec 2.4.8), dependencies by value reference.
@@ -135,20 +115,8 @@ fn write_model_structure<M: CoSimModel>(x: &mut Xml) {
         Known::Time => TIME_VALUE_REFERENCE.to_string(),
     };
     let unknown = |x: &mut Xml, tag: &str, row: usize, deps: Option<Vec<Known>>| {
-        let vr = vars[row].value_reference.to_string();
-        match deps {
-            None => x.empty(tag, &[("valueReference", &vr)]),
-            Some(deps) => {
-                let kinds = vec!["dependent"; deps.len()].join(" ");
-                let deps: Vec<String> = deps.into_iter().map(vr_of).collect();
-                let deps = deps.join(" ");
-                let mut attrs = vec![("valueReference", vr.as_str()), ("dependencies", deps.as_str())];
-                if !kinds.is_empty() {
-                    attrs.push(("dependenciesKind", kinds.as_str()));
-                }
-                x.empty(tag, &attrs);
-            }
-        }
+        let deps = deps.map(|d| d.into_iter().map(vr_of).collect());
+        write_unknown(x, tag, ("valueReference", &vars[row].value_reference.to_string()), deps);
     };
     x.open("ModelStructure", &[]);
     let deps = output_dependencies::<M>(Fmi3::RULES);
@@ -156,12 +124,8 @@ fn write_model_structure<M: CoSimModel>(x: &mut Xml) {
         unknown(x, "Output", row, Some(deps.clone()));
     }
     for (row, deps) in initial_unknowns::<M>() {
-        unknown(
-            x,
-            "InitialUnknown",
-            row,
-            deps.map(|d| d.into_iter().map(Known::Row).collect()),
-        );
+        let deps = deps.map(|d| d.into_iter().map(Known::Row).collect());
+        unknown(x, "InitialUnknown", row, deps);
     }
     x.close("ModelStructure");
 }
