@@ -80,37 +80,17 @@ const FMI2_FUNCS: [(F, &str); 22] = [
     (F::GetBooleanStatus, "GetBooleanStatus"),
 ];
 
-/// FMI 3.0's entry points among them (FMI 2.0's names; the face renames them): no
-/// SetupExperiment (FMI 3.0 passes the experiment to EnterInitializationMode) and no status
-/// queries.
-const FMI3_FUNCS: [(F, &str); 18] = [
-    (F::SetDebugLogging, "SetDebugLogging"),
-    (F::EnterInitializationMode, "EnterInitializationMode"),
-    (F::ExitInitializationMode, "ExitInitializationMode"),
-    (F::Terminate, "Terminate"),
-    (F::Reset, "Reset"),
-    (F::GetReal, "GetReal"),
-    (F::GetInteger, "GetInteger"),
-    (F::GetBoolean, "GetBoolean"),
-    (F::GetString, "GetString"),
-    (F::SetReal, "SetReal"),
-    (F::SetInteger, "SetInteger"),
-    (F::SetBoolean, "SetBoolean"),
-    (F::SetString, "SetString"),
-    (F::GetFMUstate, "GetFMUstate"),
-    (F::SetFMUstate, "SetFMUstate"),
-    (F::FreeFMUstate, "FreeFMUstate"),
-    (F::SerializedFMUstateSize, "SerializedFMUstateSize"),
-    (F::DoStep, "DoStep"),
-];
+/// The calls FMI 3.0 does not have: it passes the experiment to EnterInitializationMode and has
+/// no status queries. Its other entry points are FMI 2.0's (the face renames them).
+const FMI2_ONLY: [F; 4] = [F::SetupExperiment, F::GetStatus, F::GetRealStatus, F::GetBooleanStatus];
 
 /// The entry points of `face` this suite calls.
-fn funcs(face: &Face) -> &'static [(F, &'static str)] {
-    if std::ptr::eq(face, &FMI3) {
-        &FMI3_FUNCS
-    } else {
-        &FMI2_FUNCS
-    }
+fn funcs(face: &Face) -> Vec<(F, &'static str)> {
+    let fmi3 = std::ptr::eq(face, &FMI3);
+    FMI2_FUNCS
+        .into_iter()
+        .filter(|(f, _)| !(fmi3 && FMI2_ONLY.contains(f)))
+        .collect()
 }
 
 /// Whether `face`'s standard allows `f` in `s`, written from that standard.
@@ -297,7 +277,7 @@ fn check_table(face: &'static Face, fmu: &str) -> usize {
     let donor_state = donor.state();
     let mut checked = 0;
     for s in ALL {
-        for &(f, short) in funcs(face) {
+        for (f, short) in funcs(face) {
             let Some(i) = in_state(face, fmu, s) else { continue };
             let before = i.blob();
             let status = call(&i, f, donor_state);

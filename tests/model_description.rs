@@ -14,11 +14,11 @@ use quadrotor_fmu::fmi::contract::CoSimModel;
 use quadrotor_fmu::fmi2::model_description;
 use quadrotor_fmu::fmus::{AttitudeReference, QuadrotorAttitude, UsdeSmcController, WindDisturbance};
 
-fn check<M: CoSimModel>() {
-    check_fmi3::<M>();
-    let generated = model_description::<M>();
+/// The committed `modelDescription/<folder>/<Name>.xml`, asserted equal to `generated`.
+fn committed<M: CoSimModel>(folder: &str, generated: &str) -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("modelDescription")
+        .join(folder)
         .join(format!("{}.xml", M::MODEL_IDENTIFIER));
     let committed = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     assert!(
@@ -26,6 +26,12 @@ fn check<M: CoSimModel>() {
         "{} is stale: run `cargo build-fmu` and commit it",
         path.display()
     );
+    committed
+}
+
+fn check<M: CoSimModel>() {
+    check_fmi3::<M>();
+    let committed = committed::<M>("", &model_description::<M>());
     let parsed: fmi::schema::fmi2::Fmi2ModelDescription =
         fmi::schema::deserialize(&committed).expect("strict fmi2 schema parses it");
     assert_eq!(parsed.guid, M::GUID);
@@ -42,16 +48,7 @@ fn check<M: CoSimModel>() {
 /// The FMI 3.0 description: current, parsed by the strict FMI 3.0 schema, the table's variables
 /// with their value references and units after `time`.
 fn check_fmi3<M: CoSimModel>() {
-    let generated = quadrotor_fmu::fmi3::model_description::<M>();
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("modelDescription/fmi3")
-        .join(format!("{}.xml", M::MODEL_IDENTIFIER));
-    let committed = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert!(
-        committed == generated,
-        "{} is stale: run `cargo build-fmu` and commit it",
-        path.display()
-    );
+    let committed = committed::<M>("fmi3", &quadrotor_fmu::fmi3::model_description::<M>());
     let parsed: fmi::schema::fmi3::Fmi3ModelDescription =
         fmi::schema::deserialize(&committed).expect("strict fmi3 schema parses it");
     assert_eq!(parsed.instantiation_token, M::GUID);

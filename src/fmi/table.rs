@@ -13,6 +13,7 @@
 
 use std::any::{Any, TypeId};
 use std::fmt::{Debug, Display};
+use std::marker::PhantomData;
 use std::sync::Mutex;
 
 use super::contract::{Access, Causality, CoSimModel, Place, Text, Unit, VarType, Variable, MAX_STRING_LEN};
@@ -420,11 +421,14 @@ pub trait Kind {
 pub struct Real;
 /// Integer (FMI 3.0: Int32).
 pub struct Integer;
-/// FMI 2.0's Boolean, a C `int`: any non-zero value is true; gets write 1 or 0.
-pub struct Boolean;
-/// FMI 3.0's Boolean, a C `bool`, read as a byte (a master's byte other than 0 or 1 is no valid
-/// Rust `bool`): any non-zero value is true; gets write 1 or 0.
-pub struct Boolean8;
+/// A Boolean as a C integer of type `C`: FMI 2.0's `int` ([`Boolean`]) or FMI 3.0's `bool`, read as a
+/// byte ([`Boolean8`]: a master's byte other than 0 or 1 is no valid Rust `bool`). Any non-zero value
+/// is true; gets write 1 or 0.
+pub struct BooleanAs<C>(PhantomData<C>);
+/// FMI 2.0's Boolean, a C `int`.
+pub type Boolean = BooleanAs<i32>;
+/// FMI 3.0's Boolean, a C `bool` read as a byte.
+pub type Boolean8 = BooleanAs<u8>;
 
 impl Kind for Real {
     type C = f64;
@@ -477,8 +481,8 @@ impl Kind for Integer {
     }
 }
 
-impl Kind for Boolean {
-    type C = i32;
+impl<C: Copy + Debug + Display + Default + PartialEq + From<bool>> Kind for BooleanAs<C> {
+    type C = C;
     type T = bool;
     const TYPE: VarType = VarType::Boolean;
     #[inline]
@@ -486,30 +490,12 @@ impl Kind for Boolean {
         &table.booleans
     }
     #[inline]
-    fn to_c(x: bool) -> i32 {
-        i32::from(x)
+    fn to_c(x: bool) -> C {
+        C::from(x)
     }
     #[inline]
-    fn from_c(x: i32) -> bool {
-        x != 0
-    }
-}
-
-impl Kind for Boolean8 {
-    type C = u8;
-    type T = bool;
-    const TYPE: VarType = VarType::Boolean;
-    #[inline]
-    fn index<M>(table: &Table<M>) -> &Index<Place<M, bool>> {
-        &table.booleans
-    }
-    #[inline]
-    fn to_c(x: bool) -> u8 {
-        u8::from(x)
-    }
-    #[inline]
-    fn from_c(x: u8) -> bool {
-        x != 0
+    fn from_c(x: C) -> bool {
+        x != C::default()
     }
 }
 

@@ -238,3 +238,41 @@ pub trait Driver: Send + Sync {
     /// How many functions [`Driver::unsupported`] picks from.
     fn unsupported_count(&self) -> usize;
 }
+
+/// Maps `Option<F>` (fmi-sys's typedefs) to `F`.
+pub trait FnOf {
+    type F: Copy;
+}
+impl<F: Copy> FnOf for Option<F> {
+    type F = F;
+}
+
+/// The struct `$name` of one loaded library's entry points `$field` (C type `$ty`, symbol `$sym`),
+/// each looked up once by `$name::open`, which panics naming a missing one: the drivers of both
+/// faces are made by it.
+macro_rules! entry_points {
+    ($name:ident, $version:literal; $($field:ident : $ty:ident = $sym:literal;)*) => {
+        #[doc = concat!("The ", $version, " entry points of one loaded shared library the suites call.")]
+        pub struct $name {
+            _lib: libloading::Library,
+            $(pub $field: <$ty as $crate::common::face::FnOf>::F,)*
+        }
+
+        impl $name {
+            pub fn open(path: &std::path::Path) -> $name {
+                // SAFETY: loading our own FMU library; its initialisers are Rust std only.
+                let lib = unsafe { libloading::Library::new(path) }
+                    .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
+                $(
+                    // SAFETY: the symbol is the entry point of that name, whose C type is `$ty`.
+                    let $field = unsafe { lib.get::<$ty>($sym) }
+                        .unwrap_or_else(|e| panic!("{}: missing symbol {}: {e}", path.display(),
+                            String::from_utf8_lossy(&$sym[..$sym.len() - 1])));
+                    let $field = (*$field).unwrap_or_else(|| panic!("NULL symbol"));
+                )*
+                $name { _lib: lib, $($field,)* }
+            }
+        }
+    };
+}
+pub(crate) use entry_points;

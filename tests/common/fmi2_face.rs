@@ -5,49 +5,14 @@
 
 use std::ffi::c_void;
 use std::os::raw::c_char;
-use std::path::Path;
 use std::ptr::null_mut;
 
 use fmi_sys::fmi2::*;
 
-use super::face::{Component, Driver, Face, StatePtr, Status, FMI2};
+use super::face::{entry_points, Component, Driver, Face, StatePtr, Status, FMI2};
 use super::static_callbacks;
 
-macro_rules! fmi2_fns {
-    ($($field:ident : $ty:ident = $sym:literal;)*) => {
-        /// Every FMI 2.0 CS entry point of one loaded shared library.
-        pub struct Fmi2Fns {
-            _lib: libloading::Library,
-            $(pub $field: <$ty as FnOf>::F,)*
-        }
-
-        impl Fmi2Fns {
-            pub fn open(path: &Path) -> Fmi2Fns {
-                // SAFETY: loading our own FMU library; its initialisers are Rust std only.
-                let lib = unsafe { libloading::Library::new(path) }
-                    .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
-                $(
-                    // SAFETY: the symbol is the FMI 2.0 entry point of that name, whose C type is `$ty`.
-                    let $field = unsafe { lib.get::<$ty>($sym) }
-                        .unwrap_or_else(|e| panic!("{}: missing symbol {}: {e}", path.display(),
-                            String::from_utf8_lossy(&$sym[..$sym.len() - 1])));
-                    let $field = (*$field).unwrap_or_else(|| panic!("NULL symbol"));
-                )*
-                Fmi2Fns { _lib: lib, $($field,)* }
-            }
-        }
-    };
-}
-
-/// Maps `Option<F>` (fmi-sys's typedefs) to `F`.
-pub trait FnOf {
-    type F: Copy;
-}
-impl<F: Copy> FnOf for Option<F> {
-    type F = F;
-}
-
-fmi2_fns! {
+entry_points! { Fmi2Fns, "FMI 2.0";
     get_types_platform: fmi2GetTypesPlatformTYPE = b"fmi2GetTypesPlatform\0";
     get_version: fmi2GetVersionTYPE = b"fmi2GetVersion\0";
     set_debug_logging: fmi2SetDebugLoggingTYPE = b"fmi2SetDebugLogging\0";

@@ -12,42 +12,14 @@
 use std::collections::HashSet;
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
-use std::path::Path;
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use fmi_sys::fmi3::*;
 
-use super::face::{Component, Driver, Face, StatePtr, Status, FMI3};
-use super::fmi2_face::FnOf;
+use super::face::{entry_points, Component, Driver, Face, StatePtr, Status, FMI3};
 
-macro_rules! fmi3_fns {
-    ($($field:ident : $ty:ident = $sym:literal;)*) => {
-        /// The FMI 3.0 entry points of one loaded shared library the suites call.
-        pub struct Fmi3Fns {
-            _lib: libloading::Library,
-            $(pub $field: <$ty as FnOf>::F,)*
-        }
-
-        impl Fmi3Fns {
-            pub fn open(path: &Path) -> Fmi3Fns {
-                // SAFETY: loading our own FMU library; its initialisers are Rust std only.
-                let lib = unsafe { libloading::Library::new(path) }
-                    .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
-                $(
-                    // SAFETY: the symbol is the FMI 3.0 entry point of that name, whose C type is `$ty`.
-                    let $field = unsafe { lib.get::<$ty>($sym) }
-                        .unwrap_or_else(|e| panic!("{}: missing symbol {}: {e}", path.display(),
-                            String::from_utf8_lossy(&$sym[..$sym.len() - 1])));
-                    let $field = (*$field).unwrap_or_else(|| panic!("NULL symbol"));
-                )*
-                Fmi3Fns { _lib: lib, $($field,)* }
-            }
-        }
-    };
-}
-
-fmi3_fns! {
+entry_points! { Fmi3Fns, "FMI 3.0";
     get_version: fmi3GetVersionTYPE = b"fmi3GetVersion\0";
     set_debug_logging: fmi3SetDebugLoggingTYPE = b"fmi3SetDebugLogging\0";
     instantiate_co_simulation: fmi3InstantiateCoSimulationTYPE = b"fmi3InstantiateCoSimulation\0";
