@@ -16,7 +16,7 @@ use super::super::rules::TIME_VALUE_REFERENCE;
 pub const DEPENDENT: i32 = 5;
 
 /// One dependency of an unknown: the value reference of the known, and its kind code.
-pub type Dependency = (u32, i32);
+type Dependency = (u32, i32);
 
 /// The dependencies of the variable `vr` in `phase`, or why it has none to give.
 fn dependencies_of<M: CoSimModel>(rules: &Rules, vr: u32, phase: Phase) -> Result<Vec<Dependency>, Failure> {

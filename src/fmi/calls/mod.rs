@@ -10,7 +10,7 @@ mod state;
 mod step;
 mod values;
 
-pub use dependencies::{number_of_variable_dependencies, variable_dependencies, Dependency};
+pub use dependencies::{number_of_variable_dependencies, variable_dependencies};
 pub use lifecycle::{
     enter_initialization_mode, exit_initialization_mode, free_instance, instantiate, reset, set_debug_logging,
     setup_experiment, terminate, Request,
